@@ -1,0 +1,162 @@
+// The project's own message types: what every participant, planner and test sees.
+// Generated IDL types (idl/grapple.idl) never leave bus/ (style.md 4); each backend converts
+// between these structs and its vendor's bindings. Field names carry frame and unit:
+// `_I` inertial frame, `_T` target body frame, `_m`, `_rad`, `_N`, `_Nm`, `_s`, ...
+// Quaternions are scalar first {w, x, y, z} and unit; rotation from the named body to I.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace grapple::msg {
+
+using Vec3 = std::array<double, 3>;
+using Quat = std::array<double, 4>;  // {w, x, y, z}
+
+// Carried by every sample. DDS orders samples per writer only, so lockstep completeness is
+// judged by `step`, never by arrival order across topics (mission.md "Time").
+struct Header {
+  std::uint64_t step = 0;      // plant step this sample belongs to (or answers)
+  double sim_time_s = 0.0;     // simulation time of that step [s]
+  std::string writer_id;       // participant name ("plant", "controller", ...) + instance
+  std::uint64_t seq = 0;       // per-writer sequence number, from 0; gaps = lost samples
+};
+
+struct Pose {
+  Vec3 position_m{};         // frame origin in I [m]
+  Quat orientation{1, 0, 0, 0};  // frame -> I
+};
+
+struct Twist {
+  Vec3 linear_m_s{};      // frame origin velocity in I [m/s]
+  Vec3 angular_rad_s{};   // angular velocity in I [rad/s]
+};
+
+enum class ClockMode : std::uint8_t { kLockstep = 0, kRealtime = 1 };
+
+struct Clock {
+  Header header;
+  double dt_s = 0.0;                 // plant step [s]
+  ClockMode mode = ClockMode::kLockstep;
+  double realtime_factor = 0.0;      // X of --realtime X; 0 in lockstep
+  double wall_time_s = 0.0;          // wall clock since the plant started [s]
+};
+
+struct RobotState {
+  Header header;
+  Pose base_pose_I;                  // base link frame (= base centre of mass in our URDFs)
+  Twist base_twist_I;
+  std::vector<double> q_rad;         // joint angles, URDF joint order
+  std::vector<double> qd_rad_s;      // joint rates
+  std::vector<double> tau_applied_Nm;  // joint torques actually applied this step
+  std::vector<std::uint8_t> at_limit;  // 1 where a joint sits at a URDF limit
+  Pose ee_pose_I;                    // end-effector tip frame
+  Twist ee_twist_I;
+  Vec3 system_com_I_m{};             // system centre of mass [m]
+  Vec3 linear_momentum_I_Ns{};       // system linear momentum [N s]
+  Vec3 angular_momentum_I_Nms{};     // system angular momentum about its centre of mass [N m s]
+};
+
+struct TargetState {
+  Header header;
+  Pose pose_I;                       // target body frame at its centre of mass
+  Twist twist_I;
+  Pose grasp_pose_I;                 // grasp frame G fixed on the target
+  Twist grasp_twist_I;
+  Vec3 euler_torque_T_Nm{};          // I_t w_dot + w x I_t w in the target frame (true inertia)
+  bool latched = false;              // rigidly attached to the end-effector
+};
+
+enum class CommandMode : std::uint8_t {
+  kTorque = 0,  // apply base force/torque and joint torques
+  kZero = 1,    // apply nothing (coast)
+  kSafe = 2,    // request SAFE: zero torques, report fault
+};
+
+struct ActuatorCommand {
+  Header header;                     // header.step = the plant step this command answers
+  CommandMode mode = CommandMode::kTorque;
+  Vec3 base_force_I_N{};
+  Vec3 base_torque_I_Nm{};
+  std::vector<double> joint_torque_Nm;  // URDF joint order; size must equal the robot's joints
+  std::uint64_t capture_plan_id = 0;    // plans the command was computed from (0 = none)
+  std::uint64_t detumble_plan_id = 0;
+};
+
+struct ContactEvent {
+  Header header;
+  std::uint32_t contact_id = 0;      // increments per contact episode, from 1
+  bool in_contact = false;
+  double penetration_m = 0.0;
+  double penetration_rate_m_s = 0.0;
+  Vec3 normal_I{};                   // unit, from target into end-effector
+  Vec3 point_I_m{};
+  double force_N = 0.0;              // normal force now
+  double peak_force_N = 0.0;         // peak so far in this episode
+  double impulse_N_s = 0.0;          // integral of force so far in this episode
+  double onset_velocity_m_s = 0.0;   // relative normal velocity at first touch (v0)
+  double duration_s = 0.0;           // time in contact so far
+};
+
+struct CaptureEvent {
+  Header header;
+  std::uint32_t capture_id = 0;      // from 1; a re-sent event keeps its id
+  double capture_time_s = 0.0;
+  RobotState robot;                  // states at the latch instant
+  TargetState target;
+  Pose grasp_in_ee;                  // pose of grasp frame G in end-effector frame E at latch
+};
+
+enum class TaskMode : std::uint8_t { kPosition = 0, kPose = 1 };
+
+struct CapturePlan {
+  Header header;
+  std::uint64_t plan_id = 0;         // new id per (re)plan, from 1
+  TaskMode task = TaskMode::kPosition;
+  double gain = 0.0;                 // null-space gain rho used
+  std::uint32_t joint_count = 0;     // n
+  std::vector<double> t_s;           // N sample times (absolute sim time) [s]
+  std::vector<double> q_rad;         // N*n, row-major by sample
+  std::vector<double> qd_rad_s;      // N*n
+  std::vector<double> qdd_rad_s2;    // N*n
+  double capture_time_s = 0.0;       // predicted time of touch
+  std::vector<double> capture_q_rad; // predicted capture configuration (n)
+  Pose capture_grasp_pose_I;         // predicted grasp frame at capture
+  double predicted_iem_kg = 0.0;
+  double predicted_fmax_N = 0.0;     // exact peak of the reduced model
+  std::vector<double> baseline_capture_q_rad;  // unoptimized (gain 0) on the same path
+  double baseline_iem_kg = 0.0;
+  double baseline_fmax_N = 0.0;
+};
+
+struct DetumblePlan {
+  Header header;
+  std::uint64_t plan_id = 0;
+  std::uint32_t capture_id = 0;      // the capture it answers
+  std::uint32_t degree = 4;          // Bezier degree m
+  std::vector<double> control_points_rad;  // 3*(m+1), row-major: [angle alpha,beta,gamma][j]
+  Vec3 phi_f_rad{};                  // final Z-Y-X Euler angles
+  double T_s = 0.0;                  // duration
+  double start_time_s = 0.0;         // sim time the path starts
+  double cost = 0.0;
+  std::uint32_t iterations = 0;
+  std::uint32_t converged_iteration = 0;
+  double solve_time_s = 0.0;
+};
+
+enum class Phase : std::uint8_t {
+  kInit = 0, kApproach = 1, kContact = 2, kCaptured = 3, kDetumbling = 4,
+  kStabilized = 5, kAborted = 6, kSafe = 7, kTimeout = 8,
+};
+
+struct MissionStatus {
+  Header header;
+  Phase phase = Phase::kInit;
+  std::string reason;                // why the phase changed / fault text
+  double target_rate_rad_s = 0.0;    // |w_T| now
+  double base_rate_rad_s = 0.0;      // |w_B| now
+};
+
+}  // namespace grapple::msg
