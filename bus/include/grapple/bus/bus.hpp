@@ -1,0 +1,122 @@
+// grapple's vendor-neutral typed publish/subscribe API (style.md 5: a narrow bus with a
+// written contract, after rmw.h). Vendor types never appear here; both backends (Fast DDS C++
+// API, Cyclone DDS C API) are compiled into every binary and chosen at run time.
+//
+// Contract, per call: [blocks?] [allocates?] [thread-safety]. "Thread-compatible" means one
+// object must not be used from two threads at once; distinct objects may.
+// Every vendor failure surfaces as BusError (one error type at the boundary, style.md 6).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "grapple/bus/messages.hpp"
+#include "grapple/bus/topics.hpp"
+
+namespace grapple::bus {
+
+class BusError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Vendor { kCycloneDds, kFastDds };
+
+// "cyclonedds" | "fastdds". Throws BusError naming the bad value and listing the valid ones.
+Vendor parseVendor(std::string_view name);
+std::string_view vendorName(Vendor v);
+// GRAPPLE_DDS if set (validated by parseVendor), else cyclonedds.
+Vendor defaultVendor();
+
+struct ParticipantOptions {
+  Vendor vendor = Vendor::kCycloneDds;
+  int domain = 0;              // DDS domain id, 0..232
+  std::string run_id;          // DDS partition for every writer/reader ("" = default partition)
+  std::string name;            // participant name, e.g. "plant"; appears in discovery
+};
+
+// QoS as seen on the wire, for discovery / `grapple-monitor info`.
+struct QosSummary {
+  bool reliable = false;
+  bool transient_local = false;
+  int history_depth = 0;  // -1 = keep-all
+  std::vector<std::string> partitions;
+};
+
+struct EndpointInfo {
+  std::string topic;
+  std::string type_name;
+  bool is_writer = false;
+  std::string vendor;            // "cyclonedds", "fastdds", or "unknown (0xVVVV)" from the GUID
+  std::string participant_guid;  // hex GUID prefix of the owning participant
+  std::string participant_name;  // when discovery carries it, else ""
+  QosSummary qos;
+};
+
+struct TopicInfo {
+  std::string name;
+  std::string type_name;
+  int writers = 0;
+  int readers = 0;
+  std::vector<EndpointInfo> endpoints;
+};
+
+template <class T>
+class Writer {
+ public:
+  virtual ~Writer() = default;
+  // Publishes one sample. [blocks: only while a reliable reader's keep-all history is full,
+  // at most 10 s, then BusError] [allocates: vendor serialization buffers] [thread-compatible]
+  virtual void write(const T& sample) = 0;
+  // Waits until at least `count` readers match. [blocks up to timeout] [no alloc]
+  // Returns false on time-out (callers turn that into a clear error).
+  virtual bool waitForMatch(int count, std::chrono::milliseconds timeout) = 0;
+  virtual int matchedReaders() const = 0;
+};
+
+template <class T>
+class Reader {
+ public:
+  virtual ~Reader() = default;
+  // Takes the oldest unread sample into `out`. [blocks up to timeout; 0 = poll]
+  // [allocates: only when a sequence in `out` must grow] [thread-compatible]
+  // Returns false on time-out.
+  virtual bool take(T& out, std::chrono::nanoseconds timeout) = 0;
+  // Convenience around take().
+  std::optional<T> take(std::chrono::nanoseconds timeout) {
+    T out;
+    if (take(out, timeout)) return out;
+    return std::nullopt;
+  }
+  virtual bool waitForMatch(int count, std::chrono::milliseconds timeout) = 0;
+  virtual int matchedWriters() const = 0;
+};
+
+class Participant {
+ public:
+  virtual ~Participant() = default;
+  // [blocks: vendor start-up, ~ms] [allocates] [thread-safe]. Throws BusError.
+  static std::unique_ptr<Participant> open(const ParticipantOptions& options);
+
+  virtual Vendor vendor() const = 0;
+  virtual const ParticipantOptions& options() const = 0;
+
+  // Writers/readers on a fixed topic with its QoS profile (topics.hpp) and the run partition.
+  // [allocates] [thread-safe]. Throws BusError. Must not outlive the participant.
+  template <class T>
+  std::unique_ptr<Writer<T>> createWriter(const Topic<T>& topic);
+  template <class T>
+  std::unique_ptr<Reader<T>> createReader(const Topic<T>& topic);
+
+  // Everything discovery has seen on this domain (all partitions), this participant's own
+  // endpoints excluded. [blocks for `settle` so discovery can run] [allocates] [thread-safe]
+  virtual std::vector<TopicInfo> discoverTopics(std::chrono::milliseconds settle) = 0;
+};
+
+}  // namespace grapple::bus

@@ -1,0 +1,52 @@
+// The fixed topic names of mission.md, each bound to its message type and QoS profile.
+// A `--run-id` selects a DDS partition, so the names never change between runs.
+#pragma once
+
+#include <string_view>
+
+#include "grapple/bus/messages.hpp"
+
+namespace grapple::bus {
+
+// QoS profiles (set explicitly on every entity, both vendors; see bus.hpp for the contract).
+enum class QosProfile {
+  kState,    // reliable, volatile, keep-all: lockstep needs every step (states, clock)
+  kCommand,  // reliable, volatile, keep-all: every command answers one step
+  kPlan,     // reliable, transient-local, keep-last 1: late joiners get the latest plan
+  kEvent,    // reliable, transient-local, keep-last 16: contact/capture/status history
+};
+
+template <class T>
+struct Topic {
+  using Message = T;
+  std::string_view name;
+  QosProfile qos;
+};
+
+inline constexpr Topic<msg::Clock> kClock{"grapple/clock", QosProfile::kState};
+inline constexpr Topic<msg::RobotState> kRobotState{"grapple/robot_state", QosProfile::kState};
+inline constexpr Topic<msg::TargetState> kTargetState{"grapple/target_state", QosProfile::kState};
+inline constexpr Topic<msg::ActuatorCommand> kActuatorCommand{"grapple/actuator_command",
+                                                              QosProfile::kCommand};
+inline constexpr Topic<msg::ContactEvent> kContactEvent{"grapple/contact_event", QosProfile::kEvent};
+inline constexpr Topic<msg::CaptureEvent> kCaptureEvent{"grapple/capture_event", QosProfile::kEvent};
+inline constexpr Topic<msg::CapturePlan> kCapturePlan{"grapple/capture_plan", QosProfile::kPlan};
+inline constexpr Topic<msg::DetumblePlan> kDetumblePlan{"grapple/detumble_plan", QosProfile::kPlan};
+inline constexpr Topic<msg::MissionStatus> kMissionStatus{"grapple/mission_status",
+                                                          QosProfile::kEvent};
+
+// Calls f(topic) for every topic above, in a fixed order (monitor, logger, tests).
+template <class F>
+void forEachTopic(F&& f) {
+  f(kClock);
+  f(kRobotState);
+  f(kTargetState);
+  f(kActuatorCommand);
+  f(kContactEvent);
+  f(kCaptureEvent);
+  f(kCapturePlan);
+  f(kDetumblePlan);
+  f(kMissionStatus);
+}
+
+}  // namespace grapple::bus
