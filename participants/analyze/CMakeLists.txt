@@ -1,0 +1,12 @@
+# grapple-analyze: offline studies on the libraries, no DDS (mission.md "Command line").
+# main.cpp only wires; each subcommand lives in <name>_command.cpp with its logic in libraries.
+grapple_executable(grapple-analyze
+  SOURCES main.cpp
+  DEPS CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+
+# One line per subcommand: its source file, then the libraries it needs.
+function(grapple_analyze_command source)
+  target_sources(grapple-analyze PRIVATE ${source})
+  target_link_libraries(grapple-analyze PRIVATE ${ARGN})
+endfunction()
+grapple_analyze_command(iem_command.cpp grapple_scenario grapple_contact grapple_model)

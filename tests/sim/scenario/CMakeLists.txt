@@ -1,0 +1,15 @@
+grapple_test(grapple_scenario_test
+  SOURCES
+    scenario_test.cpp
+    shipped_scenarios_test.cpp
+  DEPS grapple_scenario
+)
+
+# Runs the grapple-analyze binary (participants/analyze).
+if(TARGET grapple-analyze)
+  grapple_test(grapple_analyze_iem_test
+    SOURCES analyze_iem_test.cpp
+    DEPS nlohmann_json::nlohmann_json
+  )
+  add_dependencies(grapple_analyze_iem_test grapple-analyze)
+endif()

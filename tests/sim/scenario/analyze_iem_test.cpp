@@ -1,0 +1,125 @@
+// grapple-analyze iem, run as a binary: the paper's Table 3 rows (capture.md §5) and flag errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+namespace {
+
+struct Run {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Run analyze(const std::string& args) {
+  const std::string tag = "/tmp/grapple_analyze_test_" + std::to_string(::getpid());
+  const std::string cmd = std::string(GRAPPLE_BIN_DIR) + "/grapple-analyze " + args + " >" + tag +
+                          ".out 2>" + tag + ".err";
+  Run r;
+  const int status = std::system(cmd.c_str());
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(tag + ".out");
+  r.err = slurp(tag + ".err");
+  std::remove((tag + ".out").c_str());
+  std::remove((tag + ".err").c_str());
+  return r;
+}
+
+const std::string kZhang = std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/zhang3dof.yaml";
+
+nlohmann::json iemJson(const std::string& joints, const std::string& extra = "") {
+  const Run r = analyze("iem --scenario " + kZhang + " --joints-deg=" + joints + " --json " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  // Exactly one JSON object, alone on stdout.
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.is_object());
+  for (const char* key : {"m_e_kg", "iem_kg", "v0_m_s", "delta_max_m", "fmax_closed_form_n", "fmax_exact_n"}) {
+    EXPECT_TRUE(j.contains(key) && j[key].is_number()) << key << " in " << r.out;
+  }
+  return j;
+}
+
+struct Row {
+  const char* joints;
+  double iem_kg, f_closed_n, f_numerical_n;  // capture.md §5, the paper's Table 3
+};
+
+TEST(AnalyzeIem, ReproducesZhangTable3) {
+  const Row rows[] = {{"36,30,-4", 1.555, 834.0, 844.0},
+                      {"0,90,-90", 5.817, 1840.0, 1861.0},
+                      {"46,-45,0", 13.74, 3081.0, 3119.0}};
+  for (const Row& row : rows) {
+    SCOPED_TRACE(row.joints);
+    const nlohmann::json j = iemJson(row.joints);
+    const double iem = j["iem_kg"], fc = j["fmax_closed_form_n"], fx = j["fmax_exact_n"];
+    std::printf("[%s] IEM %.4f kg (paper %.4g, %+.2f %%)  F' %.1f N (paper %.0f, %+.2f %%)  F %.1f N (paper %.0f, %+.2f %%)\n",
+                row.joints, iem, row.iem_kg, 100 * (iem / row.iem_kg - 1), fc, row.f_closed_n,
+                100 * (fc / row.f_closed_n - 1), fx, row.f_numerical_n, 100 * (fx / row.f_numerical_n - 1));
+    EXPECT_NEAR(iem, row.iem_kg, 0.025 * row.iem_kg);
+    EXPECT_NEAR(fc, row.f_closed_n, 0.035 * row.f_closed_n);
+    EXPECT_NEAR(fx, row.f_numerical_n, 0.035 * row.f_numerical_n);
+    // IEM <= m_e: the free target only lowers the mass the arm feels (eq. 14).
+    EXPECT_LT(iem, static_cast<double>(j["m_e_kg"]));
+  }
+}
+
+TEST(AnalyzeIem, ApproachVelocityIncludesTargetSpin) {
+  const double w = 2.0 * M_PI / 180.0;  // target spin, rad/s
+  EXPECT_NEAR(static_cast<double>(iemJson("0,90,-90")["v0_m_s"]), 0.2 + 0.15 * w, 1e-12);
+  EXPECT_NEAR(static_cast<double>(iemJson("0,90,-90", "--approach-speed 0.4")["v0_m_s"]), 0.4 + 0.15 * w, 1e-12);
+}
+
+TEST(AnalyzeIem, ContactOverrides) {
+  // Elastic: the peak is at maximum deformation, both forces agree.
+  const nlohmann::json e = iemJson("0,90,-90", "--restitution 1");
+  EXPECT_NEAR(static_cast<double>(e["fmax_exact_n"]), static_cast<double>(e["fmax_closed_form_n"]),
+              1e-9 * static_cast<double>(e["fmax_exact_n"]));
+  // Flores at 0.3: the closed form is about 50 % low (capture.md §3); accept 40-60 %.
+  const nlohmann::json f = iemJson("0,90,-90", "--model flores --restitution 0.3");
+  const double deficit = 1.0 - static_cast<double>(f["fmax_closed_form_n"]) / static_cast<double>(f["fmax_exact_n"]);
+  EXPECT_GT(deficit, 0.40);
+  EXPECT_LT(deficit, 0.60);
+  // F' = K d^a with the given K and a.
+  const nlohmann::json k = iemJson("0,90,-90", "--stiffness 2e8 --exponent 1.2");
+  EXPECT_NEAR(static_cast<double>(k["fmax_closed_form_n"]),
+              2e8 * std::pow(static_cast<double>(k["delta_max_m"]), 1.2),
+              1e-9 * static_cast<double>(k["fmax_closed_form_n"]));
+}
+
+void expectOneLineError(const std::string& args, const std::string& needle) {
+  SCOPED_TRACE(args);
+  const Run r = analyze(args);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+TEST(AnalyzeIem, BadFlagsGiveOneLineErrors) {
+  expectOneLineError("iem --scenario " + kZhang + " --joints-deg 0,90", "3 joints");
+  expectOneLineError("iem --scenario " + kZhang + " --joints-deg 0,ninety,0", "ninety");
+  expectOneLineError("iem --scenario " + kZhang + " --joints-deg 0,90,-90 --model hertz", "hertz");
+  expectOneLineError("iem --scenario " + kZhang + " --joints-deg 0,90,-90 --restitution 1.5", "restitution");
+  expectOneLineError("iem --scenario " + kZhang + " --joints-deg 0,90,-90 --stiffness abc", "abc");
+  expectOneLineError("iem --scenario " + kZhang + " --joints-deg 0,270,0", "joint2");
+  expectOneLineError("iem --scenario /nonexistent.yaml --joints-deg 0,0,0", "nonexistent");
+  expectOneLineError("iem --joints-deg 0,0,0", "--scenario");
+  expectOneLineError("nosuchcommand", "subcommand");
+}
+
+}  // namespace
