@@ -5,6 +5,17 @@
 // Contract, per call: [blocks?] [allocates?] [thread-safety]. "Thread-compatible" means one
 // object must not be used from two threads at once; distinct objects may.
 // Every vendor failure surfaces as BusError (one error type at the boundary, style.md 6).
+//
+// Transport defaults (work on loopback for every vendor pair, ~25 participants per host):
+//  * Cyclone: dds_create_domain with generated XML: interface lo, unicast peers 127.0.0.1 on the
+//    SPDP ports of participant indices 0..kMaxParticipantIndex, MaxAutoParticipantIndex raised,
+//    ExplicitlyPublishQosSetToDefault. Set CYCLONEDDS_URI to replace all of it with your own
+//    config (then the domain is created from that file and nothing of ours applies).
+//  * Fast DDS: UDPv4 only (no SHM, no data sharing), whitelisted to 127.0.0.1, initial peers
+//    127.0.0.1 on the same SPDP ports. Set FASTRTPS_DEFAULT_PROFILES_FILE to replace it: the
+//    participant then starts from that file's default participant profile (name set by us).
+//  Entity QoS (reliability, durability, history, resource limits, ...) is always ours: it is the
+//  contract of the topic table, and both sides must agree.
 #pragma once
 
 #include <chrono>
@@ -27,6 +38,13 @@ class BusError : public std::runtime_error {
 };
 
 enum class Vendor { kCycloneDds, kFastDds };
+
+// Highest participant index (per host and domain) the default loopback discovery reaches.
+inline constexpr int kMaxParticipantIndex = 31;
+
+// Throws the BusError of Writer/Reader::requireMatch (out of line so the message is one place).
+[[noreturn]] void throwNoMatch(const std::string& endpoint, std::string_view peer_kind, int wanted,
+                               int matched, std::chrono::milliseconds timeout);
 
 // "cyclonedds" | "fastdds". Throws BusError naming the bad value and listing the valid ones.
 Vendor parseVendor(std::string_view name);
@@ -78,6 +96,17 @@ class Writer {
   // Returns false on time-out (callers turn that into a clear error).
   virtual bool waitForMatch(int count, std::chrono::milliseconds timeout) = 0;
   virtual int matchedReaders() const = 0;
+  // Waits until every matched reliable reader acknowledged every sample written so far
+  // (before closing a writer whose last samples matter). [blocks up to timeout] [no alloc]
+  // Returns false on time-out.
+  virtual bool waitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
+  // "writer grapple/robot_state (cyclonedds, domain 3, partition 'run-7')". [allocates]
+  virtual std::string describe() const = 0;
+  // waitForMatch, and on time-out a BusError naming the topic, vendor, domain, partition,
+  // the wait and the count seen. [blocks up to timeout] [thread-compatible]
+  void requireMatch(int count, std::chrono::milliseconds timeout) {
+    if (!waitForMatch(count, timeout)) throwNoMatch(describe(), "reader", count, matchedReaders(), timeout);
+  }
 };
 
 template <class T>
@@ -96,6 +125,11 @@ class Reader {
   }
   virtual bool waitForMatch(int count, std::chrono::milliseconds timeout) = 0;
   virtual int matchedWriters() const = 0;
+  virtual std::string describe() const = 0;  // as Writer::describe
+  // As Writer::requireMatch, counting matched writers.
+  void requireMatch(int count, std::chrono::milliseconds timeout) {
+    if (!waitForMatch(count, timeout)) throwNoMatch(describe(), "writer", count, matchedWriters(), timeout);
+  }
 };
 
 class Participant {

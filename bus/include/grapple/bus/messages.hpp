@@ -3,6 +3,7 @@
 // between these structs and its vendor's bindings. Field names carry frame and unit:
 // `_I` inertial frame, `_T` target body frame, `_m`, `_rad`, `_N`, `_Nm`, `_s`, ...
 // Quaternions are scalar first {w, x, y, z} and unit; rotation from the named body to I.
+// operator== is memberwise and exact (bit-for-bit doubles): what a bus round trip must keep.
 #pragma once
 
 #include <array>
@@ -22,16 +23,22 @@ struct Header {
   double sim_time_s = 0.0;     // simulation time of that step [s]
   std::string writer_id;       // participant name ("plant", "controller", ...) + instance
   std::uint64_t seq = 0;       // per-writer sequence number, from 0; gaps = lost samples
+
+  bool operator==(const Header&) const = default;
 };
 
 struct Pose {
   Vec3 position_m{};         // frame origin in I [m]
   Quat orientation{1, 0, 0, 0};  // frame -> I
+
+  bool operator==(const Pose&) const = default;
 };
 
 struct Twist {
   Vec3 linear_m_s{};      // frame origin velocity in I [m/s]
   Vec3 angular_rad_s{};   // angular velocity in I [rad/s]
+
+  bool operator==(const Twist&) const = default;
 };
 
 enum class ClockMode : std::uint8_t { kLockstep = 0, kRealtime = 1 };
@@ -42,6 +49,8 @@ struct Clock {
   ClockMode mode = ClockMode::kLockstep;
   double realtime_factor = 0.0;      // X of --realtime X; 0 in lockstep
   double wall_time_s = 0.0;          // wall clock since the plant started [s]
+
+  bool operator==(const Clock&) const = default;
 };
 
 struct RobotState {
@@ -57,6 +66,8 @@ struct RobotState {
   Vec3 system_com_I_m{};             // system centre of mass [m]
   Vec3 linear_momentum_I_Ns{};       // system linear momentum [N s]
   Vec3 angular_momentum_I_Nms{};     // system angular momentum about its centre of mass [N m s]
+
+  bool operator==(const RobotState&) const = default;
 };
 
 struct TargetState {
@@ -67,6 +78,8 @@ struct TargetState {
   Twist grasp_twist_I;
   Vec3 euler_torque_T_Nm{};          // I_t w_dot + w x I_t w in the target frame (true inertia)
   bool latched = false;              // rigidly attached to the end-effector
+
+  bool operator==(const TargetState&) const = default;
 };
 
 enum class CommandMode : std::uint8_t {
@@ -83,6 +96,8 @@ struct ActuatorCommand {
   std::vector<double> joint_torque_Nm;  // URDF joint order; size must equal the robot's joints
   std::uint64_t capture_plan_id = 0;    // plans the command was computed from (0 = none)
   std::uint64_t detumble_plan_id = 0;
+
+  bool operator==(const ActuatorCommand&) const = default;
 };
 
 struct ContactEvent {
@@ -98,6 +113,8 @@ struct ContactEvent {
   double impulse_N_s = 0.0;          // integral of force so far in this episode
   double onset_velocity_m_s = 0.0;   // relative normal velocity at first touch (v0)
   double duration_s = 0.0;           // time in contact so far
+
+  bool operator==(const ContactEvent&) const = default;
 };
 
 struct CaptureEvent {
@@ -107,6 +124,8 @@ struct CaptureEvent {
   RobotState robot;                  // states at the latch instant
   TargetState target;
   Pose grasp_in_ee;                  // pose of grasp frame G in end-effector frame E at latch
+
+  bool operator==(const CaptureEvent&) const = default;
 };
 
 enum class TaskMode : std::uint8_t { kPosition = 0, kPose = 1 };
@@ -129,6 +148,8 @@ struct CapturePlan {
   std::vector<double> baseline_capture_q_rad;  // unoptimized (gain 0) on the same path
   double baseline_iem_kg = 0.0;
   double baseline_fmax_N = 0.0;
+
+  bool operator==(const CapturePlan&) const = default;
 };
 
 struct DetumblePlan {
@@ -144,6 +165,8 @@ struct DetumblePlan {
   std::uint32_t iterations = 0;
   std::uint32_t converged_iteration = 0;
   double solve_time_s = 0.0;
+
+  bool operator==(const DetumblePlan&) const = default;
 };
 
 enum class Phase : std::uint8_t {
@@ -157,6 +180,8 @@ struct MissionStatus {
   std::string reason;                // why the phase changed / fault text
   double target_rate_rad_s = 0.0;    // |w_T| now
   double base_rate_rad_s = 0.0;      // |w_B| now
+
+  bool operator==(const MissionStatus&) const = default;
 };
 
 }  // namespace grapple::msg

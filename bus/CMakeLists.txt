@@ -1,0 +1,19 @@
+# grapple_bus: the typed pub/sub API of bus.hpp with both backends compiled in (style.md 5).
+# Vendor types stay inside src/ (style.md 4); one file per concern.
+grapple_library(grapple_bus
+  SOURCES
+    src/participant.cpp
+    src/cyclone/participant.cpp
+    src/cyclone/writer_reader.cpp
+    src/cyclone/convert.cpp
+    src/cyclone/discovery.cpp
+    src/fastdds/participant.cpp
+    src/fastdds/writer_reader.cpp
+    src/fastdds/convert.cpp
+    src/fastdds/discovery.cpp
+  PUBLIC_DEPS
+    Threads::Threads
+  PRIVATE_DEPS
+    grapple_idl_fastdds
+    grapple_idl_cyclone
+    fmt::fmt)

@@ -1,0 +1,36 @@
+// What the vendor-neutral front (participant.cpp) needs from each backend. Private to bus/.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "grapple/bus/bus.hpp"
+
+namespace grapple::bus::detail {
+
+std::unique_ptr<Participant> openCyclone(const ParticipantOptions& options);
+std::unique_ptr<Participant> openFastDds(const ParticipantOptions& options);
+
+// Explicitly instantiated for every message type in cyclone/writer_reader.cpp and
+// fastdds/writer_reader.cpp. `p` must be that backend's participant.
+template <class T>
+std::unique_ptr<Writer<T>> cycloneWriter(Participant& p, const Topic<T>& topic);
+template <class T>
+std::unique_ptr<Reader<T>> cycloneReader(Participant& p, const Topic<T>& topic);
+template <class T>
+std::unique_ptr<Writer<T>> fastddsWriter(Participant& p, const Topic<T>& topic);
+template <class T>
+std::unique_ptr<Reader<T>> fastddsReader(Participant& p, const Topic<T>& topic);
+
+// "cyclonedds" / "fastdds" / "unknown (0xVVVV)" from the first two GUID-prefix bytes (the
+// RTPS vendor id: 0x0110 Eclipse Cyclone DDS, 0x010f eProsima Fast DDS).
+std::string vendorFromGuidPrefix(std::uint8_t b0, std::uint8_t b1);
+// Lower-case hex of `n` bytes.
+std::string hexBytes(const std::uint8_t* bytes, int n);
+// "writer grapple/clock (fastdds, domain 3, partition 'run-7')"
+std::string describeEndpoint(bool is_writer, std::string_view topic, const ParticipantOptions& o);
+// Groups endpoints by topic name, counting writers and readers, sorted by name.
+std::vector<TopicInfo> groupByTopic(std::vector<EndpointInfo> endpoints);
+
+}  // namespace grapple::bus::detail

@@ -1,0 +1,125 @@
+// Cyclone participant: domain configuration (loopback defaults or CYCLONEDDS_URI), QoS helpers.
+#include <cstdlib>
+#include <map>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "../backend.hpp"
+#include "cyclone.hpp"
+
+namespace grapple::bus {
+namespace cyclone {
+
+dds_return_t check(dds_return_t rc, const std::string& what) {
+  if (rc < 0) throw BusError(fmt::format("cyclonedds: {}: {}", what, dds_strretcode(rc)));
+  return rc;
+}
+
+QosPtr endpointQos(const detail::QosSpec& spec, bool is_writer) {
+  QosPtr q(dds_create_qos());
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE,
+                       DDS_SECS(detail::kMaxBlockingWrite.count()));
+  dds_qset_durability(q.get(), spec.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL
+                                                    : DDS_DURABILITY_VOLATILE);
+  if (spec.depth < 0) {
+    dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 1);
+  } else {
+    dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, spec.depth);
+  }
+  const int max_samples = is_writer ? spec.writer_max_samples : spec.reader_max_samples;
+  dds_qset_resource_limits(q.get(), max_samples, 1, max_samples);
+  dds_qset_destination_order(q.get(), DDS_DESTINATIONORDER_BY_RECEPTION_TIMESTAMP);
+  dds_qset_ownership(q.get(), DDS_OWNERSHIP_SHARED);
+  dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC, DDS_INFINITY);
+  dds_qset_deadline(q.get(), DDS_INFINITY);
+  dds_qset_latency_budget(q.get(), 0);
+  dds_qset_lifespan(q.get(), DDS_INFINITY);
+  dds_qset_writer_data_lifecycle(q.get(), true);
+  dds_qset_reader_data_lifecycle(q.get(), DDS_INFINITY, DDS_INFINITY);
+  // XCDR1 for final types: what Fast DDS 2.9 speaks (platform-notes.md).
+  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(q.get(), 1, &xcdr1);
+  return q;
+}
+
+QosPtr groupQos(const std::string& run_id) {
+  QosPtr q(dds_create_qos());
+  if (!run_id.empty()) dds_qset_partition1(q.get(), run_id.c_str());
+  return q;
+}
+
+std::string domainConfigXml(int domain) {
+  // SPDP unicast port of participant index i (RTPS 9.6.1.1): PB + DG*domain + d1 + PG*i.
+  std::string peers;
+  for (int i = 0; i <= kMaxParticipantIndex; ++i) {
+    peers += fmt::format("<Peer address=\"127.0.0.1:{}\"/>", 7400 + 250 * domain + 10 + 2 * i);
+  }
+  return fmt::format(
+      "<CycloneDDS><Domain id=\"any\">"
+      "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
+      "<AllowMulticast>false</AllowMulticast></General>"
+      "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
+      "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
+      "<Peers>{}</Peers></Discovery>"
+      "<Compatibility><ExplicitlyPublishQosSetToDefault>true</ExplicitlyPublishQosSetToDefault>"
+      "</Compatibility>"
+      // Room for a burst of fragments of a multi-MB sample (capped by net.core.rmem_max).
+      "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/></Internal>"
+      "</Domain></CycloneDDS>",
+      kMaxParticipantIndex, peers);
+}
+
+namespace {
+
+// A Cyclone domain is configured once per process and id; later participants share it.
+void ensureDomain(int domain) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri != nullptr && *uri != '\0') return;  // the user's config wins (bus.hpp)
+  static std::mutex mutex;
+  static std::map<int, dds_entity_t> domains;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (domains.count(domain) != 0) return;
+  const std::string xml = domainConfigXml(domain);
+  const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain), xml.c_str());
+  if (d == DDS_RETCODE_PRECONDITION_NOT_MET) return;  // already created in this process
+  check(d, fmt::format("creating domain {}", domain));
+  domains[domain] = d;
+}
+
+}  // namespace
+
+CycloneParticipant::CycloneParticipant(const ParticipantOptions& options) : options_(options) {
+  ensureDomain(options.domain);
+  QosPtr qos(dds_create_qos());
+  if (!options.name.empty()) dds_qset_entity_name(qos.get(), options.name.c_str());
+  participant_ = check(dds_create_participant(static_cast<dds_domainid_t>(options.domain),
+                                              qos.get(), nullptr),
+                       fmt::format("creating participant on domain {}", options.domain));
+  try {
+    check(dds_get_guid(participant_, &guid_), "participant guid");
+    publications_ = check(dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION,
+                                            nullptr, nullptr),
+                          "builtin publication reader");
+    subscriptions_ = check(dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION,
+                                             nullptr, nullptr),
+                           "builtin subscription reader");
+    participants_ = check(dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT,
+                                            nullptr, nullptr),
+                          "builtin participant reader");
+  } catch (...) {
+    dds_delete(participant_);
+    throw;
+  }
+}
+
+CycloneParticipant::~CycloneParticipant() { dds_delete(participant_); }
+
+}  // namespace cyclone
+
+namespace detail {
+std::unique_ptr<Participant> openCyclone(const ParticipantOptions& options) {
+  return std::make_unique<cyclone::CycloneParticipant>(options);
+}
+}  // namespace detail
+}  // namespace grapple::bus

@@ -1,0 +1,111 @@
+// Vendor-neutral front: vendor names, Participant::open, and the createWriter/createReader
+// templates, dispatched to the backend chosen at run time and instantiated for every topic type.
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "backend.hpp"
+
+namespace grapple::bus {
+
+Vendor parseVendor(std::string_view name) {
+  if (name == "cyclonedds") return Vendor::kCycloneDds;
+  if (name == "fastdds") return Vendor::kFastDds;
+  throw BusError(fmt::format("unknown DDS vendor '{}' (valid: cyclonedds, fastdds)", name));
+}
+
+std::string_view vendorName(Vendor v) {
+  return v == Vendor::kFastDds ? "fastdds" : "cyclonedds";
+}
+
+Vendor defaultVendor() {
+  const char* env = std::getenv("GRAPPLE_DDS");
+  if (env == nullptr || *env == '\0') return Vendor::kCycloneDds;
+  try {
+    return parseVendor(env);
+  } catch (const BusError& e) {
+    throw BusError(fmt::format("GRAPPLE_DDS: {}", e.what()));
+  }
+}
+
+void throwNoMatch(const std::string& endpoint, std::string_view peer_kind, int wanted, int matched,
+                  std::chrono::milliseconds timeout) {
+  throw BusError(fmt::format(
+      "{}: timed out after {} ms waiting for {} matching {}(s), {} matched (is the other side "
+      "running on the same domain and --run-id, with matching QoS?)",
+      endpoint, timeout.count(), wanted, peer_kind, matched));
+}
+
+std::unique_ptr<Participant> Participant::open(const ParticipantOptions& options) {
+  if (options.domain < 0 || options.domain > 232) {
+    throw BusError(fmt::format("DDS domain {} out of range (valid: 0..232)", options.domain));
+  }
+  return options.vendor == Vendor::kFastDds ? detail::openFastDds(options)
+                                            : detail::openCyclone(options);
+}
+
+template <class T>
+std::unique_ptr<Writer<T>> Participant::createWriter(const Topic<T>& topic) {
+  return vendor() == Vendor::kFastDds ? detail::fastddsWriter(*this, topic)
+                                      : detail::cycloneWriter(*this, topic);
+}
+
+template <class T>
+std::unique_ptr<Reader<T>> Participant::createReader(const Topic<T>& topic) {
+  return vendor() == Vendor::kFastDds ? detail::fastddsReader(*this, topic)
+                                      : detail::cycloneReader(*this, topic);
+}
+
+#define GRAPPLE_BUS_INSTANTIATE(T)                                                  \
+  template std::unique_ptr<Writer<T>> Participant::createWriter(const Topic<T>&); \
+  template std::unique_ptr<Reader<T>> Participant::createReader(const Topic<T>&);
+GRAPPLE_BUS_INSTANTIATE(msg::Clock)
+GRAPPLE_BUS_INSTANTIATE(msg::RobotState)
+GRAPPLE_BUS_INSTANTIATE(msg::TargetState)
+GRAPPLE_BUS_INSTANTIATE(msg::ActuatorCommand)
+GRAPPLE_BUS_INSTANTIATE(msg::ContactEvent)
+GRAPPLE_BUS_INSTANTIATE(msg::CaptureEvent)
+GRAPPLE_BUS_INSTANTIATE(msg::CapturePlan)
+GRAPPLE_BUS_INSTANTIATE(msg::DetumblePlan)
+GRAPPLE_BUS_INSTANTIATE(msg::MissionStatus)
+#undef GRAPPLE_BUS_INSTANTIATE
+
+namespace detail {
+
+std::string vendorFromGuidPrefix(std::uint8_t b0, std::uint8_t b1) {
+  if (b0 == 0x01 && b1 == 0x10) return "cyclonedds";
+  if (b0 == 0x01 && b1 == 0x0f) return "fastdds";
+  return fmt::format("unknown (0x{:02x}{:02x})", b0, b1);
+}
+
+std::string hexBytes(const std::uint8_t* bytes, int n) {
+  std::string s;
+  s.reserve(static_cast<std::size_t>(2 * n));
+  for (int i = 0; i < n; ++i) s += fmt::format("{:02x}", bytes[i]);
+  return s;
+}
+
+std::string describeEndpoint(bool is_writer, std::string_view topic, const ParticipantOptions& o) {
+  return fmt::format("{} {} ({}, domain {}, partition '{}')", is_writer ? "writer" : "reader",
+                     topic, vendorName(o.vendor), o.domain, o.run_id);
+}
+
+std::vector<TopicInfo> groupByTopic(std::vector<EndpointInfo> endpoints) {
+  std::map<std::string, TopicInfo> by_name;
+  for (EndpointInfo& e : endpoints) {
+    TopicInfo& t = by_name[e.topic];
+    t.name = e.topic;
+    if (t.type_name.empty()) t.type_name = e.type_name;
+    (e.is_writer ? t.writers : t.readers) += 1;
+    t.endpoints.push_back(std::move(e));
+  }
+  std::vector<TopicInfo> out;
+  out.reserve(by_name.size());
+  for (auto& [name, t] : by_name) out.push_back(std::move(t));
+  return out;
+}
+
+}  // namespace detail
+}  // namespace grapple::bus

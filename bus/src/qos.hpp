@@ -1,0 +1,37 @@
+// The QoS of each profile (topics.hpp) in vendor-neutral numbers. Both backends set every
+// policy from this table explicitly (platform-notes.md: vendor defaults differ, e.g. Fast DDS
+// writers default to TRANSIENT_LOCAL, Cyclone's to VOLATILE).
+#pragma once
+
+#include <chrono>
+
+#include "grapple/bus/topics.hpp"
+
+namespace grapple::bus::detail {
+
+struct QosSpec {
+  bool transient_local = false;
+  int depth = -1;               // history: -1 keep-all, else keep-last depth
+  int writer_max_samples = 0;   // writer history bound: a keep-all writer blocks beyond it
+  int reader_max_samples = 0;   // reader history bound
+};
+
+// Bound on a blocking write (bus.hpp: "at most 10 s, then BusError").
+inline constexpr std::chrono::seconds kMaxBlockingWrite{10};
+
+constexpr QosSpec qosSpec(QosProfile p) {
+  switch (p) {
+    case QosProfile::kState:
+    case QosProfile::kCommand:
+      // Writer bound small enough to throttle a runaway writer, reader bound large enough that
+      // a slow reader of a 10k-sample burst is limited by the writer, not by rejections.
+      return {false, -1, 1000, 100000};
+    case QosProfile::kPlan:
+      return {true, 1, 1, 1};
+    case QosProfile::kEvent:
+      return {true, 16, 16, 16};
+  }
+  return {};
+}
+
+}  // namespace grapple::bus::detail
