@@ -233,6 +233,11 @@ TEST_F(ScenarioFiles, ConflictingAlternatives) {
   expectError(o, "target.quaternion_wxyz", lineOf(o, "target:"), {"at most one"});
 }
 
+TEST_F(ScenarioFiles, DuplicateKey) {
+  const std::string t = edit("  exponent: 1.5\n", "  exponent: 1.5\n  exponent: 2.0\n");
+  expectError(t, "contact.exponent", lineOf(t, "exponent: 2.0"), {"duplicate"});
+}
+
 TEST_F(ScenarioFiles, YamlSyntaxError) {
   const std::string t = edit("  exponent: 1.5\n", "  exponent: [1.5\n");
   const std::string path = write(t);
