@@ -1,0 +1,50 @@
+#pragma once
+// Internal: the sampled torque constraint of one problem, with every table allocated once so
+// that evaluating a design (setDesign + search) allocates nothing.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "grapple/detumble/bezier_path.hpp"
+#include "grapple/detumble/problem.hpp"
+
+namespace grapple::detumble::detail {
+
+class Evaluator {
+ public:
+  Evaluator(const DetumbleProblem& problem, const PsoOptions& options);
+
+  int designSize() const { return 3 * (m_ - 3); }
+  // Design x = [phi_f; offsets of P_2..P_(m-3)] (3 (m-3) numbers); fills A_ and the F tables.
+  void setDesign(const double* x);
+  // Control points A_j + T B_j of the current design.
+  void controlPoints(double duration_s, ControlPoints& out) const;
+  // Shortest admissible T of the current design (see detumble.hpp); effort at that T.
+  bool search(double& duration_s, double& effort, int& iterations);
+  // Effort int_0^T tau^T tau dt of the current design at a given T (Simpson on the samples).
+  double effortAt(double duration_s);
+
+ private:
+  void trigAt(double duration_s);
+  // Fills c0_, c1_, c2_ (torque = c0 + c1 x + c2 x^2, x = 1/T) from the current trig tables.
+  void coefficients();
+  double effortFromCoefficients(double x) const;
+
+  int m_;
+  int n_;  // intervals; samples s_k = k / n_, k = 0..n_
+  Eigen::Matrix3d I_;
+  Eigen::Vector3d limit_;
+  double T_min_, T_max_, T_hint_;
+  Eigen::Vector3d phi_s_, w_s_;                       // start Euler angles and Euler rates
+  double shrink_;                                     // 1 / (1 + duration_margin)
+  Eigen::Matrix<double, kMaxDegree + 1, 5> elevate_;  // quartic -> degree m (e_ji)
+  Eigen::Matrix<double, 3, kMaxDegree + 1> A_, B_;    // control points A_j + T B_j
+  std::vector<double> basis0_, basis1_, basis2_;      // (n+1) x (m+1), row-major
+  std::vector<Eigen::Vector3d> G0_, G1_, G2_;         // sum_j basis(s_k) B_j
+  std::vector<Eigen::Vector3d> F0_, F1_, F2_;         // sum_j basis(s_k) A_j
+  std::vector<double> sb_, cb_, sg_, cg_;
+  std::vector<Eigen::Vector3d> c0_, c1_, c2_;
+  bool trig_depends_on_T_;
+};
+
+}  // namespace grapple::detumble::detail
