@@ -104,6 +104,24 @@ void BM_AllFour(benchmark::State& st) {
 }
 BENCHMARK(BM_AllFour);
 
+// The same four sharing one kinematics pass: computeDynamics (H and C), then J_f and M_ie from it.
+void BM_AllFourShared(benchmark::State& st) {
+  Fixture& f = fx();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const State& s = f.next(i);
+    computeDynamics(f.model, f.data, s);
+    benchmark::DoNotOptimize(f.data.H.data());
+    benchmark::DoNotOptimize(f.data.C.data());
+    generalizedJacobianFromDynamics(f.model, f.data, s, f.ee, f.Jf, f.drift);
+    benchmark::DoNotOptimize(f.Jf.data());
+    const double m_e = effectiveMassFromDynamics(f.model, f.data, f.ee, f.u_n);
+    double m_ie = integratedEffectiveMass(m_e, 20.0, f.I_t, f.r_tp, f.u_n);
+    benchmark::DoNotOptimize(m_ie);
+  }
+}
+BENCHMARK(BM_AllFourShared);
+
 void BM_ForwardKinematics(benchmark::State& st) {
   Fixture& f = fx();
   std::size_t i = 0;

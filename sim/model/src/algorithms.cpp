@@ -59,9 +59,51 @@ void accelerations(const Model& model, Data& d, const State& s, const double* qd
   }
 }
 
+void bodyInertias(const Model& model, Data& d);
+void rneaCore(const Model& model, Data& d, const State& s, const double* qdd, Eigen::VectorXd& out);
+
 // Inverse dynamics into out (nv): f_i = M_i a_i + V_i x* M_i V_i, summed to the root.
 void rneaImpl(const Model& model, Data& d, const State& s, const double* qdd, Eigen::VectorXd& out) {
   forwardKinematics(model, d, s);
+  bodyInertias(model, d);
+  rneaCore(model, d, s, qdd, out);
+}
+
+// d.M: body spatial inertias about p_B in I, from forwardKinematics' poses.
+void bodyInertias(const Model& model, Data& d) {
+  for (int i = 0; i < model.bodyCount(); ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const Inertia& in = model.bodies()[k].inertia;
+    const Eigen::Matrix3d I_c_I = d.R_I[k] * in.I_c_kgm2 * d.R_I[k].transpose();
+    spatialInertia(in.mass_kg, d.c_I[k] - d.p_I[0], I_c_I, d.M[k]);
+  }
+}
+
+// H from d.M and d.S (composite-rigid-body algorithm about p_B).
+void crbaCore(const Model& model, Data& d) {
+  const int nb = model.bodyCount();
+  for (int i = 0; i < nb; ++i) d.Ic[static_cast<std::size_t>(i)] = d.M[static_cast<std::size_t>(i)];
+  for (int i = nb - 1; i >= 1; --i)
+    d.Ic[static_cast<std::size_t>(model.bodies()[static_cast<std::size_t>(i)].parent)] += d.Ic[static_cast<std::size_t>(i)];
+  d.H.setZero();
+  d.H.topLeftCorner<6, 6>() = d.Ic[0];
+  for (int i = 1; i < nb; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const Vector6d F = d.Ic[k] * d.S[k];
+    const int col = 5 + i;
+    d.H(col, col) = d.S[k].dot(F);
+    for (int j = model.bodies()[k].parent; j > 0; j = model.bodies()[static_cast<std::size_t>(j)].parent) {
+      const double hij = d.S[static_cast<std::size_t>(j)].dot(F);
+      d.H(5 + j, col) = hij;
+      d.H(col, 5 + j) = hij;
+    }
+    d.H.block<6, 1>(0, col) = F;
+    d.H.block<1, 6>(col, 0) = F.transpose();
+  }
+}
+
+// Inverse dynamics from d.M, d.S, d.V (forwardKinematics + bodyInertias done).
+void rneaCore(const Model& model, Data& d, const State& s, const double* qdd, Eigen::VectorXd& out) {
   accelerations(model, d, s, qdd);
   const int nb = model.bodyCount();
   for (int i = 0; i < nb; ++i) {
@@ -130,10 +172,7 @@ void forwardKinematics(const Model& model, Data& d, const State& s) {
   }
   for (int i = 0; i < nb; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    const Inertia& in = model.bodies()[k].inertia;
-    d.c_I[k] = d.p_I[k] + d.R_I[k] * in.c_m;
-    const Eigen::Matrix3d I_c_I = d.R_I[k] * in.I_c_kgm2 * d.R_I[k].transpose();
-    spatialInertia(in.mass_kg, d.c_I[k] - s.p_B_I, I_c_I, d.M[k]);
+    d.c_I[k] = d.p_I[k] + d.R_I[k] * model.bodies()[k].inertia.c_m;
   }
 }
 
@@ -182,25 +221,15 @@ Vector6d pointJacobianDotTimesV(const Model& model, Data& d, const State& s, con
 
 void crba(const Model& model, Data& d, const State& s) {
   forwardKinematics(model, d, s);
-  const int nb = model.bodyCount();
-  for (int i = 0; i < nb; ++i) d.Ic[static_cast<std::size_t>(i)] = d.M[static_cast<std::size_t>(i)];
-  for (int i = nb - 1; i >= 1; --i)
-    d.Ic[static_cast<std::size_t>(model.bodies()[static_cast<std::size_t>(i)].parent)] += d.Ic[static_cast<std::size_t>(i)];
-  d.H.setZero();
-  d.H.topLeftCorner<6, 6>() = d.Ic[0];
-  for (int i = 1; i < nb; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
-    const Vector6d F = d.Ic[k] * d.S[k];
-    const int col = 5 + i;
-    d.H(col, col) = d.S[k].dot(F);
-    for (int j = model.bodies()[k].parent; j > 0; j = model.bodies()[static_cast<std::size_t>(j)].parent) {
-      const double hij = d.S[static_cast<std::size_t>(j)].dot(F);
-      d.H(5 + j, col) = hij;
-      d.H(col, 5 + j) = hij;
-    }
-    d.H.block<6, 1>(0, col) = F;
-    d.H.block<1, 6>(col, 0) = F.transpose();
-  }
+  bodyInertias(model, d);
+  crbaCore(model, d);
+}
+
+void computeDynamics(const Model& model, Data& d, const State& s) {
+  forwardKinematics(model, d, s);
+  bodyInertias(model, d);
+  crbaCore(model, d);
+  rneaCore(model, d, s, nullptr, d.C);
 }
 
 void nonlinearEffects(const Model& model, Data& d, const State& s) { rneaImpl(model, d, s, nullptr, d.C); }
@@ -216,8 +245,7 @@ const Eigen::VectorXd& rnea(const Model& model, Data& d, const State& s,
 bool forwardDynamics(const Model& model, Data& d, const State& s,
                      const Eigen::Ref<const Eigen::VectorXd>& tau) {
   if (tau.size() != model.nv()) throw ModelError("forwardDynamics: tau has the wrong size");
-  nonlinearEffects(model, d, s);
-  crba(model, d, s);
+  computeDynamics(model, d, s);
   d.llt.compute(d.H);
   if (d.llt.info() != Eigen::Success) return false;
   d.phi_ddot = tau - d.C;
@@ -251,8 +279,13 @@ Momentum momentum(const Model& model, Data& d, const State& s) {
 
 void generalizedJacobian(const Model& model, Data& d, const State& s, const PointRef& pt,
                          Eigen::Ref<Eigen::MatrixXd> J_f, Eigen::Ref<Vector6d> drift) {
-  const int nj = model.nj();
   crba(model, d, s);
+  generalizedJacobianFromDynamics(model, d, s, pt, J_f, drift);
+}
+
+void generalizedJacobianFromDynamics(const Model& model, Data& d, const State& s, const PointRef& pt,
+                                     Eigen::Ref<Eigen::MatrixXd> J_f, Eigen::Ref<Vector6d> drift) {
+  const int nj = model.nj();
   pointJacobian(model, d, pt, d.J);
   // x_b_dot = H_b^-1 (h_b - H_bm theta_dot) (momentum conservation); eq. 29 for h_b = 0.
   const Eigen::LLT<Matrix6d> llt_b(d.H.topLeftCorner<6, 6>());
@@ -285,6 +318,10 @@ Vector6d baseTwistFromMomentum(const Model& model, Data& d, const State& s, cons
 double effectiveMass(const Model& model, Data& d, const State& s, const PointRef& pt,
                      const Eigen::Vector3d& u_I) {
   crba(model, d, s);
+  return effectiveMassFromDynamics(model, d, pt, u_I);
+}
+
+double effectiveMassFromDynamics(const Model& model, Data& d, const PointRef& pt, const Eigen::Vector3d& u_I) {
   d.llt.compute(d.H);
   if (d.llt.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
   pointJacobian(model, d, pt, d.J);

@@ -63,6 +63,9 @@ TEST(Allocation, AlgorithmsDoNotAllocateAfterDataIsBuilt) {
       sink += forwardDynamics(m, d, s, tau) ? 1.0 : 0.0;
       sink += centerOfMass(m, d, s).norm() + momentum(m, d, s).L_I.norm();
       generalizedJacobian(m, d, s, ee, Jf, drift);
+      computeDynamics(m, d, s);
+      generalizedJacobianFromDynamics(m, d, s, ee, Jf, drift);
+      sink += effectiveMassFromDynamics(m, d, ee, u);
       sink += baseTwistFromMomentum(m, d, s, Momentum{}).norm();
       const double m_e = effectiveMass(m, d, s, ee, u);
       sink += integratedEffectiveMass(m_e, 20.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.1, 0, 0), u);

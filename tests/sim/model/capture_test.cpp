@@ -23,9 +23,11 @@ TEST(Capture, Zhang3DofIemMatchesPaperTable3) {
   const Model m = loadUrdf(robotPath("zhang3dof.urdf"));
   Data d(m);
   // Paper Table 3 rows (capture.md §5); tolerance 2.5 % (table rounding, reconstructed geometry).
-  EXPECT_NEAR(zhangIem(m, d, {36, 30, -4}), 1.555, 0.025 * 1.555);
-  EXPECT_NEAR(zhangIem(m, d, {0, 90, -90}), 5.817, 0.025 * 5.817);
-  EXPECT_NEAR(zhangIem(m, d, {46, -45, 0}), 13.74, 0.025 * 13.74);
+  const double a = zhangIem(m, d, {36, 30, -4}), b = zhangIem(m, d, {0, 90, -90}), c = zhangIem(m, d, {46, -45, 0});
+  std::printf("Zhang M_ie: [36,30,-4] %.4f kg (paper 1.555), [0,90,-90] %.4f (5.817), [46,-45,0] %.4f (13.74)\n", a, b, c);
+  EXPECT_NEAR(a, 1.555, 0.025 * 1.555);
+  EXPECT_NEAR(b, 5.817, 0.025 * 5.817);
+  EXPECT_NEAR(c, 13.74, 0.025 * 13.74);
 }
 
 // Impulse P = M_ie (1 + c_r) v_rel_n u_n on the robot at the contact point (dphi_dot = H^-1 J_v^T P)
@@ -191,6 +193,33 @@ TEST(Capture, DriftIsTheEndEffectorVelocityOfTheMomentumAlone) {
     z.w_B_I = vz.tail<3>();
     generalizedJacobian(m, d, z, ee, Jf, drift0);
     EXPECT_LT(drift0.norm(), 1e-12);
+  }
+}
+
+TEST(Capture, SharedPassVariantsEqualTheStandaloneOnes) {
+  const Model m = loadUrdf(robotPath("wang7dof.urdf"));
+  Data d(m);
+  std::mt19937 rng(47);
+  const PointRef ee = m.point("ee");
+  Eigen::MatrixXd Jf1(6, m.nj()), Jf2(6, m.nj());
+  Vector6d dr1, dr2;
+  const Eigen::Vector3d u = Eigen::Vector3d(0.2, -0.5, 0.8).normalized();
+  for (int trial = 0; trial < 5; ++trial) {
+    const State s = randomState(m, rng);
+    crba(m, d, s);
+    const Eigen::MatrixXd H = d.H;
+    nonlinearEffects(m, d, s);
+    const Eigen::VectorXd C = d.C;
+    generalizedJacobian(m, d, s, ee, Jf1, dr1);
+    const double me1 = effectiveMass(m, d, s, ee, u);
+    computeDynamics(m, d, s);
+    EXPECT_EQ((d.H - H).norm(), 0.0);
+    EXPECT_NEAR((d.C - C).norm(), 0.0, 1e-14 * (1 + C.norm()));
+    generalizedJacobianFromDynamics(m, d, s, ee, Jf2, dr2);
+    const double me2 = effectiveMassFromDynamics(m, d, ee, u);
+    EXPECT_EQ((Jf1 - Jf2).norm(), 0.0);
+    EXPECT_EQ((dr1 - dr2).norm(), 0.0);
+    EXPECT_EQ(me1, me2);
   }
 }
 

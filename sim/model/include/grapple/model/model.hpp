@@ -204,7 +204,8 @@ struct Data {
   Eigen::Vector3d com_I = Eigen::Vector3d::Zero();
 };
 
-// Body poses R_I, p_I, c_I, motion subspaces S, spatial inertias M and twists V from the state.
+// Body poses R_I, p_I, c_I, motion subspaces S and twists V from the state (M is filled by the
+// dynamics algorithms).
 void forwardKinematics(const Model& model, Data& data, const State& state);
 
 // Pose (orientation R_BF of the point's frame, position of the point) in I. Needs forwardKinematics.
@@ -219,14 +220,16 @@ void pointJacobian(const Model& model, const Data& data, const PointRef& point,
 Vector6d pointJacobianDotTimesV(const Model& model, Data& data, const State& state,
                                 const PointRef& point);
 
-// data.H (eq. 1) and data.Ic. Runs forwardKinematics.
+// data.H (eq. 1), data.M and data.Ic. Runs forwardKinematics.
 void crba(const Model& model, Data& data, const State& state);
+// One kinematics pass for both: data.H (as crba) and data.C (as nonlinearEffects).
+void computeDynamics(const Model& model, Data& data, const State& state);
 // data.C: Coriolis/centrifugal generalized forces (eq. 1), no gravity. Runs forwardKinematics.
 void nonlinearEffects(const Model& model, Data& data, const State& state);
 // data.tau = H phi_ddot + C (inverse dynamics). Runs forwardKinematics; returns data.tau.
 const Eigen::VectorXd& rnea(const Model& model, Data& data, const State& state,
                             const Eigen::Ref<const Eigen::VectorXd>& phi_ddot);
-// data.phi_ddot = H^-1 (tau - C) via Cholesky (data.llt). Runs crba and nonlinearEffects.
+// data.phi_ddot = H^-1 (tau - C) via Cholesky (data.llt). Runs computeDynamics.
 // Returns false (phi_ddot untouched) if H is not positive definite.
 bool forwardDynamics(const Model& model, Data& data, const State& state,
                      const Eigen::Ref<const Eigen::VectorXd>& tau);
@@ -246,6 +249,11 @@ Momentum momentum(const Model& model, Data& data, const State& state);
 void generalizedJacobian(const Model& model, Data& data, const State& state, const PointRef& point,
                          Eigen::Ref<Eigen::MatrixXd> J_f_6xnj,
                          Eigen::Ref<Vector6d> drift);
+// The same from data already filled by crba or computeDynamics for this state (no kinematics
+// pass; the caller guarantees data matches state).
+void generalizedJacobianFromDynamics(const Model& model, Data& data, const State& state,
+                                     const PointRef& point, Eigen::Ref<Eigen::MatrixXd> J_f_6xnj,
+                                     Eigen::Ref<Vector6d> drift);
 // Base twist [v_B; w_B] for the state's base pose, theta, theta_dot and the given momentum
 // (P_I, L_I about the system CoM). The state's base velocity is ignored. Runs crba.
 Vector6d baseTwistFromMomentum(const Model& model, Data& data, const State& state,
@@ -256,6 +264,9 @@ Vector6d baseTwistFromMomentum(const Model& model, Data& data, const State& stat
 // Returns NaN if H is not positive definite.
 double effectiveMass(const Model& model, Data& data, const State& state, const PointRef& point,
                      const Eigen::Vector3d& u_I);
+// The same from data.H (and kinematics) already filled by crba or computeDynamics for the state.
+double effectiveMassFromDynamics(const Model& model, Data& data, const PointRef& point,
+                                 const Eigen::Vector3d& u_I);
 // Integrated effective mass (eq. 14); m_t target mass, I_t_I its inertia about its CoM in I,
 // r_tp_I contact point from the target CoM, u_n_I unit contact normal.
 double integratedEffectiveMass(double m_e, double m_t, const Eigen::Matrix3d& I_t_I,
