@@ -1,0 +1,180 @@
+// grapple-analyze detumble --scenario FILE | --case 20|50|heavy [--weights w1,w2] [--degree M]
+//   [--seed S] [--repeat N] [--json]
+// Plans the detumbling path (detumble.md §2-3) from the capture-instant state. With --scenario
+// the file's detumble section and capture_state are used; --case NAME takes the capture-instant
+// state and estimated inertia of detumble.md §5 instead (built in; with --scenario too, the
+// scenario's other settings are kept). The heavy case has no estimate offset in the spec: its
+// estimate is the true inertia.
+#include "detumble_command.hpp"
+
+#include <fmt/core.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+#include "commands.hpp"
+#include "grapple/detumble/detumble.hpp"
+#include "grapple/detumble/paper_cases.hpp"
+
+namespace grapple::analyze {
+namespace {
+
+struct DetumbleOptions {
+  std::string scenario;
+  std::string case_name;
+  std::string weights;
+  int degree = 0;
+  std::uint64_t seed = 0;
+  int repeat = 1;
+  bool json = false;
+  CLI::Option *degree_opt = nullptr, *seed_opt = nullptr;
+};
+
+double parseNumber(const std::string& field, const std::string& text, const char* flag) {
+  char* end = nullptr;
+  const double v = std::strtod(field.c_str(), &end);
+  const bool blank_tail = end && std::string(end).find_first_not_of(" \t") == std::string::npos;
+  if (field.find_first_not_of(" \t") == std::string::npos || !blank_tail || !std::isfinite(v))
+    throw std::invalid_argument(
+        fmt::format("{}: '{}' is not a number (in '{}')", flag, field, text));
+  return v;
+}
+
+std::string statusText(detumble::DetumbleStatus s) { return detumble::toString(s); }
+
+void run(const DetumbleOptions& o) {
+  if (o.scenario.empty() && o.case_name.empty())
+    throw std::invalid_argument("detumble: give --scenario FILE or --case 20|50|heavy");
+  if (o.repeat < 1) throw std::invalid_argument(fmt::format("--repeat: {} < 1", o.repeat));
+  detumble::DetumbleProblem problem;
+  detumble::PsoOptions options;
+  if (!o.scenario.empty()) {
+    detumbleFromScenario(scenario::loadScenario(o.scenario), &problem, &options);
+  } else {
+    // Built-in case with the scenario format's defaults (docs/scenarios.md: w1 = w2 = 1).
+    problem = detumble::paperCase(o.case_name);
+    problem.weight_effort = 1.0;
+  }
+  if (!o.case_name.empty() && !o.scenario.empty()) {
+    const detumble::DetumbleProblem c = detumble::paperCase(o.case_name);
+    problem.phi_start_rad = c.phi_start_rad;
+    problem.phi_dot_start_rad_s = c.phi_dot_start_rad_s;
+    problem.inertia_B_kgm2 = c.inertia_B_kgm2;
+  }
+  if (!o.weights.empty()) {
+    const std::size_t comma = o.weights.find(',');
+    if (comma == std::string::npos || o.weights.find(',', comma + 1) != std::string::npos)
+      throw std::invalid_argument(fmt::format("--weights: expected w1,w2, got '{}'", o.weights));
+    problem.weight_time = parseNumber(o.weights.substr(0, comma), o.weights, "--weights");
+    problem.weight_effort = parseNumber(o.weights.substr(comma + 1), o.weights, "--weights");
+  }
+  if (o.degree_opt->count() > 0) problem.degree = o.degree;
+  if (o.seed_opt->count() > 0) options.seed = o.seed;
+
+  detumble::DetumbleResult r;
+  double time_sum = 0.0;
+  for (int k = 0; k < o.repeat; ++k) {
+    r = detumble::solveDetumble(problem, options);  // throws DetumbleError on bad input
+    time_sum += r.solve_time_s;
+  }
+  const double mean_time = time_sum / o.repeat;
+  const int m = r.path.degree;
+
+  if (o.json) {
+    nlohmann::json j;
+    j["status"] = statusText(r.status);
+    j["T_s"] = r.path.duration_s;
+    j["phi_f_rad"] = {r.phi_f_rad.x(), r.phi_f_rad.y(), r.phi_f_rad.z()};
+    nlohmann::json rows = nlohmann::json::array();
+    for (int i = 0; i < 3; ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (int c = 0; c < r.path.control_points.cols(); ++c)
+        row.push_back(r.path.control_points(i, c));
+      rows.push_back(row);
+    }
+    j["control_points"] = rows;
+    j["degree"] = m;
+    j["cost"] = r.cost;
+    j["weights"] = {problem.weight_time, problem.weight_effort};
+    j["seed"] = options.seed;
+    j["iterations"] = r.iterations;
+    j["converged_iteration"] = r.converged_iteration;
+    j["max_abs_torque_nm"] = {r.max_abs_torque_Nm.x(), r.max_abs_torque_Nm.y(),
+                              r.max_abs_torque_Nm.z()};
+    j["torque_bound_nm"] = {r.torque_bound_Nm.x(), r.torque_bound_Nm.y(), r.torque_bound_Nm.z()};
+    j["torque_limit_nm"] = {problem.torque_limit_Nm.x(), problem.torque_limit_Nm.y(),
+                            problem.torque_limit_Nm.z()};
+    j["solve_time_s"] = mean_time;
+    j["repeat"] = o.repeat;
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    fmt::print("status              {}\n", statusText(r.status));
+    fmt::print("T                   {:.6f} s (degree {})\n", r.path.duration_s, m);
+    fmt::print("phi_f               ({:.6f}, {:.6f}, {:.6f}) rad\n", r.phi_f_rad.x(),
+               r.phi_f_rad.y(), r.phi_f_rad.z());
+    fmt::print("cost                {:.9f} (w1 {}, w2 {})\n", r.cost, problem.weight_time,
+               problem.weight_effort);
+    fmt::print("converged iteration {} of {}\n", r.converged_iteration, r.iterations);
+    fmt::print(
+        "max |tau| (dense)   ({:.6f}, {:.6f}, {:.6f}) N m, certified bound ({:.6f}, "
+        "{:.6f}, {:.6f})\n",
+        r.max_abs_torque_Nm.x(), r.max_abs_torque_Nm.y(), r.max_abs_torque_Nm.z(),
+        r.torque_bound_Nm.x(), r.torque_bound_Nm.y(), r.torque_bound_Nm.z());
+    fmt::print("solve time          {:.6f} s (mean of {})\n", mean_time, o.repeat);
+  }
+  if (r.status != detumble::DetumbleStatus::kSolved)
+    throw std::runtime_error("detumble: no plan (" + statusText(r.status) + ")");
+}
+
+}  // namespace
+
+void detumbleFromScenario(const scenario::Scenario& s, detumble::DetumbleProblem* problem,
+                          detumble::PsoOptions* options) {
+  const scenario::Detumble& d = s.detumble;
+  if (!d.capture_state)
+    throw std::invalid_argument(
+        fmt::format("{}: detumble.capture_state: missing (needed for offline detumble)", s.file));
+  *problem = detumble::DetumbleProblem{};
+  *options = detumble::PsoOptions{};
+  problem->phi_start_rad = d.capture_state->euler_zyx_rad;
+  problem->phi_dot_start_rad_s = d.capture_state->euler_rates_rad_s;
+  problem->inertia_B_kgm2 = s.estimate.mass.I_kgm2;
+  problem->torque_limit_Nm = d.torque_limit_nm;
+  problem->phi_f_lower_rad = d.final_euler_min_rad;
+  problem->phi_f_upper_rad = d.final_euler_max_rad;
+  problem->weight_time = d.w1;
+  problem->weight_effort = d.w2;
+  problem->degree = d.bezier_degree;
+  options->particles = d.pso.particles;
+  options->iterations = d.pso.iterations;
+  options->c1 = d.pso.c1;
+  options->c2 = d.pso.c2;
+  options->w_max = d.pso.w_max;
+  options->w_min = d.pso.w_min;
+  options->seed = d.pso.seed;
+  options->duration_min_s = d.duration_min_s;
+  options->duration_max_s = d.duration_max_s;
+}
+
+void addDetumbleCommand(CLI::App& app) {
+  auto o = std::make_shared<DetumbleOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "detumble", "Plan the detumbling path (Bezier + PSO) from the capture-instant state");
+  cmd->add_option("--scenario", o->scenario,
+                  "Scenario YAML file (its detumble section and detumble.capture_state)");
+  cmd->add_option("--case", o->case_name,
+                  "Capture-instant state and estimated inertia of detumble.md §5: 20, 50 or heavy")
+      ->check(CLI::IsMember({"20", "50", "heavy"}));
+  cmd->add_option("--weights", o->weights, "w1,w2 of eq. 23 (default: the scenario's)");
+  o->degree_opt = cmd->add_option("--degree", o->degree, "Bezier degree m (4..16)");
+  o->seed_opt = cmd->add_option("--seed", o->seed, "PSO seed");
+  cmd->add_option("--repeat", o->repeat, "Solve N times; solve_time_s is the mean");
+  cmd->add_flag("--json", o->json, "Print one JSON object");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace grapple::analyze
