@@ -1,4 +1,8 @@
 // btMultiBody from our Model, and the base-point (ours) <-> base-CoM (Bullet) conversions.
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 #include <Eigen/Eigenvalues>
@@ -77,6 +81,23 @@ std::unique_ptr<btMultiBody> buildMultiBody(const Model& m) {
 }
 
 void configureWorldForOrbit(btMultiBodyDynamicsWorld& world) { world.setGravity(btVector3(0, 0, 0)); }
+
+OrbitWorld::OrbitWorld()
+    : config(std::make_unique<btDefaultCollisionConfiguration>()),
+      dispatcher(std::make_unique<btCollisionDispatcher>(config.get())),
+      broadphase(std::make_unique<btDbvtBroadphase>()),
+      solver(std::make_unique<btMultiBodyConstraintSolver>()),
+      world(std::make_unique<btMultiBodyDynamicsWorld>(dispatcher.get(), broadphase.get(), solver.get(), config.get())) {
+  configureWorldForOrbit(*world);
+}
+
+OrbitWorld::~OrbitWorld() {
+  world.reset();  // before the parts it points to
+  solver.reset();
+  broadphase.reset();
+  dispatcher.reset();
+  config.reset();
+}
 
 void setMultiBodyState(btMultiBody& mb, const Model& m, const State& s) {
   m.checkState(s);

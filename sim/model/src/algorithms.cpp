@@ -153,6 +153,9 @@ Data::Data(const Model& model) {
 
 void forwardKinematics(const Model& model, Data& d, const State& s) {
   const int nb = model.bodyCount();
+  if (s.theta_rad.size() != model.nj() || s.theta_dot_rad_s.size() != model.nj() ||
+      static_cast<int>(d.R_I.size()) != nb)
+    throw ModelError("forwardKinematics: state or data sizes do not match model '" + model.name() + "'");
   d.R_I[0] = s.q_IB.normalized().toRotationMatrix();
   d.p_I[0] = s.p_B_I;
   d.V[0].head<3>() = s.v_B_I;

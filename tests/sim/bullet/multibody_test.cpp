@@ -1,10 +1,6 @@
 // Our model against Bullet's btMultiBody built from it: link poses, forward dynamics (H and C)
 // to 1e-6 relative, the effective mass, and momentum conservation / base motion in a stepped
 // world (Bullet integrates first order: checked by refining the step).
-#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
-#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
-#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
-#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <gtest/gtest.h>
 
@@ -128,21 +124,13 @@ INSTANTIATE_TEST_SUITE_P(Robots, BulletOnModels, ::testing::Values("zhang3dof.ur
                            return nm.substr(0, nm.find('.'));
                          });
 
-struct World {
-  btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher{&config};
-  btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
-  btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
-  World() { configureWorldForOrbit(world); }
-};
-
 // Steps a Bullet world with joint torques and returns the worst momentum deviation and the
 // final mismatch between Bullet's base twist and the one momentum conservation implies.
 std::pair<double, double> runStepped(const Model& m, const State& s0, const Eigen::VectorXd& tau_j, double dt, double T) {
-  World w;
+  OrbitWorld w;
+  EXPECT_EQ(w.world->getGravity().length(), 0.0);
   auto mb = buildMultiBody(m);
-  w.world.addMultiBody(mb.get());
+  w.world->addMultiBody(mb.get());
   setMultiBodyState(*mb, m, s0);
   Data d(m);
   const model::Momentum h0 = model::momentum(m, d, s0);
@@ -151,14 +139,14 @@ std::pair<double, double> runStepped(const Model& m, const State& s0, const Eige
   const int steps = static_cast<int>(std::lround(T / dt));
   for (int i = 0; i < steps; ++i) {
     for (int k = 0; k < m.nj(); ++k) mb->addJointTorque(k, tau_j[k] * std::cos(3.0 * i * dt + k));
-    w.world.stepSimulation(dt, 0, dt);
+    w.world->stepSimulation(dt, 0, dt);
     getMultiBodyState(*mb, m, s);
     const model::Momentum h = model::momentum(m, d, s);
     worst = std::max(worst, std::max((h.P_I - h0.P_I).norm(), (h.L_I - h0.L_I).norm()));
   }
   const model::Vector6d vb = model::baseTwistFromMomentum(m, d, s, h0);
   const double twist_err = (vb.head<3>() - s.v_B_I).norm() + (vb.tail<3>() - s.w_B_I).norm();
-  w.world.removeMultiBody(mb.get());
+  w.world->removeMultiBody(mb.get());
   return {worst, twist_err};
 }
 

@@ -163,5 +163,14 @@ TEST(InverseKinematics, RespectsJointLimits) {
   EXPECT_NEAR(s.theta_rad[0], 0.5, 1e-12);
 }
 
+TEST(Kinematics, WrongStateSizeThrows) {
+  const Model m = loadUrdf(robotPath("zhang3dof.urdf"));
+  Data d(m);
+  State s = m.zeroState();
+  s.theta_rad.resize(7);
+  EXPECT_THROW(forwardKinematics(m, d, s), ModelError);
+  EXPECT_THROW(crba(m, d, s), ModelError);
+}
+
 }  // namespace
 }  // namespace grapple::model

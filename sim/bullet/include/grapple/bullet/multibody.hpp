@@ -19,6 +19,10 @@
 #include <memory>
 
 class btMultiBodyDynamicsWorld;
+class btDefaultCollisionConfiguration;
+class btCollisionDispatcher;
+class btBroadphaseInterface;
+class btMultiBodyConstraintSolver;
 
 namespace grapple::bullet {
 
@@ -31,11 +35,27 @@ Eigen::Matrix3d principalFrame(const model::Inertia& inertia);
 // A floating-base multibody with the model's masses, inertias and joints, and the settings that
 // keep momentum conserved: linear/angular damping 0, max coordinate velocity 1e30, gyroscopic
 // term on, no sleeping, no self collision. Gravity is a world setting: see configureWorldForOrbit.
-// The state is the model's zero state. No colliders are attached (the plant adds them).
+// The state is the model's zero state. No colliders are attached (the plant adds them) and the
+// model's joint limits are not enforced (no btMultiBodyJointLimitConstraint is added).
 std::unique_ptr<btMultiBody> buildMultiBody(const model::Model& model);
 
 // Zero gravity (orbit). The plant calls this on the world it builds.
 void configureWorldForOrbit(btMultiBodyDynamicsWorld& world);
+
+// A multibody world with everything it needs, zero gravity. Members are built in order and the
+// world is destroyed first. Multibodies added to it stay owned by the caller: remove them
+// (world->removeMultiBody) before they are destroyed.
+struct OrbitWorld {
+  OrbitWorld();
+  ~OrbitWorld();
+  OrbitWorld(const OrbitWorld&) = delete;
+  OrbitWorld& operator=(const OrbitWorld&) = delete;
+  std::unique_ptr<btDefaultCollisionConfiguration> config;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  std::unique_ptr<btBroadphaseInterface> broadphase;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+};
 
 // Writes base pose/twist (converted from the base frame origin to the base CoM) and joints.
 // Also refreshes Bullet's cached link transforms (forwardKinematics), so link poses are valid.
