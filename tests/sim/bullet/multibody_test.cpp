@@ -173,5 +173,67 @@ TEST(BulletWorld, SteppedMotionConservesMomentumAndFollowsTheMomentumBaseTwist) 
   }
 }
 
+// x_e from Bullet's link pose vs x_e integrated from J_f theta_dot + drift, where only Bullet's
+// base pose and joint angles/rates enter (the base twist is the one the initial momentum implies).
+double endEffectorMismatch(const Model& m, const State& s0, double dt, double T) {
+  OrbitWorld w;
+  auto mb = buildMultiBody(m);
+  w.world->addMultiBody(mb.get());
+  setMultiBodyState(*mb, m, s0);
+  Data d(m);
+  const model::Momentum h0 = model::momentum(m, d, s0);
+  const model::PointRef ee = m.point("ee");
+  model::forwardKinematics(m, d, s0);
+  Eigen::Vector3d x = model::pointPose(m, d, ee).translation();
+  Eigen::MatrixXd Jf(6, m.nj());
+  model::Vector6d drift;
+  State s;
+  auto eeRate = [&](State st) {
+    const model::Vector6d vb = model::baseTwistFromMomentum(m, d, st, h0);
+    st.v_B_I = vb.head<3>();
+    st.w_B_I = vb.tail<3>();
+    model::generalizedJacobian(m, d, st, ee, Jf, drift);
+    return Eigen::Vector3d((Jf * st.theta_dot_rad_s + drift).head<3>());
+  };
+  Eigen::Vector3d v_prev = eeRate(s0);
+  const int steps = static_cast<int>(std::lround(T / dt));
+  for (int i = 0; i < steps; ++i) {
+    for (int k = 0; k < m.nj(); ++k) mb->addJointTorque(k, 2.0 * std::sin(2.0 * i * dt + k));
+    w.world->stepSimulation(dt, 0, dt);
+    getMultiBodyState(*mb, m, s);
+    const Eigen::Vector3d v = eeRate(s);
+    x += 0.5 * dt * (v + v_prev);  // trapezoid
+    v_prev = v;
+  }
+  const Eigen::Isometry3d X = bodyPose(*mb, m, ee.body);
+  const Eigen::Vector3d x_bullet = X.translation() + X.linear() * ee.p_body_m;
+  model::forwardKinematics(m, d, s0);
+  const double moved = (x_bullet - model::pointPose(m, d, ee).translation()).norm();
+  EXPECT_GT(moved, 0.02);  // the end-effector really moved
+  w.world->removeMultiBody(mb.get());
+  return (x - x_bullet).norm();
+}
+
+TEST(BulletWorld, GeneralizedJacobianPredictsBulletEndEffectorMotion) {
+  for (const std::string name : {"wang7dof.urdf", "zhang3dof.urdf"}) {
+    const Model m = model::loadUrdf(robotPath(name));
+    std::mt19937 rng(62);
+    State rest = randomState(m, rng, 0.0);  // zero momentum
+    State moving = randomState(m, rng, 0.1);  // non-zero momentum: drift term
+    for (const State& s0 : {rest, moving}) {
+      const double e1 = endEffectorMismatch(m, s0, 2e-3, 2.0);
+      const double e2 = endEffectorMismatch(m, s0, 5e-4, 2.0);
+      const double e3 = endEffectorMismatch(m, s0, 1.25e-4, 2.0);
+      std::printf("%s: J_f end-effector mismatch after 2 s: %.3g m (dt 2e-3), %.3g (5e-4), %.3g (1.25e-4)\n",
+                  name.c_str(), e1, e2, e3);
+      // Bullet integrates first order: the mismatch must fall ~4x per 4x smaller step (a wrong
+      // J_f or drift would leave a step-independent residual).
+      EXPECT_LT(e2, 0.3 * e1) << name;
+      EXPECT_LT(e3, 0.3 * e2) << name;
+      EXPECT_LT(e3, 1e-3) << name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace grapple::bullet

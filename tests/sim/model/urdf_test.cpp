@@ -107,6 +107,20 @@ TEST_F(UrdfErrors, ContinuousJointHasInfiniteLimits) {
   EXPECT_TRUE(std::isinf(m.jointLowerLimits_rad()[0]) && m.jointLowerLimits_rad()[0] < 0);
 }
 
+TEST_F(UrdfErrors, InertialOriginRotatesTheInertia) {
+  const std::string p = write("rpy.urdf", robot(
+      "<link name=\"base\"><inertial><origin xyz=\"0.1 0.2 0.3\" rpy=\"0 0 1.5707963267948966\"/><mass value=\"2\"/>"
+      "<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"2\" iyz=\"0\" izz=\"2.5\"/></inertial></link>\n" +
+      link("l1") + joint("j1", "revolute", "base", "l1")));
+  const Model m = loadUrdf(p);
+  const Eigen::Matrix3d I = m.body(0).inertia.I_c_kgm2;
+  EXPECT_NEAR(I(0, 0), 2.0, 1e-12);  // the principal x axis now lies along link y
+  EXPECT_NEAR(I(1, 1), 1.0, 1e-12);
+  EXPECT_NEAR(I(2, 2), 2.5, 1e-12);
+  EXPECT_NEAR(I(0, 1), 0.0, 1e-12);
+  EXPECT_NEAR((m.body(0).inertia.c_m - Eigen::Vector3d(0.1, 0.2, 0.3)).norm(), 0.0, 1e-15);
+}
+
 TEST_F(UrdfErrors, MissingFile) { expectError("/nonexistent/dir/robot.urdf", {"/nonexistent/dir/robot.urdf", "cannot open"}); }
 
 TEST_F(UrdfErrors, MalformedXml) {
