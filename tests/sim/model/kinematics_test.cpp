@@ -146,7 +146,8 @@ TEST(InverseKinematics, ReachesPositionAndPoseOnWang7Dof) {
     const IkResult rp = inverseKinematicsPosition(m, d, sp, ee, X_target.translation());
     EXPECT_TRUE(rp.converged) << rp.error;
   }
-  EXPECT_GE(converged, 8);
+  std::printf("pose IK converged in %d of 10 trials\n", converged);
+  EXPECT_EQ(converged, 10);
 }
 
 TEST(InverseKinematics, RespectsJointLimits) {
