@@ -14,6 +14,9 @@ struct QosSpec {
   int depth = -1;               // history: -1 keep-all, else keep-last depth
   int writer_max_samples = 0;   // writer history bound: a keep-all writer blocks beyond it
   int reader_max_samples = 0;   // reader history bound
+  // Fast DDS: publish asynchronously through the pacing flow controller (large samples) rather
+  // than synchronously (lowest latency). Cyclone ignores it.
+  bool paced = false;
 };
 
 // Bound on a blocking write (bus.hpp: "at most 10 s, then BusError").
@@ -25,11 +28,12 @@ constexpr QosSpec qosSpec(QosProfile p) {
     case QosProfile::kCommand:
       // Writer bound small enough to throttle a runaway writer, reader bound large enough that
       // a slow reader of a 10k-sample burst is limited by the writer, not by rejections.
-      return {false, -1, 1000, 100000};
+      // Synchronous sends: states and commands are small and on the lockstep critical path.
+      return {false, -1, 1000, 100000, false};
     case QosProfile::kPlan:
-      return {true, 1, 1, 1};
+      return {true, 1, 1, 1, true};
     case QosProfile::kEvent:
-      return {true, 16, 16, 16};
+      return {true, 16, 16, 16, true};
   }
   return {};
 }

@@ -27,6 +27,12 @@ QosPtr endpointQos(const detail::QosSpec& spec, bool is_writer) {
   } else {
     dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, spec.depth);
   }
+  // Cyclone serves late joiners from the durability-service history (default keep-last 1),
+  // not from HISTORY: make it the profile's depth.
+  if (spec.transient_local) {
+    dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, spec.depth, spec.depth, 1,
+                                spec.depth);
+  }
   const int max_samples = is_writer ? spec.writer_max_samples : spec.reader_max_samples;
   dds_qset_resource_limits(q.get(), max_samples, 1, max_samples);
   dds_qset_destination_order(q.get(), DDS_DESTINATIONORDER_BY_RECEPTION_TIMESTAMP);

@@ -20,6 +20,9 @@ namespace grapple::bus::fastdds {
 namespace dds = eprosima::fastdds::dds;
 using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
+// Name of the participant's flow controller that paces large samples.
+inline constexpr const char* kPacedFlowController = "grapple_paced";
+
 // Throws BusError("fastdds: <what>: <code>") unless rc is OK.
 void check(const ReturnCode_t& rc, const std::string& what);
 

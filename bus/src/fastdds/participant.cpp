@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fmt/format.h>
@@ -57,8 +58,16 @@ dds::DataWriterQos writerQos(const detail::QosSpec& spec) {
   dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
   setCommon(q, spec, spec.writer_max_samples);
   q.writer_data_lifecycle().autodispose_unregistered_instances = true;
-  q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
-  // Our sequences are unbounded: payloads must be able to grow past fastddsgen's size guess.
+  // Plans and events go asynchronously and paced: a multi-MB sample sent synchronously in
+  // 64 KB datagrams overruns the receiver's socket buffer and a Cyclone reader then never
+  // completes it (seen with 2.5 MB samples). States and commands stay synchronous: small, and
+  // latency-critical (asynchronous sends also stalled Fast DDS -> Cyclone keep-all streams here).
+  if (spec.paced) {
+    q.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
+    q.publish_mode().flow_controller_name = kPacedFlowController;
+  } else {
+    q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  }
   q.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   q.data_sharing().off();  // same-vendor shortcut; never across vendors
@@ -107,6 +116,12 @@ FastDdsParticipant::FastDdsParticipant(const ParticipantOptions& options) : opti
       qos.wire_protocol().builtin.initialPeersList.push_back(peer);
     }
   }
+  // Paces large samples (see writerQos): at most 64 KiB per millisecond per writer.
+  auto paced = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
+  paced->name = kPacedFlowController;
+  paced->max_bytes_per_period = 64 * 1024;
+  paced->period_ms = 1;
+  qos.flow_controllers().push_back(paced);
   if (!options.name.empty()) qos.name(options.name);
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain), qos,
                                              &listener_, dds::StatusMask::none());

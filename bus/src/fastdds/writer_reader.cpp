@@ -62,7 +62,14 @@ class FastDdsWriter final : public Writer<T> {
 
   void write(const T& sample) override {
     put(tx_, sample);
-    const ReturnCode_t rc = writer_->write(&tx_, dds::HANDLE_NIL);
+    // Fast DDS 2.9 can give up on a full keep-all history long before max_blocking_time (when
+    // an acknowledgment frees nothing yet); keep trying until our own bound (bus.hpp) passes.
+    const Clock::time_point deadline = Clock::now() + detail::kMaxBlockingWrite;
+    ReturnCode_t rc = writer_->write(&tx_, dds::HANDLE_NIL);
+    while (rc == ReturnCode_t::RETCODE_TIMEOUT && Clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+      rc = writer_->write(&tx_, dds::HANDLE_NIL);
+    }
     if (rc == ReturnCode_t::RETCODE_TIMEOUT) {
       throw BusError(fmt::format("{}: write blocked for more than {} s (reader not keeping up)",
                                  description_, detail::kMaxBlockingWrite.count()));

@@ -14,6 +14,10 @@
 //  * Fast DDS: UDPv4 only (no SHM, no data sharing), whitelisted to 127.0.0.1, initial peers
 //    127.0.0.1 on the same SPDP ports. Set FASTRTPS_DEFAULT_PROFILES_FILE to replace it: the
 //    participant then starts from that file's default participant profile (name set by us).
+//    Plan/event writers publish asynchronously through a flow controller (64 KiB/ms) so
+//    multi-MB samples reach Cyclone readers; state/command writers send synchronously (low
+//    latency) and must stay below ~64 KB per sample towards Cyclone readers (tests/bus checks
+//    2,000-element sequences there, 100,000 on plans and events).
 //  Entity QoS (reliability, durability, history, resource limits, ...) is always ours: it is the
 //  contract of the topic table, and both sides must agree.
 #pragma once
@@ -94,6 +98,10 @@ class Writer {
   virtual void write(const T& sample) = 0;
   // Waits until at least `count` readers match. [blocks up to timeout] [no alloc]
   // Returns false on time-out (callers turn that into a clear error).
+  // Caveat (DDS, both vendors): this says the WRITER matched the reader; the reader may match
+  // the writer a little later and misses volatile samples written in between (seen Fast DDS ->
+  // Cyclone). Before the first volatile sample that matters, the reader side should
+  // waitForMatch too and signal it (e.g. lockstep: the consumer answers, the producer waits).
   virtual bool waitForMatch(int count, std::chrono::milliseconds timeout) = 0;
   virtual int matchedReaders() const = 0;
   // Waits until every matched reliable reader acknowledged every sample written so far

@@ -1,0 +1,121 @@
+// grapple-bus-roundtrip: ping-pong of a small sample over the bus.
+//   pong: takes grapple/clock, answers each with a grapple/actuator_command of the same seq.
+//   ping: after a warm-up, times --count round trips (write clock, take the answer) and prints
+//         one line: median / p99 / mean [us] and round trips per second.
+// Both a small Clock (~70 B) and an ActuatorCommand with no joints (~100 B) on the wire.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "grapple/bus/bus.hpp"
+
+namespace bus = grapple::bus;
+using namespace std::chrono_literals;
+using SteadyClock = std::chrono::steady_clock;
+
+namespace {
+
+struct Flags {
+  std::string role;
+  std::string dds = "cyclonedds";
+  int domain = 77;
+  std::string run_id = "roundtrip";
+  long count = 10000;
+  long warmup = 500;
+};
+
+std::unique_ptr<bus::Participant> open(const Flags& f, const char* name) {
+  bus::ParticipantOptions o;
+  o.vendor = bus::parseVendor(f.dds);
+  o.domain = f.domain;
+  o.run_id = f.run_id;
+  o.name = name;
+  return bus::Participant::open(o);
+}
+
+int pong(const Flags& f) {
+  auto p = open(f, "pong");
+  auto in = p->createReader(bus::kClock);
+  auto out = p->createWriter(bus::kActuatorCommand);
+  in->requireMatch(1, 30s);
+  out->requireMatch(1, 30s);
+  grapple::msg::Clock ping;
+  grapple::msg::ActuatorCommand answer;
+  answer.header.writer_id = "pong";
+  while (in->take(ping, 5s)) {  // the pinger going quiet ends the pong
+    answer.header.seq = ping.header.seq;
+    answer.header.step = ping.header.step;
+    out->write(answer);
+  }
+  return 0;
+}
+
+int ping(const Flags& f) {
+  auto p = open(f, "ping");
+  auto out = p->createWriter(bus::kClock);
+  auto in = p->createReader(bus::kActuatorCommand);
+  out->requireMatch(1, 30s);
+  in->requireMatch(1, 30s);
+  grapple::msg::Clock sample;
+  sample.header.writer_id = "ping";
+  grapple::msg::ActuatorCommand answer;
+  std::uint64_t seq = 0;
+  // Warm-up; the first pings may be lost while the pong's reader still matches us, so resend.
+  for (long ok = 0; ok < f.warmup;) {
+    sample.header.seq = ++seq;
+    out->write(sample);
+    while (in->take(answer, 200ms) && answer.header.seq != seq) {
+    }
+    if (answer.header.seq == seq) ++ok;
+  }
+  std::vector<double> rtt_us;
+  rtt_us.reserve(static_cast<std::size_t>(f.count));
+  const SteadyClock::time_point start = SteadyClock::now();
+  for (long i = 0; i < f.count; ++i) {
+    sample.header.seq = ++seq;
+    const SteadyClock::time_point t0 = SteadyClock::now();
+    out->write(sample);
+    do {
+      if (!in->take(answer, 5s)) throw bus::BusError(fmt::format("no pong for ping {}", seq));
+    } while (answer.header.seq != seq);
+    rtt_us.push_back(std::chrono::duration<double, std::micro>(SteadyClock::now() - t0).count());
+  }
+  const double total_s = std::chrono::duration<double>(SteadyClock::now() - start).count();
+  std::sort(rtt_us.begin(), rtt_us.end());
+  const auto pct = [&](double q) { return rtt_us[static_cast<std::size_t>(q * (rtt_us.size() - 1))]; };
+  double mean = 0;
+  for (double v : rtt_us) mean += v;
+  mean /= static_cast<double>(rtt_us.size());
+  std::printf("%-10s round trips %ld  median %.1f us  p99 %.1f us  mean %.1f us  rate %.0f rt/s\n",
+              f.dds.c_str(), f.count, pct(0.5), pct(0.99), mean, static_cast<double>(f.count) / total_s);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"grapple-bus-roundtrip"};
+  Flags f;
+  app.add_option("role", f.role)->required()->check(CLI::IsMember({"ping", "pong"}));
+  app.add_option("--dds", f.dds);
+  app.add_option("--domain", f.domain);
+  app.add_option("--run-id", f.run_id);
+  app.add_option("--count", f.count);
+  app.add_option("--warmup", f.warmup);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "grapple-bus-roundtrip: %s\n", e.what());
+    return 2;
+  }
+  try {
+    return f.role == "ping" ? ping(f) : pong(f);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "grapple-bus-roundtrip: %s\n", e.what());
+    return 1;
+  }
+}

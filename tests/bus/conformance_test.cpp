@@ -1,0 +1,280 @@
+// The bus conformance suite (style.md 5, after ROS 2's call_for_each_rmw_implementation): every
+// multi-process test runs for the 4 (writer vendor, reader vendor) pairs; grapple-bus-probe is
+// the other process. Each test picks its own domain and run id (pid + test name) so ctest -j
+// can run them side by side; a Child is killed when its test ends, passes or not.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <functional>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "child.hpp"
+#include "grapple/bus/bus.hpp"
+#include "samples.hpp"
+
+namespace grapple::bus {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Child;
+using testing::makeSample;
+using testing::probePath;
+using Clock = std::chrono::steady_clock;
+
+struct Pair {
+  Vendor writer;
+  Vendor reader;
+};
+
+std::string pairName(const ::testing::TestParamInfo<Pair>& info) {
+  const auto n = [](Vendor v) { return v == Vendor::kFastDds ? std::string("FastDds") : std::string("Cyclone"); };
+  return n(info.param.writer) + "To" + n(info.param.reader);
+}
+
+class Conformance : public ::testing::TestWithParam<Pair> {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    name_ = std::string(info->test_suite_name()) + "." + info->name();
+    domain_ = testing::testDomain(name_);
+    run_ = testing::testRunId(name_);
+  }
+
+  std::unique_ptr<Participant> open(Vendor v, const std::string& run_id) const {
+    ParticipantOptions o;
+    o.vendor = v;
+    o.domain = domain_;
+    o.run_id = run_id;
+    o.name = "conformance-test";
+    return Participant::open(o);
+  }
+
+  std::vector<std::string> probeArgs(const std::string& command, Vendor v, const std::string& topic,
+                                     const std::string& run_id,
+                                     std::vector<std::string> extra) const {
+    std::vector<std::string> a{command, "--dds", std::string(vendorName(v)), "--domain",
+                               std::to_string(domain_), "--run-id", run_id, "--topic", topic};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+
+  // Reads lines until one starts with `prefix`; fails (with the child's transcript) otherwise.
+  static ::testing::AssertionResult expectLine(Child& c, const std::string& prefix,
+                                               std::chrono::milliseconds timeout) {
+    const Clock::time_point deadline = Clock::now() + timeout;
+    while (Clock::now() < deadline) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+      const std::optional<std::string> line = c.readLine(left);
+      if (!line) break;
+      if (line->rfind(prefix, 0) == 0) return ::testing::AssertionSuccess();
+      if (line->rfind("FAIL", 0) == 0) break;
+    }
+    return ::testing::AssertionFailure()
+           << "probe " << c.pid() << " did not print '" << prefix << "' within " << timeout.count()
+           << " ms; its output:\n" << c.transcript();
+  }
+
+  std::string name_;
+  int domain_ = 0;
+  std::string run_;
+};
+
+// Every message type, all fields, with empty, short and long sequences (and strings): 100k
+// elements on plans and events, 2,000 on states and commands (synchronous sends, bus.hpp).
+TEST_P(Conformance, EveryTypeRoundTripsWithAllFields) {
+  const Pair pair = GetParam();
+  const std::vector<std::size_t> sizes{0, 7, 100000};
+  static constexpr std::size_t kMaxStateSize = 2000;
+  Child probe(probePath(), probeArgs("read", pair.reader, "all", run_,
+                                     {"--count", "3", "--sizes", "0,7,100000", "--max-state-size",
+                                      std::to_string(kMaxStateSize), "--timeout-ms", "20000"}));
+  ASSERT_TRUE(expectLine(probe, "READY", 15s));
+  auto p = open(pair.writer, run_);
+  std::vector<std::function<void(std::uint64_t)>> writes;
+  std::vector<std::shared_ptr<void>> keep;
+  forEachTopic([&](const auto& topic) {
+    using T = typename std::decay_t<decltype(topic)>::Message;
+    std::shared_ptr<Writer<T>> w = p->createWriter(topic);
+    w->requireMatch(1, 15s);
+    keep.push_back(w);
+    const bool state = topic.qos == QosProfile::kState || topic.qos == QosProfile::kCommand;
+    writes.push_back([w, &sizes, state](std::uint64_t k) {
+      w->write(makeSample<T>(k, state ? std::min(sizes[k], kMaxStateSize) : sizes[k]));
+    });
+  });
+  ASSERT_TRUE(expectLine(probe, "MATCHED", 15s));
+  for (std::uint64_t k = 0; k < sizes.size(); ++k) {
+    for (auto& write : writes) write(k);
+    // Lockstep with the probe: keep-last-1 plan topics would otherwise keep only the latest.
+    ASSERT_TRUE(expectLine(probe, fmt::format("GOT {}", k), 30s)) << "size " << sizes[k];
+  }
+  ASSERT_TRUE(expectLine(probe, "OK 3", 10s));
+  EXPECT_EQ(probe.wait(10s), 0);
+}
+
+// Keep-all reliable: 10,000 samples, in order, none lost, to a reader slower than the writer.
+TEST_P(Conformance, ReliableDeliversTenThousandInOrderToSlowReader) {
+  const Pair pair = GetParam();
+  Child probe(probePath(), probeArgs("read", pair.reader, std::string(kRobotState.name), run_,
+                                     {"--count", "10000", "--sizes", "7", "--slow-us", "20",
+                                      "--timeout-ms", "20000"}));
+  auto p = open(pair.writer, run_);
+  auto w = p->createWriter(kRobotState);
+  w->requireMatch(1, 15s);
+  ASSERT_TRUE(expectLine(probe, "MATCHED", 15s));
+  for (std::uint64_t i = 0; i < 10000; ++i) w->write(makeSample<msg::RobotState>(i, 7));
+  ASSERT_TRUE(expectLine(probe, "OK 10000", 60s));
+  EXPECT_EQ(probe.wait(10s), 0);
+}
+
+// Transient-local: a reader created after the writes gets the latest plan (keep-last 1) and the
+// last 16 events (keep-last 16), nothing older.
+TEST_P(Conformance, LateJoinerGetsLatestPlanAndRecentEvents) {
+  const Pair pair = GetParam();
+  Child capture(probePath(), probeArgs("write", pair.writer, std::string(kCapturePlan.name), run_,
+                                       {"--count", "3", "--wait-readers", "0"}));
+  Child detumble(probePath(), probeArgs("write", pair.writer, std::string(kDetumblePlan.name), run_,
+                                        {"--count", "3", "--wait-readers", "0"}));
+  Child status(probePath(), probeArgs("write", pair.writer, std::string(kMissionStatus.name), run_,
+                                      {"--count", "20", "--wait-readers", "0"}));
+  ASSERT_TRUE(expectLine(capture, "WROTE 3", 15s));
+  ASSERT_TRUE(expectLine(detumble, "WROTE 3", 15s));
+  ASSERT_TRUE(expectLine(status, "WROTE 20", 15s));
+
+  auto p = open(pair.reader, run_);
+  auto capture_r = p->createReader(kCapturePlan);
+  auto detumble_r = p->createReader(kDetumblePlan);
+  auto status_r = p->createReader(kMissionStatus);
+
+  msg::CapturePlan cp;
+  ASSERT_TRUE(capture_r->take(cp, 15s));
+  EXPECT_EQ(cp, makeSample<msg::CapturePlan>(2, 7));
+  EXPECT_EQ(cp.plan_id, 3u);
+  msg::DetumblePlan dp;
+  ASSERT_TRUE(detumble_r->take(dp, 15s));
+  EXPECT_EQ(dp, makeSample<msg::DetumblePlan>(2, 7));
+  msg::MissionStatus ms;
+  for (std::uint64_t i = 4; i < 20; ++i) {
+    ASSERT_TRUE(status_r->take(ms, 15s)) << "event " << i;
+    EXPECT_EQ(ms, makeSample<msg::MissionStatus>(i, 7)) << "event " << i;
+  }
+  EXPECT_FALSE(capture_r->take(cp, 300ms)) << "got an older plan, index " << cp.header.seq;
+  EXPECT_FALSE(detumble_r->take(dp, 10ms));
+  EXPECT_FALSE(status_r->take(ms, 10ms)) << "got event " << ms.header.seq;
+}
+
+// Two concurrent runs on one domain: each reader sees only its own run's writer.
+TEST_P(Conformance, PartitionsIsolateConcurrentRuns) {
+  const Pair pair = GetParam();
+  const std::string run_a = run_ + "-a";
+  const std::string run_b = run_ + "-b";
+  const std::string topic(kRobotState.name);
+  Child a(probePath(), probeArgs("write", pair.writer, topic, run_a,
+                                 {"--count", "50", "--writer-id", "writer-a", "--go"}));
+  Child b(probePath(), probeArgs("write", pair.writer, topic, run_b,
+                                 {"--count", "50", "--writer-id", "writer-b", "--go"}));
+  auto pa = open(pair.reader, run_a);
+  auto pb = open(pair.reader, run_b);
+  auto ra = pa->createReader(kRobotState);
+  auto rb = pb->createReader(kRobotState);
+  ra->requireMatch(1, 15s);
+  rb->requireMatch(1, 15s);
+  ASSERT_TRUE(expectLine(a, "MATCHED", 15s));
+  ASSERT_TRUE(expectLine(b, "MATCHED", 15s));
+  std::this_thread::sleep_for(300ms);  // time for a wrong match to show up, were there one
+  EXPECT_EQ(ra->matchedWriters(), 1);
+  EXPECT_EQ(rb->matchedWriters(), 1);
+  a.writeLine("GO");
+  b.writeLine("GO");
+  for (auto [reader, id] : {std::pair{ra.get(), "writer-a"}, std::pair{rb.get(), "writer-b"}}) {
+    msg::RobotState s;
+    for (std::uint64_t i = 0; i < 50; ++i) {
+      ASSERT_TRUE(reader->take(s, 15s)) << id << " sample " << i;
+      EXPECT_EQ(s.header.writer_id, id);
+      EXPECT_EQ(s.header.seq, i);
+    }
+    EXPECT_FALSE(reader->take(s, 300ms)) << "extra sample from " << s.header.writer_id;
+  }
+}
+
+// No peer: waitForMatch returns false after the time-out, requireMatch throws a clear BusError.
+TEST_P(Conformance, WaitForMatchTimesOutWithClearError) {
+  const Pair pair = GetParam();
+  auto pw = open(pair.writer, run_ + "-alone-w");
+  auto pr = open(pair.reader, run_ + "-alone-r");
+  auto w = pw->createWriter(kActuatorCommand);
+  auto r = pr->createReader(kCapturePlan);
+  const Clock::time_point t0 = Clock::now();
+  EXPECT_FALSE(w->waitForMatch(1, 300ms));
+  const auto waited = Clock::now() - t0;
+  EXPECT_GE(waited, 300ms);
+  EXPECT_LT(waited, 3s);
+  EXPECT_FALSE(r->waitForMatch(1, 100ms));
+  try {
+    w->requireMatch(1, 200ms);
+    FAIL() << "requireMatch did not throw";
+  } catch (const BusError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("grapple/actuator_command"), std::string::npos) << what;
+    EXPECT_NE(what.find("timed out after 200 ms"), std::string::npos) << what;
+    EXPECT_NE(what.find(std::string(vendorName(pair.writer))), std::string::npos) << what;
+    EXPECT_NE(what.find(run_ + "-alone-w"), std::string::npos) << what;
+  }
+  EXPECT_THROW(r->requireMatch(1, 50ms), BusError);
+}
+
+// Discovery reports the other process's endpoint with its vendor (from the GUID), type and QoS.
+TEST_P(Conformance, DiscoveryReportsRemoteEndpoints) {
+  const Pair pair = GetParam();
+  Child probe(probePath(), probeArgs("write", pair.writer, std::string(kCapturePlan.name), run_,
+                                     {"--count", "1", "--wait-readers", "0"}));
+  ASSERT_TRUE(expectLine(probe, "WROTE 1", 15s));
+  auto p = open(pair.reader, "");  // discovery covers all partitions
+  const Clock::time_point deadline = Clock::now() + 15s;
+  std::optional<EndpointInfo> found;
+  while (!found && Clock::now() < deadline) {
+    for (const TopicInfo& t : p->discoverTopics(200ms)) {
+      if (t.name != kCapturePlan.name) continue;
+      for (const EndpointInfo& e : t.endpoints) {
+        if (e.is_writer && std::find(e.qos.partitions.begin(), e.qos.partitions.end(), run_) !=
+                               e.qos.partitions.end()) {
+          found = e;
+          EXPECT_EQ(t.type_name, "grapple::idl::CapturePlan");
+          EXPECT_GE(t.writers, 1);
+        }
+      }
+    }
+  }
+  ASSERT_TRUE(found) << "no writer of " << kCapturePlan.name << " in partition " << run_;
+  EXPECT_EQ(found->vendor, vendorName(pair.writer));
+  EXPECT_TRUE(found->qos.reliable);
+  EXPECT_TRUE(found->qos.transient_local);
+  EXPECT_EQ(found->participant_guid.size(), 24u);
+  EXPECT_EQ(found->participant_name, "probe");
+}
+
+INSTANTIATE_TEST_SUITE_P(VendorPairs, Conformance,
+                         ::testing::Values(Pair{Vendor::kCycloneDds, Vendor::kCycloneDds},
+                                           Pair{Vendor::kFastDds, Vendor::kFastDds},
+                                           Pair{Vendor::kCycloneDds, Vendor::kFastDds},
+                                           Pair{Vendor::kFastDds, Vendor::kCycloneDds}),
+                         pairName);
+
+TEST(Vendors, UnknownNameListsValidOnes) {
+  EXPECT_EQ(parseVendor("cyclonedds"), Vendor::kCycloneDds);
+  EXPECT_EQ(parseVendor("fastdds"), Vendor::kFastDds);
+  try {
+    parseVendor("opendds");
+    FAIL() << "no throw";
+  } catch (const BusError& e) {
+    EXPECT_STREQ(e.what(), "unknown DDS vendor 'opendds' (valid: cyclonedds, fastdds)");
+  }
+  ParticipantOptions o;
+  o.domain = 233;
+  EXPECT_THROW(Participant::open(o), BusError);
+}
+
+}  // namespace
+}  // namespace grapple::bus
