@@ -6,3 +6,13 @@ grapple_test(test_monitor_introspect
 grapple_test(test_monitor_cli
   SOURCES test_cli.cpp
   DEPS grapple_monitor)
+
+# grapple-monitor against grapple-bus-demo, both vendor directions (DDS, several processes).
+if(TARGET grapple-monitor AND TARGET grapple-bus-demo)
+  grapple_test(test_monitor_processes
+    SOURCES test_processes.cpp
+    DEPS nlohmann_json::nlohmann_json
+    TIMEOUT 60
+    LABELS dds)
+  add_dependencies(test_monitor_processes grapple-monitor grapple-bus-demo)
+endif()
