@@ -76,6 +76,7 @@ inline double largestAdmissibleBelow(double c0, double c1, double c2, double L, 
 Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
     : m_(problem.degree),
       n_(resolvedSamples(options, problem.degree)),
+      ns_(n_ + 1),
       I_(problem.inertia_B_kgm2),
       limit_(problem.torque_limit_Nm * (1.0 - options.constraint_margin)),
       T_min_(options.duration_min_s),
@@ -83,7 +84,7 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
       phi_s_(problem.phi_start_rad),
       w_s_(problem.phi_dot_start_rad_s),
       shrink_(1.0 / (1.0 + options.duration_margin)) {
-  const int m = m_;
+  const int m = m_, ns = ns_;
   // Degree elevation 4 -> m: Q_j = sum_i C(4,i) C(m-4, j-i) / C(m, j) P_i.
   elevate_.setZero();
   for (int j = 0; j <= m; ++j)
@@ -95,7 +96,6 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
   B_.setZero();
   for (int j = 0; j <= m; ++j) B_.col(j) = elevate_(j, 1) * w_s_ / 4.0;
 
-  const int ns = n_ + 1;
   basis0_.assign(ns * (m + 1), 0.0);
   basis1_.assign(ns * (m + 1), 0.0);
   basis2_.assign(ns * (m + 1), 0.0);
@@ -105,39 +105,27 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
     bernsteinBasis(m, s, b0);
     bernsteinBasis(m - 1, s, b1);
     bernsteinBasis(m - 2, s, b2);
-    double* r0 = &basis0_[k * (m + 1)];
-    double* r1 = &basis1_[k * (m + 1)];
-    double* r2 = &basis2_[k * (m + 1)];
     for (int j = 0; j <= m; ++j) {
-      r0[j] = b0[j];
+      basis0_[j * ns + k] = b0[j];
       // d/ds B_j^m = m (B_(j-1)^(m-1) - B_j^(m-1)).
-      r1[j] = m * ((j >= 1 ? b1[j - 1] : 0.0) - (j <= m - 1 ? b1[j] : 0.0));
+      basis1_[j * ns + k] = m * ((j >= 1 ? b1[j - 1] : 0.0) - (j <= m - 1 ? b1[j] : 0.0));
       // d2/ds2 B_j^m = m (m-1) (B_(j-2)^(m-2) - 2 B_(j-1)^(m-2) + B_j^(m-2)).
       const double a = (j >= 2 ? b2[j - 2] : 0.0);
       const double b = (j >= 1 && j - 1 <= m - 2 ? b2[j - 1] : 0.0);
       const double c = (j <= m - 2 ? b2[j] : 0.0);
-      r2[j] = m * (m - 1) * (a - 2.0 * b + c);
+      basis2_[j * ns + k] = m * (m - 1) * (a - 2.0 * b + c);
     }
   }
-  G0_.assign(ns, Eigen::Vector3d::Zero());
-  G1_ = G0_;
-  G2_ = G0_;
-  F0_ = G0_;
-  F1_ = G0_;
-  F2_ = G0_;
-  c0_ = G0_;
-  c1_ = G0_;
-  c2_ = G0_;
-  for (int k = 0; k < ns; ++k)
-    for (int j = 0; j <= m; ++j) {
-      G0_[k] += basis0_[k * (m + 1) + j] * B_.col(j);
-      G1_[k] += basis1_[k * (m + 1) + j] * B_.col(j);
-      G2_[k] += basis2_[k * (m + 1) + j] * B_.col(j);
-    }
-  sb_.assign(ns, 0.0);
-  cb_ = sb_;
-  sg_ = sb_;
-  cg_ = sb_;
+  for (std::vector<double>* v : {&G0_, &G1_, &G2_, &F0_, &F1_, &F2_, &c0_, &c1_, &c2_})
+    v->assign(3 * ns, 0.0);
+  for (std::vector<double>* v : {&sb_, &cb_, &sg_, &cg_}) v->assign(ns, 0.0);
+  for (int c = 0; c < 3; ++c)
+    for (int j = 0; j <= m; ++j)
+      for (int k = 0; k < ns; ++k) {
+        G0_[c * ns + k] += basis0_[j * ns + k] * B_(c, j);
+        G1_[c * ns + k] += basis1_[j * ns + k] * B_(c, j);
+        G2_[c * ns + k] += basis2_[j * ns + k] * B_(c, j);
+      }
   trig_depends_on_T_ = (w_s_.y() != 0.0 || w_s_.z() != 0.0);
   // Start of the trig fixed point: per-axis bang-bang time of the initial body momentum.
   const double sb = std::sin(phi_s_.y()), cb = std::cos(phi_s_.y());
@@ -149,27 +137,31 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
 }
 
 void Evaluator::setDesign(const double* x) {
-  const int m = m_;
+  const int m = m_, ns = ns_;
   const Eigen::Vector3d phi_f(x[0], x[1], x[2]);
   for (int j = 0; j <= m; ++j)
     A_.col(j) = (elevate_(j, 0) + elevate_(j, 1)) * phi_s_ +
                 (elevate_(j, 2) + elevate_(j, 3) + elevate_(j, 4)) * phi_f;
   for (int j = 2; j <= m - 3; ++j)
     A_.col(j) += Eigen::Vector3d(x[3 * (j - 1)], x[3 * (j - 1) + 1], x[3 * (j - 1) + 2]);
-  const int ns = n_ + 1;
-  for (int k = 0; k < ns; ++k) {
-    const double* r0 = &basis0_[k * (m + 1)];
-    const double* r1 = &basis1_[k * (m + 1)];
-    const double* r2 = &basis2_[k * (m + 1)];
-    Eigen::Vector3d f0 = Eigen::Vector3d::Zero(), f1 = f0, f2 = f0;
-    for (int j = 0; j <= m; ++j) {
-      f0 += r0[j] * A_.col(j);
-      f1 += r1[j] * A_.col(j);
-      f2 += r2[j] * A_.col(j);
+  // F = sum_j basis_j A_j; only beta and gamma of F0 enter the torque (through the trig).
+  std::fill(F0_.begin(), F0_.end(), 0.0);
+  std::fill(F1_.begin(), F1_.end(), 0.0);
+  std::fill(F2_.begin(), F2_.end(), 0.0);
+  for (int j = 0; j <= m; ++j) {
+    const double* b0 = &basis0_[j * ns];
+    const double* b1 = &basis1_[j * ns];
+    const double* b2 = &basis2_[j * ns];
+    for (int c = 0; c < 3; ++c) {
+      const double a = A_(c, j);
+      double* f0 = &F0_[c * ns];
+      double* f1 = &F1_[c * ns];
+      double* f2 = &F2_[c * ns];
+      if (c > 0)
+        for (int k = 0; k < ns; ++k) f0[k] += b0[k] * a;
+      for (int k = 0; k < ns; ++k) f1[k] += b1[k] * a;
+      for (int k = 0; k < ns; ++k) f2[k] += b2[k] * a;
     }
-    F0_[k] = f0;
-    F1_[k] = f1;
-    F2_[k] = f2;
   }
 }
 
@@ -179,10 +171,14 @@ void Evaluator::controlPoints(double duration_s, ControlPoints& out) const {
 }
 
 void Evaluator::trigAt(double duration_s) {
-  const int ns = n_ + 1;
+  const int ns = ns_;
+  const double* Fb = &F0_[ns];
+  const double* Fg = &F0_[2 * ns];
+  const double* Gb = &G0_[ns];
+  const double* Gg = &G0_[2 * ns];
   for (int k = 0; k < ns; ++k) {
-    const double b = F0_[k].y() + duration_s * G0_[k].y();
-    const double g = F0_[k].z() + duration_s * G0_[k].z();
+    const double b = Fb[k] + duration_s * Gb[k];
+    const double g = Fg[k] + duration_s * Gg[k];
     sb_[k] = std::sin(b);
     cb_[k] = std::cos(b);
     sg_[k] = std::sin(g);
@@ -191,38 +187,100 @@ void Evaluator::trigAt(double duration_s) {
 }
 
 void Evaluator::coefficients() {
-  const int ns = n_ + 1;
+  const int ns = ns_;
+  const double I00 = I_(0, 0), I01 = I_(0, 1), I02 = I_(0, 2), I10 = I_(1, 0), I11 = I_(1, 1),
+               I12 = I_(1, 2), I20 = I_(2, 0), I21 = I_(2, 1), I22 = I_(2, 2);
+  const double* __restrict G1a = &G1_[0];
+  const double* __restrict G1b = &G1_[ns];
+  const double* __restrict G1g = &G1_[2 * ns];
+  const double* __restrict G2a = &G2_[0];
+  const double* __restrict G2b = &G2_[ns];
+  const double* __restrict G2g = &G2_[2 * ns];
+  const double* __restrict F1a = &F1_[0];
+  const double* __restrict F1b = &F1_[ns];
+  const double* __restrict F1g = &F1_[2 * ns];
+  const double* __restrict F2a = &F2_[0];
+  const double* __restrict F2b = &F2_[ns];
+  const double* __restrict F2g = &F2_[2 * ns];
+  double* __restrict c0x = &c0_[0];
+  double* __restrict c0y = &c0_[ns];
+  double* __restrict c0z = &c0_[2 * ns];
+  double* __restrict c1x = &c1_[0];
+  double* __restrict c1y = &c1_[ns];
+  double* __restrict c1z = &c1_[2 * ns];
+  double* __restrict c2x = &c2_[0];
+  double* __restrict c2y = &c2_[ns];
+  double* __restrict c2z = &c2_[2 * ns];
+  const double* __restrict SB = sb_.data();
+  const double* __restrict CB = cb_.data();
+  const double* __restrict SG = sg_.data();
+  const double* __restrict CG = cg_.data();
+#pragma GCC ivdep
   for (int k = 0; k < ns; ++k) {
-    const double sb = sb_[k], cb = cb_[k], sg = sg_[k], cg = cg_[k];
-    // Body-frame Euler-rate matrix J_B (w_B = R^T J_phi phi_dot = J_B phi_dot) and its
-    // derivative as a bilinear form Q(p, q) = (dJ_B/dt at rates p) q.
-    const auto JB = [&](const Eigen::Vector3d& p) {
-      return Eigen::Vector3d(p.z() - sb * p.x(), cg * p.y() + sg * cb * p.x(),
-                             -sg * p.y() + cg * cb * p.x());
-    };
-    const auto Q = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
-      return Eigen::Vector3d(-cb * p.y() * q.x(),
-                             (cg * cb * p.z() - sg * sb * p.y()) * q.x() - sg * p.z() * q.y(),
-                             (-sg * cb * p.z() - cg * sb * p.y()) * q.x() - cg * p.z() * q.y());
-    };
+    const double sb = SB[k], cb = CB[k], sg = SG[k], cg = CG[k];
+    const double sgcb = sg * cb, cgcb = cg * cb, sgsb = sg * sb, cgsb = cg * sb;
+    // Body-frame Euler-rate matrix J_B (w_B = R^T J_phi phi_dot = J_B phi_dot) and its time
+    // derivative as a bilinear form Q(p, q) = (dJ_B/dt at rates p) q:
+    //   J_B p = (p_g - sb p_a, cg p_b + sg cb p_a, -sg p_b + cg cb p_a)
+    //   Q(p, q) = (-cb p_b q_a, (cg cb p_g - sg sb p_b) q_a - sg p_g q_b,
+    //              (-sg cb p_g - cg sb p_b) q_a - cg p_g q_b)
     // phi_dot = G1 + F1 x, phi_ddot = G2 x + F2 x^2 (x = 1/T); w_B = u + v x.
-    const Eigen::Vector3d& G1 = G1_[k];
-    const Eigen::Vector3d& F1 = F1_[k];
-    const Eigen::Vector3d u = JB(G1), v = JB(F1);
-    const Eigen::Vector3d Iu = I_ * u, Iv = I_ * v;
-    c0_[k] = I_ * Q(G1, G1) + u.cross(Iu);
-    c1_[k] = I_ * (JB(G2_[k]) + Q(G1, F1) + Q(F1, G1)) + u.cross(Iv) + v.cross(Iu);
-    c2_[k] = I_ * (JB(F2_[k]) + Q(F1, F1)) + v.cross(Iv);
+    const double ga = G1a[k], gb = G1b[k], gg = G1g[k];
+    const double fa = F1a[k], fb = F1b[k], fg = F1g[k];
+    const double ux = gg - sb * ga, uy = cg * gb + sgcb * ga, uz = -sg * gb + cgcb * ga;
+    const double vx = fg - sb * fa, vy = cg * fb + sgcb * fa, vz = -sg * fb + cgcb * fa;
+    // J_B G2, J_B F2.
+    const double pa = G2a[k], pb = G2b[k], pg = G2g[k];
+    const double qa = F2a[k], qb = F2b[k], qg = F2g[k];
+    const double jgx = pg - sb * pa, jgy = cg * pb + sgcb * pa, jgz = -sg * pb + cgcb * pa;
+    const double jfx = qg - sb * qa, jfy = cg * qb + sgcb * qa, jfz = -sg * qb + cgcb * qa;
+    // Q(G1, G1), Q(G1, F1) + Q(F1, G1), Q(F1, F1).
+    const auto Qx = [&](double p_b, double q_a) { return -cb * p_b * q_a; };
+    const auto Qy = [&](double p_b, double p_g, double q_a, double q_b) {
+      return (cgcb * p_g - sgsb * p_b) * q_a - sg * p_g * q_b;
+    };
+    const auto Qz = [&](double p_b, double p_g, double q_a, double q_b) {
+      return (-sgcb * p_g - cgsb * p_b) * q_a - cg * p_g * q_b;
+    };
+    const double q00x = Qx(gb, ga), q00y = Qy(gb, gg, ga, gb), q00z = Qz(gb, gg, ga, gb);
+    const double q01x = Qx(gb, fa) + Qx(fb, ga);
+    const double q01y = Qy(gb, gg, fa, fb) + Qy(fb, fg, ga, gb);
+    const double q01z = Qz(gb, gg, fa, fb) + Qz(fb, fg, ga, gb);
+    const double q11x = Qx(fb, fa), q11y = Qy(fb, fg, fa, fb), q11z = Qz(fb, fg, fa, fb);
+    // I u, I v.
+    const double Iux = I00 * ux + I01 * uy + I02 * uz, Iuy = I10 * ux + I11 * uy + I12 * uz,
+                 Iuz = I20 * ux + I21 * uy + I22 * uz;
+    const double Ivx = I00 * vx + I01 * vy + I02 * vz, Ivy = I10 * vx + I11 * vy + I12 * vz,
+                 Ivz = I20 * vx + I21 * vy + I22 * vz;
+    // c0 = I Q(G1,G1) + u x Iu
+    c0x[k] = I00 * q00x + I01 * q00y + I02 * q00z + (uy * Iuz - uz * Iuy);
+    c0y[k] = I10 * q00x + I11 * q00y + I12 * q00z + (uz * Iux - ux * Iuz);
+    c0z[k] = I20 * q00x + I21 * q00y + I22 * q00z + (ux * Iuy - uy * Iux);
+    // c1 = I (J_B G2 + Q(G1,F1) + Q(F1,G1)) + u x Iv + v x Iu
+    const double ax = jgx + q01x, ay = jgy + q01y, az = jgz + q01z;
+    c1x[k] = I00 * ax + I01 * ay + I02 * az + (uy * Ivz - uz * Ivy) + (vy * Iuz - vz * Iuy);
+    c1y[k] = I10 * ax + I11 * ay + I12 * az + (uz * Ivx - ux * Ivz) + (vz * Iux - vx * Iuz);
+    c1z[k] = I20 * ax + I21 * ay + I22 * az + (ux * Ivy - uy * Ivx) + (vx * Iuy - vy * Iux);
+    // c2 = I (J_B F2 + Q(F1,F1)) + v x Iv
+    const double bx = jfx + q11x, by = jfy + q11y, bz = jfz + q11z;
+    c2x[k] = I00 * bx + I01 * by + I02 * bz + (vy * Ivz - vz * Ivy);
+    c2y[k] = I10 * bx + I11 * by + I12 * bz + (vz * Ivx - vx * Ivz);
+    c2z[k] = I20 * bx + I21 * by + I22 * bz + (vx * Ivy - vy * Ivx);
   }
 }
 
 double Evaluator::effortFromCoefficients(double x) const {
   // Composite Simpson on s in [0, 1] (n even); int_0^T f dt = T int_0^1 f ds.
+  const int ns = ns_;
   double sum = 0.0;
-  for (int k = 0; k <= n_; ++k) {
-    const Eigen::Vector3d tau = c0_[k] + x * (c1_[k] + x * c2_[k]);
+  for (int k = 0; k < ns; ++k) {
+    double sq = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double tau = c0_[i * ns + k] + x * (c1_[i * ns + k] + x * c2_[i * ns + k]);
+      sq += tau * tau;
+    }
     const double wgt = (k == 0 || k == n_) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
-    sum += wgt * tau.squaredNorm();
+    sum += wgt * sq;
   }
   return (sum / (3.0 * n_)) / x;
 }
@@ -233,10 +291,24 @@ double Evaluator::effortAt(double duration_s) {
   return effortFromCoefficients(1.0 / duration_s);
 }
 
+bool Evaluator::admissibleAt(double duration_s) {
+  trigAt(duration_s);
+  coefficients();
+  const double x = 1.0 / duration_s;
+  for (int k = 0; k <= n_; ++k)
+    for (int i = 0; i < 3; ++i)
+      if (largestAdmissibleBelow(c0_[i * ns_ + k], c1_[i * ns_ + k], c2_[i * ns_ + k], limit_(i), x,
+                                 shrink_) != x)
+        return false;
+  return true;
+}
+
 bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
-  constexpr int kMaxFixedPoint = 60;
+  constexpr int kMaxFixedPoint = 12;
   const double x_cap = 1.0 / T_min_, x_floor = 1.0 / T_max_;
   double T = T_hint_;
+  double iterates[kMaxFixedPoint];
+  double T_prev = 0.0, F_prev = 0.0;
   if (!trig_depends_on_T_) trigAt(T);
   for (iterations = 1; iterations <= kMaxFixedPoint; ++iterations) {
     if (trig_depends_on_T_) trigAt(T);
@@ -250,8 +322,8 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
       settled = true;
       for (int k = 0; k <= n_ && x >= x_floor; ++k)
         for (int i = 0; i < 3; ++i) {
-          const double xn =
-              largestAdmissibleBelow(c0_[k](i), c1_[k](i), c2_[k](i), limit_(i), x, shrink_);
+          const double xn = largestAdmissibleBelow(c0_[i * ns_ + k], c1_[i * ns_ + k],
+                                                   c2_[i * ns_ + k], limit_(i), x, shrink_);
           if (xn != x) {
             x = xn;
             settled = false;
@@ -259,10 +331,25 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
         }
     }
     if (!settled || !(x >= x_floor) || x <= 0.0) return false;  // none in [T_min, T_max]
-    const double T_new = 1.0 / x;
+    const double T_new = 1.0 / x;                               // Phi(T)
     const bool done = !trig_depends_on_T_ || std::abs(T_new - T) <= 1e-13 * T_new;
+    iterates[iterations - 1] = T_new;
+    if (!done) {
+      // Secant step on F(T) = Phi(T) - T (the plain iteration converges only linearly), kept
+      // when it stays within a factor 2 of Phi(T); otherwise the plain step.
+      const double F = T_new - T;
+      double T_next = T_new;
+      if (iterations > 1 && F != F_prev) {
+        const double Ts = T - F * (T - T_prev) / (F - F_prev);
+        if (Ts > 0.5 * T_new && Ts < 2.0 * T_new) T_next = Ts;
+      }
+      T_prev = T;
+      F_prev = F;
+      T = T_next;
+      continue;
+    }
     T = T_new;
-    if (done) {
+    {
       // The coefficients were computed with trig at the previous T, which equals T here (to
       // 1e-13 relative) or does not depend on it.
       duration_s = T;
@@ -270,6 +357,16 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
       return std::isfinite(effort);
     }
   }
+  // No fixed point (the shortest T jumps between admissible islands as the trig terms move):
+  // the shortest iterate that is admissible with its own trig terms, if any. Admissible, but
+  // not proven shortest.
+  std::sort(iterates, iterates + kMaxFixedPoint);
+  for (const double Tc : iterates)
+    if (admissibleAt(Tc)) {
+      duration_s = Tc;
+      effort = effortFromCoefficients(1.0 / Tc);
+      return std::isfinite(effort);
+    }
   return false;
 }
 

@@ -26,12 +26,15 @@ class Evaluator {
 
  private:
   void trigAt(double duration_s);
+  // True when every sampled constraint holds on the window of T, trig evaluated at T.
+  bool admissibleAt(double duration_s);
   // Fills c0_, c1_, c2_ (torque = c0 + c1 x + c2 x^2, x = 1/T) from the current trig tables.
   void coefficients();
   double effortFromCoefficients(double x) const;
 
   int m_;
-  int n_;  // intervals; samples s_k = k / n_, k = 0..n_
+  int n_;   // intervals; samples s_k = k / n_, k = 0..n_
+  int ns_;  // n_ + 1
   Eigen::Matrix3d I_;
   Eigen::Vector3d limit_;
   double T_min_, T_max_, T_hint_;
@@ -39,11 +42,12 @@ class Evaluator {
   double shrink_;                                     // 1 / (1 + duration_margin)
   Eigen::Matrix<double, kMaxDegree + 1, 5> elevate_;  // quartic -> degree m (e_ji)
   Eigen::Matrix<double, 3, kMaxDegree + 1> A_, B_;    // control points A_j + T B_j
-  std::vector<double> basis0_, basis1_, basis2_;      // (n+1) x (m+1), row-major
-  std::vector<Eigen::Vector3d> G0_, G1_, G2_;         // sum_j basis(s_k) B_j
-  std::vector<Eigen::Vector3d> F0_, F1_, F2_;         // sum_j basis(s_k) A_j
+  // Structure of arrays, index [c * ns_ + k] (component c, sample k), so that the per-sample
+  // loops vectorize: basis tables [j * ns_ + k]; G = sum_j basis B_j, F = sum_j basis A_j.
+  std::vector<double> basis0_, basis1_, basis2_;
+  std::vector<double> G0_, G1_, G2_, F0_, F1_, F2_;
   std::vector<double> sb_, cb_, sg_, cg_;
-  std::vector<Eigen::Vector3d> c0_, c1_, c2_;
+  std::vector<double> c0_, c1_, c2_;  // torque = c0 + c1 x + c2 x^2
   bool trig_depends_on_T_;
 };
 

@@ -137,10 +137,9 @@ DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& o
     ev.setDesign(X.col(p).data());
     double effort = 0.0;
     int fp_iters = 0;
-    if (!ev.search(T, effort, fp_iters)) {
-      if (fp_iters > 60) ++result.duration_search_failures;
-      return kInf;
-    }
+    const bool ok = ev.search(T, effort, fp_iters);
+    if (fp_iters > 12) ++result.duration_search_failures;  // no fixed point (see search)
+    if (!ok) return kInf;
     if (check_workspace) {
       candidate.duration_s = T;
       ev.controlPoints(T, candidate.control_points);

@@ -35,7 +35,8 @@ struct PsoOptions {
   // Samples of s in [0, 1] (even, >= 8) on which the torque limit is imposed during the search;
   // the best plan is then re-searched on final_sample_factor times as many samples and
   // certified between samples (checkTorque) inside its margin window, T widened if needed.
-  // 0: automatic, max(32, 8 m) (higher degrees put narrower peaks between samples).
+  // 0: automatic, max(32, 8 m) (higher degrees put narrower peaks between samples; 16 for the
+  // quartic made the search slower and noisier, not faster).
   int constraint_samples = 0;
   int final_sample_factor = 8;
   // The search imposes (1 - margin) x limit on its samples: the optimizer places torque peaks
@@ -97,8 +98,9 @@ struct DetumbleResult {
       best_cost_history;  // best cost after the initial swarm (0) and each iteration
   Eigen::Vector3d max_abs_torque_Nm = Eigen::Vector3d::Zero();  // largest sampled |tau_B,i|
   Eigen::Vector3d torque_bound_Nm = Eigen::Vector3d::Zero();    // certified upper bound
-  double search_duration_s = 0.0;    // T on the sampled constraint, before certification
-  int duration_search_failures = 0;  // evaluations whose T search did not converge
+  double search_duration_s = 0.0;  // T on the sampled constraint, before certification
+  // Evaluations whose trig fixed point did not converge (T: shortest self-consistent iterate).
+  int duration_search_failures = 0;
   double solve_time_s = 0.0;
 };
 

@@ -1,0 +1,49 @@
+// Solve time of the detumble planner with the paper's PSO settings (10 particles, 100
+// iterations, eq. 50) on the capture-instant cases of detumble.md §5. Target: under 1 ms mean on
+// one core (the paper's C implementation: 24.15 ms on an i7-5600U).
+#include <benchmark/benchmark.h>
+
+#include "grapple/detumble/detumble.hpp"
+#include "grapple/detumble/paper_cases.hpp"
+
+namespace gd = grapple::detumble;
+
+namespace {
+
+// args: case (0: 20 %, 1: 50 %, 2: heavy), degree, w2 (0 or 1)
+void BM_SolveDetumble(benchmark::State& state) {
+  static const char* kCases[] = {"20", "50", "heavy"};
+  gd::DetumbleProblem p = gd::paperCase(kCases[state.range(0)]);
+  p.degree = int(state.range(1));
+  p.weight_effort = double(state.range(2));
+  gd::PsoOptions o;
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    o.seed = seed++;  // a different swarm each run, as in the paper's 1000 runs
+    const gd::DetumbleResult r = gd::solveDetumble(p, o);
+    benchmark::DoNotOptimize(r.path.duration_s);
+  }
+}
+
+// One evaluation of the objective: shortest admissible T of one design (incl. its tables).
+void BM_ShortestDuration(benchmark::State& state) {
+  gd::DetumbleProblem p = gd::paperCase(state.range(0) == 2 ? "heavy" : "20");
+  Eigen::Vector3d x = p.phi_start_rad + Eigen::Vector3d(-0.05, 0.01, 0.02);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(gd::shortestDuration(p, {}, x).duration_s);
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_SolveDetumble)
+    ->ArgNames({"case", "m", "w2"})
+    ->Args({0, 4, 1})
+    ->Args({0, 4, 0})
+    ->Args({1, 4, 1})
+    ->Args({2, 4, 1})
+    ->Args({0, 8, 1})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ShortestDuration)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
