@@ -138,7 +138,7 @@ Model loadUrdf(const std::string& path) {
     return b.finalize();
   } catch (const ModelError& e) {
     const std::string what = e.what();
-    if (what.rfind(path, 0) == 0) throw;
+    if (what.find(path) != std::string::npos) throw;  // already names the file
     throw ModelError(fmt::format("{}: {}", path, what));
   }
 }

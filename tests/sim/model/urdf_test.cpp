@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "test_models.hpp"
 
@@ -61,14 +62,18 @@ TEST(Urdf, Wang7DofLoadsWithSpecNumbers) {
 
 class UrdfErrors : public ::testing::Test {
  protected:
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
   std::string write(const std::string& name, const std::string& text) {
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                      ("grapple_urdf_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    const std::string p = (dir / name).string();
+    std::filesystem::create_directories(dir_);
+    const std::string p = (dir_ / name).string();
     std::ofstream(p) << text;
     return p;
   }
+  const std::filesystem::path dir_ = std::filesystem::temp_directory_path() /
+                                     ("grapple_urdf_test_" + std::to_string(::getpid()));
   static std::string robot(const std::string& body) { return "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n" + body + "</robot>\n"; }
   static std::string link(const std::string& name, const std::string& mass = "1",
                           const std::string& inertia = "ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"") {

@@ -184,8 +184,8 @@ struct Data {
   std::vector<Eigen::Vector3d> c_I;   // body CoM in I [m]
   std::vector<Vector6d> V;            // body twist about p_B, in I
   std::vector<Vector6d> S;            // joint motion subspace about p_B, in I (S[0] unused)
+  // crba, nonlinearEffects, rnea, computeDynamics
   std::vector<Matrix6d> M;            // body spatial inertia about p_B, in I
-  // crba
   std::vector<Matrix6d> Ic;           // composite inertia about p_B, in I
   Eigen::MatrixXd H;                  // generalized inertia nv x nv (eq. 1)
   // nonlinearEffects / rnea
@@ -197,7 +197,7 @@ struct Data {
   Eigen::VectorXd phi_ddot;           // nv
   Eigen::LLT<Eigen::MatrixXd> llt;    // Cholesky of H
   // Jacobians and derived quantities
-  Eigen::MatrixXd J;                  // 6 x nv point Jacobian workspace
+  Eigen::MatrixXd J;                  // 6 x nv point Jacobian (generalizedJacobian, effectiveMass, IK)
   Eigen::Matrix<double, 6, Eigen::Dynamic> X;  // 6 x nj: H_b^-1 H_bm
   Eigen::VectorXd w_nv, x_nv;         // nv workspaces
   Eigen::VectorXd dtheta;             // nj workspace (IK)
