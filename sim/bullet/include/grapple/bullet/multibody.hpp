@@ -59,6 +59,8 @@ struct OrbitWorld {
 
 // Writes base pose/twist (converted from the base frame origin to the base CoM) and joints.
 // Also refreshes Bullet's cached link transforms (forwardKinematics), so link poses are valid.
+// (That refresh allocates small Bullet arrays; getMultiBodyState does not allocate when the
+// state already has the model's sizes.)
 void setMultiBodyState(btMultiBody& mb, const model::Model& model, const model::State& state);
 // Reads them back into our convention. state must have the model's sizes (resized if not).
 void getMultiBodyState(const btMultiBody& mb, const model::Model& model, model::State& state);
@@ -81,7 +83,8 @@ void accelerationsFromBullet(const model::Model& model, const model::State& stat
 // Bullet's forward dynamics (articulated-body algorithm) for state and tau, in our convention.
 // Sets the state, clears forces, applies tau, runs
 // computeAccelerationsArticulatedBodyAlgorithmMultiDof and recovers the acceleration from the
-// velocity change; the multibody is left in `state` with forces cleared.
+// velocity change; the multibody is left in `state` with forces cleared. Allocates Bullet
+// scratch arrays: meant for checks and tests, not for a step loop.
 void bulletForwardDynamics(btMultiBody& mb, const model::Model& model, const model::State& state,
                            const Eigen::Ref<const Eigen::VectorXd>& tau,
                            Eigen::Ref<Eigen::VectorXd> phi_ddot);
