@@ -20,6 +20,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grapple/bus/bus.hpp"
+
 namespace {
 
 using nlohmann::json;
@@ -216,6 +218,39 @@ void crossVendor(const std::string& writer_vendor, const std::string& reader_ven
 
 TEST(MonitorProcess, CycloneMonitorSeesFastDdsWriter) { crossVendor("fastdds", "cyclonedds"); }
 TEST(MonitorProcess, FastDdsMonitorSeesCycloneWriter) { crossVendor("cyclonedds", "fastdds"); }
+
+// A plan written before the monitor starts still arrives: the monitor's reader is
+// transient-local like the topic (a volatile reader would wait for the next plan forever).
+void latePlan(const std::string& writer_vendor, const std::string& reader_vendor) {
+  namespace bus = grapple::bus;
+  const Ids id = ids();
+  bus::ParticipantOptions po;
+  po.vendor = bus::parseVendor(writer_vendor);
+  po.domain = id.domain;
+  po.run_id = id.run;
+  po.name = "detumbler";
+  const auto participant = bus::Participant::open(po);
+  const auto writer = participant->createWriter(bus::kDetumblePlan);
+  grapple::msg::DetumblePlan plan;
+  plan.header.writer_id = "detumbler";
+  plan.plan_id = 42;
+  plan.capture_id = 1;
+  plan.control_points_rad.assign(15, 0.25);
+  plan.T_s = 12.5;
+  writer->write(plan);  // no reader exists yet
+
+  const Result echo = monitor(plus(common(id, reader_vendor),
+                                   {"echo", "detumble_plan", "--once", "--json", "--timeout", "10"}));
+  ASSERT_EQ(echo.code, 0) << echo.err;
+  const json j = json::parse(echo.out);
+  EXPECT_EQ(j.at("plan_id"), 42);
+  EXPECT_EQ(j.at("T_s"), 12.5);
+  EXPECT_EQ(j.at("control_points_rad").size(), 15u);
+  EXPECT_EQ(j.at("header").at("writer_id"), "detumbler");
+}
+
+TEST(MonitorProcess, LateCycloneMonitorGetsFastDdsPlan) { latePlan("fastdds", "cyclonedds"); }
+TEST(MonitorProcess, LateFastDdsMonitorGetsCyclonePlan) { latePlan("cyclonedds", "fastdds"); }
 
 TEST(MonitorProcess, TimeoutWithoutWriterExitsTwo) {
   const Ids id = ids();
