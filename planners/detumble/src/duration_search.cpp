@@ -28,9 +28,9 @@ inline double largestAdmissibleBelow(double c0, double c1, double c2, double L, 
   const auto admissible = [&](double y) { return std::abs(c0 + y * (c1 + y * c2)) <= slack; };
   const double lo = shrink * x;
   if (admissible(x) && admissible(lo)) {
-    if (c2 == 0.0) return x;
-    const double xv = -c1 / (2.0 * c2);  // the only interior extremum of q
-    if (!(xv > lo && xv < x) || admissible(xv)) return x;
+    // The only interior extremum of q lies in (lo, x) iff q' changes sign there.
+    const double d_lo = c1 + 2.0 * c2 * lo, d_x = c1 + 2.0 * c2 * x;
+    if (!((d_lo < 0.0) != (d_x < 0.0)) || admissible(-c1 / (2.0 * c2))) return x;
   }
   double r[8];
   int n = 0;
