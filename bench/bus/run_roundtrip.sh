@@ -24,15 +24,21 @@ for pair in "cyclonedds cyclonedds" "fastdds fastdds" "cyclonedds fastdds" "fast
   pong_pid=""
 done
 
-# ddsperf: Cyclone's latency tool, default topic KS (small), reliable, on its own domain.
+# ddsperf: Cyclone's own latency tool (topic KS, 12 bytes, reliable), on its own domain, in its
+# default listener mode (answers on the receive thread) and in waitset mode (answers on an
+# application thread, as grapple-bus-roundtrip does).
 dp_domain=$((domain + 1))
-ddsperf -i "$dp_domain" -D 12 pong > /dev/null 2>&1 &
-pong_pid=$!
-sleep 0.5
-ddsperf -i "$dp_domain" -D 10 ping > "/tmp/ddsperf-$$.log" 2>&1 || true
-kill "$pong_pid" 2>/dev/null || true
-wait "$pong_pid" 2>/dev/null || true
-pong_pid=""
-# ddsperf prints one "rtt" line per second; report the last full-second line's median (50%).
-line="$(grep -E ' 50%' "/tmp/ddsperf-$$.log" | tail -n 2 | head -n 1 || true)"
-echo "ddsperf ping/pong (Cyclone, loopback): ${line:-no output, see /tmp/ddsperf-$$.log}"
+for mode in listener waitset; do
+  log="/tmp/ddsperf-$$-$mode.log"
+  ddsperf -i "$dp_domain" -D 12 pong "$mode" > /dev/null 2>&1 &
+  pong_pid=$!
+  sleep 0.5
+  ddsperf -i "$dp_domain" -D 8 ping "$mode" > "$log" 2>&1 || true
+  kill "$pong_pid" 2>/dev/null || true
+  wait "$pong_pid" 2>/dev/null || true
+  pong_pid=""
+  # One statistics line per second; take the last full second.
+  line="$(grep -E ' 50% ' "$log" | tail -n 2 | head -n 1 | sed -E 's/^\[[0-9]+\] [0-9.]+ +//' || true)"
+  median="$(sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p' <<<"$line")"
+  printf '%-24s median %s us   (%s)\n' "ddsperf $mode:" "${median:-?}" "${line:-no output, see $log}"
+done

@@ -16,7 +16,9 @@ namespace grapple::bus::testing {
 
 using Clock = std::chrono::steady_clock;
 
-Child::Child(const std::string& program, const std::vector<std::string>& args) {
+Child::Child(const std::string& program, const std::vector<std::string>& args,
+             const std::vector<std::string>& env) {
+  std::vector<std::string> env_s = env;  // putenv keeps the pointer: copies live until exec
   int in[2];
   int out[2];
   if (pipe2(in, O_CLOEXEC) != 0 || pipe2(out, O_CLOEXEC) != 0) {
@@ -36,6 +38,7 @@ Child::Child(const std::string& program, const std::vector<std::string>& args) {
     if (getppid() != parent) _exit(127);  // the parent died before prctl
     dup2(in[0], STDIN_FILENO);
     dup2(out[1], STDOUT_FILENO);
+    for (std::string& e : env_s) putenv(e.data());
     execv(program.c_str(), argv.data());
     _exit(127);
   }

@@ -14,8 +14,10 @@ namespace grapple::bus::testing {
 
 class Child {
  public:
-  // Starts `program` (a path) with `args`. Throws std::runtime_error if it cannot.
-  Child(const std::string& program, const std::vector<std::string>& args);
+  // Starts `program` (a path) with `args` and extra environment entries "NAME=value".
+  // Throws std::runtime_error if it cannot.
+  Child(const std::string& program, const std::vector<std::string>& args,
+        const std::vector<std::string>& env = {});
   ~Child();
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;

@@ -79,6 +79,7 @@ class Conformance : public ::testing::TestWithParam<Pair> {
   std::string name_;
   int domain_ = 0;
   std::string run_;
+  friend class Overrides;
 };
 
 // Every message type, all fields, with empty, short and long sequences (and strings): 100k
@@ -261,6 +262,92 @@ INSTANTIATE_TEST_SUITE_P(VendorPairs, Conformance,
                                            Pair{Vendor::kCycloneDds, Vendor::kFastDds},
                                            Pair{Vendor::kFastDds, Vendor::kCycloneDds}),
                          pairName);
+
+// The user's vendor configuration replaces ours when set (bus.hpp "Transport defaults"): two
+// probes configured by the environment talk to each other, and a participant with our
+// defaults cannot see them.
+class Overrides : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    name_ = std::string(info->test_suite_name()) + "." + info->name();
+    domain_ = testing::testDomain(name_);
+    run_ = testing::testRunId(name_);
+    file_ = "/tmp/grapple-" + run_ + ".xml";
+  }
+  void TearDown() override { std::remove(file_.c_str()); }
+
+  void writeFile(const std::string& text) const {
+    FILE* f = std::fopen(file_.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+  }
+
+  // Probes configured by `env` reach each other; our default participant sees no writer.
+  void expectIsolatedPair(Vendor v, const std::string& env) {
+    const std::vector<std::string> common{"--dds", std::string(vendorName(v)), "--domain",
+                                          std::to_string(domain_), "--run-id", run_, "--topic",
+                                          std::string(kClock.name), "--count", "5"};
+    std::vector<std::string> read_args{"read"};
+    read_args.insert(read_args.end(), common.begin(), common.end());
+    std::vector<std::string> write_args{"write", "--go"};
+    write_args.insert(write_args.end(), common.begin(), common.end());
+    Child reader(probePath(), read_args, {env});
+    Child writer(probePath(), write_args, {env});
+    ParticipantOptions o;
+    o.vendor = v;
+    o.domain = domain_;
+    o.run_id = run_;
+    auto ours = Participant::open(o);
+    auto r = ours->createReader(kClock);
+    ASSERT_TRUE(Conformance::expectLine(reader, "MATCHED", 20s));
+    ASSERT_TRUE(Conformance::expectLine(writer, "MATCHED", 5s));
+    writer.writeLine("GO");
+    ASSERT_TRUE(Conformance::expectLine(reader, "OK 5", 20s));
+    EXPECT_EQ(r->matchedWriters(), 0) << "our default participant matched the user-configured writer";
+    msg::Clock c;
+    EXPECT_FALSE(r->take(c, 100ms));
+  }
+
+  std::string name_;
+  int domain_ = 0;
+  std::string run_;
+  std::string file_;
+};
+
+TEST_F(Overrides, CycloneDdsUriReplacesOurConfig) {
+  // Loopback like ours, plus a domain tag: tagged participants ignore untagged ones.
+  std::string peers;
+  for (int i = 0; i < 10; ++i) {
+    peers += fmt::format("<Peer address=\"127.0.0.1:{}\"/>", 7400 + 250 * domain_ + 10 + 2 * i);
+  }
+  writeFile(fmt::format(
+      "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\"/>"
+      "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+      "<ParticipantIndex>auto</ParticipantIndex><Peers>{}</Peers><Tag>user-config</Tag>"
+      "</Discovery></Domain></CycloneDDS>",
+      peers));
+  expectIsolatedPair(Vendor::kCycloneDds, "CYCLONEDDS_URI=file://" + file_);
+}
+
+TEST_F(Overrides, FastRtpsDefaultProfilesFileReplacesOurTransport) {
+  // Shared memory only: same-host Fast DDS peers meet, our UDP-only participant cannot.
+  writeFile(R"(<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor><transport_id>shm_only</transport_id><type>SHM</type></transport_descriptor>
+  </transport_descriptors>
+  <participant profile_name="grapple_test_shm" is_default_profile="true">
+    <rtps>
+      <userTransports><transport_id>shm_only</transport_id></userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+    </rtps>
+  </participant>
+</profiles>
+)");
+  expectIsolatedPair(Vendor::kFastDds, "FASTRTPS_DEFAULT_PROFILES_FILE=" + file_);
+}
 
 TEST(Vendors, UnknownNameListsValidOnes) {
   EXPECT_EQ(parseVendor("cyclonedds"), Vendor::kCycloneDds);

@@ -122,7 +122,8 @@ class Reader {
  public:
   virtual ~Reader() = default;
   // Takes the oldest unread sample into `out`. [blocks up to timeout; 0 = poll]
-  // [allocates: only when a sequence in `out` must grow] [thread-compatible]
+  // [allocates: in `out` only when a sequence or string must grow; the vendors allocate
+  // internally per received sample] [thread-compatible]
   // Returns false on time-out.
   virtual bool take(T& out, std::chrono::nanoseconds timeout) = 0;
   // Convenience around take().
