@@ -5,3 +5,8 @@ grapple_test(grapple_detumble_test
     duration_test.cpp
     pso_test.cpp
   DEPS grapple_detumble)
+
+# Replaces the global operator new, hence its own executable.
+grapple_test(grapple_detumble_alloc_test
+  SOURCES alloc_test.cpp
+  DEPS grapple_detumble)
