@@ -1,0 +1,38 @@
+#include "grapple/capture/from_scenario.hpp"
+
+namespace grapple::capture {
+
+Problem problemFromScenario(const scenario::Scenario& s) {
+  Problem p;
+  p.model = s.robot.model;
+  p.end_effector = s.robot.endEffector();
+  p.lower_rad = s.robot.lower_rad;
+  p.upper_rad = s.robot.upper_rad;
+  p.robot = s.robot.initialState();
+  p.start_time_s = 0.0;
+  p.target.time_s = 0.0;
+  p.target.p_T_I_m = s.target.p_T_I_m;
+  p.target.q_IT = s.target.q_IT;
+  p.target.v_T_I_m_s = s.target.v_T_I_m_s;
+  p.target.w_T_I_rad_s = s.target.w_T_I_rad_s;
+  p.target_model.mass_kg = s.estimate.mass.mass_kg;
+  p.target_model.I_T_kgm2 = s.estimate.mass.I_kgm2;
+  p.target_model.p_TG_T_m = s.target.p_TG_T_m;
+  p.target_model.u_n_T = s.target.u_n_T;
+  p.target_model.q_TG = s.target.q_TG;
+  p.contact_law = s.contact.law;
+  p.capture_time_s = s.capture.duration_s;
+  p.task = s.capture.task == scenario::TaskKind::kPose ? TaskMode::kPose : TaskMode::kPosition;
+  p.gain_rho = s.capture.optimize ? s.capture.gain_rho : 0.0;
+  p.approach_speed_m_s = s.capture.approach_speed_m_s;
+  p.sample_rate_hz = s.capture.plan_rate_hz;
+  return p;
+}
+
+PlannerOptions optionsFromScenario(const scenario::Scenario& s) {
+  PlannerOptions o;
+  if (s.capture.plan_rate_hz > 0.0) o.replan_min_interval_s = 1.0 / s.capture.plan_rate_hz;
+  return o;
+}
+
+}  // namespace grapple::capture

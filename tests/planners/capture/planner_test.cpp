@@ -1,0 +1,175 @@
+// The capture planner on the scenarios of capture.md §5 and on constructed cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "grapple/capture/from_scenario.hpp"
+#include "grapple/capture/iem_gradient.hpp"
+#include "grapple/capture/planner.hpp"
+#include "grapple/scenario/scenario.hpp"
+
+namespace grapple::capture {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+scenario::Scenario load(const char* name) {
+  return scenario::loadScenario(std::string(GRAPPLE_SOURCE_DIR "/scenarios/") + name);
+}
+
+void print(const char* label, const RunResult& r) {
+  std::printf("%s: status %s, q [", label, statusName(r.status));
+  for (int j = 0; j < r.capture_q_rad.size(); ++j) std::printf(" %.2f", r.capture_q_rad[j] / kDeg);
+  std::printf(" ] deg, M_ie %.4f kg, F %.1f N, v0 %.4f m/s, ee err %.3g m / %.3g deg, track %.3g m, "
+              "margin %.2f deg, null dist %.3g m\n",
+              r.iem_kg, r.fmax_n, r.v0_m_s, r.final_ee_error_m, r.final_ee_angle_error_rad / kDeg,
+              r.max_tracking_error_m, r.min_joint_margin_rad / kDeg, r.max_null_disturbance_m);
+}
+
+TEST(Planner, Zhang3dofReproducesPaper) {
+  const scenario::Scenario sc = load("zhang3dof.yaml");
+  const Problem p = problemFromScenario(sc);
+  const PlanResult r = plan(p);
+  print("optimized", r.optimized);
+  print("baseline ", r.baseline);
+  ASSERT_EQ(r.optimized.status, Status::kOk) << r.optimized.message;
+  ASSERT_EQ(r.baseline.status, Status::kOk) << r.baseline.message;
+  EXPECT_TRUE(r.planar);
+  EXPECT_EQ(r.task_rows, 2);
+  // capture.md §5: one full turn in 180 s, so the capture point is back at [2.5, 1.6, 0].
+  EXPECT_LT((r.grasp_pose_I.translation() - Eigen::Vector3d(2.5, 1.6, 0)).norm(), 1e-9);
+  EXPECT_LT(r.optimized.final_ee_error_m, 1e-3);
+  EXPECT_LT(r.baseline.final_ee_error_m, 1e-3);
+  const double iem_red = 1.0 - r.optimized.iem_kg / r.baseline.iem_kg;
+  const double f_red = 1.0 - r.optimized.fmax_n / r.baseline.fmax_n;
+  std::printf("IEM reduction %.1f %% (paper 77.5), force reduction %.1f %% (paper 57.9)\n", 100 * iem_red, 100 * f_red);
+  EXPECT_GE(iem_red, 0.75);
+  EXPECT_GE(f_red, 0.55);
+  // capture.md §5 "tried here": baseline near [-2.5, 90.5, -86.2] deg, M_ie ~ 5.8 kg; the
+  // self-motion minimum ~1.24 kg near [-17, 87, 17] deg (tolerances: a few degrees, 3 %).
+  EXPECT_NEAR(r.baseline.iem_kg, 5.8, 0.2);
+  EXPECT_NEAR(r.optimized.iem_kg, 1.24, 0.04);
+  const Eigen::Vector3d qb = r.baseline.capture_q_rad / kDeg, qo = r.optimized.capture_q_rad / kDeg;
+  EXPECT_LT((qb - Eigen::Vector3d(-2.5, 90.5, -86.2)).cwiseAbs().maxCoeff(), 3.0) << qb.transpose();
+  EXPECT_LT((qo - Eigen::Vector3d(-17, 87, 17)).cwiseAbs().maxCoeff(), 5.0) << qo.transpose();
+  EXPECT_GT(r.optimized.min_joint_margin_rad, 0.0);
+  EXPECT_GT(r.baseline.min_joint_margin_rad, 0.0);
+  // v0 from the planned final velocity: the approach speed relative to the grasp point.
+  // (the 1e-4 allows the error feedback in the last step)
+  EXPECT_NEAR(r.optimized.v0_m_s, 0.2, 1e-4);
+  EXPECT_NEAR(r.baseline.v0_m_s, 0.2, 1e-4);
+  // The trajectory is sampled at the plan rate and densely over the final approach, and ends
+  // at the capture configuration.
+  const Trajectory& tr = r.optimized.trajectory;
+  ASSERT_GE(tr.t_s.size(), 181u);
+  EXPECT_DOUBLE_EQ(tr.t_s.front(), 0.0);
+  EXPECT_NEAR(tr.t_s.back(), 180.0, 1e-9);
+  EXPECT_LT((tr.q_rad.rightCols<1>() - r.optimized.capture_q_rad).norm(), 1e-15);
+  EXPECT_LT((tr.q_rad.leftCols<1>() - p.robot.theta_rad).norm(), 1e-15);
+}
+
+// Gain 0 and gain > 0 track the path to round-off, and the null-space increment alone moves
+// the end-effector by less than 1e-6 m per step (measured by forward kinematics, not assumed).
+TEST(Planner, NullSpaceDoesNotDisturbTheTask) {
+  for (const char* file : {"zhang3dof.yaml", "wang7dof-20.yaml"}) {
+    const scenario::Scenario sc = load(file);
+    Problem p = problemFromScenario(sc);
+    p.task = TaskMode::kPosition;
+    Planner planner(p.model);
+    for (double rho : {0.0, 0.03, 0.3}) {
+      const RunResult r = planner.run(p, rho, /*measure_null_disturbance=*/true);
+      print(file, r);
+      EXPECT_EQ(r.status, Status::kOk) << r.message;
+      EXPECT_LT(r.max_tracking_error_m, 1e-5) << file << " rho " << rho;
+      EXPECT_LT(r.final_ee_error_m, 1e-5) << file << " rho " << rho;
+      EXPECT_LT(r.max_null_disturbance_m, 1e-6) << file << " rho " << rho;
+      if (rho == 0.0) {
+        EXPECT_EQ(r.max_null_disturbance_m, 0.0);
+      } else {
+        EXPECT_GT(r.max_null_disturbance_m, 0.0);  // the term is active
+      }
+    }
+  }
+}
+
+// The finite-difference gradient gives the same plan as the analytic one.
+TEST(Planner, GradientMethodsAgreeOnThePlan) {
+  const scenario::Scenario sc = load("zhang3dof.yaml");
+  const Problem p = problemFromScenario(sc);
+  PlannerOptions fd;
+  fd.gradient = GradientMethod::kCentralDifference;
+  const RunResult a = Planner(p.model).run(p, p.gain_rho);
+  const RunResult b = Planner(p.model, fd).run(p, p.gain_rho);
+  EXPECT_LT((a.capture_q_rad - b.capture_q_rad).norm(), 1e-5);
+  EXPECT_NEAR(a.iem_kg, b.iem_kg, 1e-6);
+}
+
+// A limit between the start and the IEM optimum: the optimized run stops at the limit
+// (never beyond it), still tracks the path, and still lowers the IEM.
+TEST(Planner, JointLimitsAreNeverLeft) {
+  scenario::Scenario sc = load("zhang3dof.yaml");
+  Problem p = problemFromScenario(sc);
+  p.upper_rad[2] = -30.0 * kDeg;  // optimum is near +17 deg; the baseline ends near -86 deg
+  Planner planner(p.model);
+  const RunResult r = planner.run(p, p.gain_rho);
+  const RunResult b = planner.run(p, 0.0);
+  print("limited  ", r);
+  EXPECT_EQ(r.status, Status::kOk) << r.message;
+  EXPECT_GE(r.min_joint_margin_rad, 0.0);
+  EXPECT_LE(r.trajectory.q_rad.row(2).maxCoeff(), p.upper_rad[2]);
+  EXPECT_GT(r.capture_q_rad[2], p.upper_rad[2] - 12.0 * kDeg);  // pushed up against the barrier
+  EXPECT_LT(r.final_ee_error_m, 1e-3);
+  EXPECT_LT(r.iem_kg, b.iem_kg);
+  // A task that needs a joint beyond its limit: held there, reported, no crash.
+  Problem q = problemFromScenario(sc);
+  q.lower_rad[1] = 120.0 * kDeg;  // theta2 must fall to ~90 deg
+  const RunResult c = planner.run(q, 0.0);
+  EXPECT_EQ(c.status, Status::kJointLimit);
+  EXPECT_GE(c.trajectory.q_rad.row(1).minCoeff(), q.lower_rad[1]);
+}
+
+// The scenario's gain (0.03, the zhang3dof value) is too small for this robot in 23.6 s: the
+// IEM gradient is ~10x smaller (24 kg target). rho = 3 reaches the joint-limit barrier
+// (docs/capture.md has the gain sweep).
+TEST(Planner, Wang7dofPositionTask) {
+  const scenario::Scenario sc = load("wang7dof-20.yaml");
+  Problem p = problemFromScenario(sc);
+  p.task = TaskMode::kPosition;
+  p.gain_rho = 3.0;
+  const PlanResult r = plan(p);
+  print("wang pos opt ", r.optimized);
+  print("wang pos base", r.baseline);
+  ASSERT_EQ(r.optimized.status, Status::kOk) << r.optimized.message;
+  ASSERT_EQ(r.baseline.status, Status::kOk) << r.baseline.message;
+  EXPECT_FALSE(r.planar);
+  EXPECT_EQ(r.redundancy, 4);
+  const double red = 1.0 - r.optimized.iem_kg / r.baseline.iem_kg;
+  std::printf("wang7dof position: IEM reduction %.1f %%, force reduction %.1f %%\n", 100 * red,
+              100 * (1.0 - r.optimized.fmax_n / r.baseline.fmax_n));
+  EXPECT_GE(red, 0.5);
+  EXPECT_LT(r.optimized.final_ee_error_m, 1e-3);
+  EXPECT_LT(r.baseline.final_ee_error_m, 1e-3);
+  EXPECT_GT(r.optimized.min_joint_margin_rad, 0.0);
+}
+
+TEST(Planner, Wang7dofPoseTask) {
+  const scenario::Scenario sc = load("wang7dof-20.yaml");
+  Problem p = problemFromScenario(sc);
+  p.task = TaskMode::kPose;
+  const PlanResult r = plan(p);
+  print("wang pose opt ", r.optimized);
+  print("wang pose base", r.baseline);
+  ASSERT_EQ(r.optimized.status, Status::kOk) << r.optimized.message;
+  EXPECT_EQ(r.redundancy, 1);
+  EXPECT_LT(r.optimized.final_ee_angle_error_rad, 1.0 * kDeg);
+  EXPECT_LT(r.baseline.final_ee_angle_error_rad, 1.0 * kDeg);
+  EXPECT_LT(r.optimized.final_ee_error_m, 1e-3);
+  const double red = 1.0 - r.optimized.iem_kg / r.baseline.iem_kg;
+  std::printf("wang7dof pose: IEM reduction %.1f %%, force reduction %.1f %%\n", 100 * red,
+              100 * (1.0 - r.optimized.fmax_n / r.baseline.fmax_n));
+  EXPECT_GE(red, 0.0);
+}
+
+}  // namespace
+}  // namespace grapple::capture
