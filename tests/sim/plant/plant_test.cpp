@@ -1,0 +1,441 @@
+// The Bullet plant against independent computations: conservation laws without external
+// forces, Euler's torque-free solution, the model's forward dynamics, an elastic impact, the
+// paper's Table 3 (capture.md §5) through the full-dynamics impact experiment, the latch, bad
+// commands, joint limits and the digest.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <grapple/contact/contact_law.hpp>
+#include <grapple/model/model.hpp>
+#include <grapple/plant/impact_experiment.hpp>
+#include <grapple/plant/plant.hpp>
+#include <grapple/scenario/impact_prediction.hpp>
+#include <grapple/scenario/scenario.hpp>
+#include <random>
+
+namespace grapple::plant {
+namespace {
+
+std::string scenarioPath(const std::string& name) { return std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/" + name + ".yaml"; }
+const double kDeg = M_PI / 180.0;
+
+// Moves the target far away so the robot runs alone.
+void parkTarget(Plant& p, const Eigen::Vector3d& w = Eigen::Vector3d::Zero(),
+                const Eigen::Quaterniond& q = Eigen::Quaterniond::Identity()) {
+  p.setTargetState(Eigen::Vector3d(100, 100, 100), q, Eigen::Vector3d::Zero(), w);
+}
+
+// Smooth internal joint torques (no external force on the system): a sinusoid on every joint
+// plus a spring-damper about the scenario's configuration that keeps the joints off their limits.
+Actuation wiggle(Plant& p, double amp) {
+  const model::Model& m = p.model();
+  const double t = p.time_s();
+  const model::State& st = p.robot().state;
+  const Eigen::VectorXd& theta0 = p.scenario().robot.theta0_rad;
+  Actuation a;
+  a.joint_torque_Nm.resize(m.nj());
+  for (int j = 0; j < m.nj(); ++j) {
+    a.joint_torque_Nm[j] = amp * (std::sin((0.7 + 0.3 * j) * t + j) - 2.0 * (st.theta_rad[j] - theta0[j]) -
+                                  1.0 * st.theta_dot_rad_s[j]);
+  }
+  return a;
+}
+
+// Magnitudes the drift is relative to: sum over bodies of |m v_c| (and the target's when
+// included), and of |I w| + |(c - com) x m v_c|; the largest body distance from the CoM.
+struct Scales {
+  double P = 0, L = 0, length = 0;
+};
+void accumulateScales(const model::Model& m, const model::State& s, const Eigen::Vector3d& com, Scales& sc,
+                      const TargetMeasurement* t = nullptr, double m_t = 0, const Eigen::Matrix3d* I_t = nullptr) {
+  model::Data d(m);
+  model::forwardKinematics(m, d, s);
+  double P = 0, L = 0;
+  for (int i = 0; i < m.bodyCount(); ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const model::Inertia& in = m.body(i).inertia;
+    const Eigen::Vector3d w = d.V[k].tail<3>();
+    const Eigen::Vector3d v_c = d.V[k].head<3>() + w.cross(d.c_I[k] - s.p_B_I);
+    P += in.mass_kg * v_c.norm();
+    L += (d.R_I[k] * in.I_c_kgm2 * d.R_I[k].transpose() * w).norm() + ((d.c_I[k] - com).cross(in.mass_kg * v_c)).norm();
+    sc.length = std::max(sc.length, (d.c_I[k] - com).norm());
+  }
+  if (t) {
+    P += m_t * t->v_T_I.norm();
+    L += (t->X_IT.linear() * *I_t * t->X_IT.linear().transpose() * t->w_T_I).norm() +
+         ((t->X_IT.translation() - com).cross(m_t * t->v_T_I)).norm();
+  }
+  sc.P = std::max(sc.P, P);
+  sc.L = std::max(sc.L, L);
+}
+
+struct Drift {
+  double com = 0, P = 0, L = 0;
+  Scales scale;
+};
+
+Drift runConservation(Plant& p, double duration_s, double dt, double amp) {
+  const model::Model& m = p.model();
+  Drift d;
+  const RobotMeasurement r0 = p.robot();
+  const double t0 = p.time_s();
+  const double m_t = p.scenario().target.truth.mass_kg;
+  const Eigen::Matrix3d I_t = p.scenario().target.truth.I_kgm2;
+  while (p.time_s() < t0 + duration_s - 1e-9) {
+    p.setActuation(wiggle(p, amp));
+    EXPECT_TRUE(p.step(dt)) << p.fault();
+    const RobotMeasurement& r = p.robot();
+    d.com = std::max(d.com, (r.com_I - r0.com_I).norm());
+    d.P = std::max(d.P, (r.P_I - r0.P_I).norm());
+    d.L = std::max(d.L, (r.L_I - r0.L_I).norm());
+    if (p.latched()) {
+      const TargetMeasurement t = p.target();
+      accumulateScales(m, r.state, r.com_I, d.scale, &t, m_t, &I_t);
+    } else {
+      accumulateScales(m, r.state, r.com_I, d.scale);
+    }
+  }
+  return d;
+}
+
+scenario::Scenario wang() { return scenario::loadScenario(scenarioPath("wang7dof-20")); }
+scenario::Scenario zhang() { return scenario::loadScenario(scenarioPath("zhang3dof")); }
+
+TEST(PlantConservation, RobotAloneConservesCentreOfMassAndMomentum) {
+  const scenario::Scenario s = wang();
+  Plant p(s);
+  parkTarget(p);
+  const Drift d = runConservation(p, 20.0, 1e-3, 1.0);
+  std::printf("robot alone, 20 s at 1 kHz: com drift %.3g m (scale %.3g m), P %.3g (scale %.3g), L %.3g (scale %.3g); "
+              "largest projection correction per step: P %.3g, L %.3g, com %.3g\n",
+              d.com, d.scale.length, d.P, d.scale.P, d.L, d.scale.L, p.maxCorrection().linear_N_s,
+              p.maxCorrection().angular_N_m_s, p.maxCorrection().com_m);
+  ASSERT_EQ(p.jointLimitHits(), 0u);  // limit stops are tested elsewhere
+  ASSERT_GT(d.scale.P, 1.0);           // the arm really moved
+  EXPECT_LT(d.com, 1e-6 * d.scale.length);
+  EXPECT_LT(d.P, 1e-6 * d.scale.P);
+  EXPECT_LT(d.L, 1e-6 * d.scale.L);
+}
+
+// What the projection removes: Bullet's own drift, first order in dt (halving dt halves it).
+// And the corrections themselves are that per-step error: second order per step.
+TEST(PlantConservation, BulletDriftIsFirstOrderAndTheProjectionOnlyRemovesIt) {
+  const scenario::Scenario s = wang();
+  double drift_P[2], corr[2];
+  for (int i = 0; i < 2; ++i) {
+    const double dt = i == 0 ? 2e-3 : 1e-3;
+    PlantOptions raw;
+    raw.conserve_momentum = false;
+    raw.dt_s = dt;
+    Plant p(s, raw);
+    parkTarget(p);
+    const Drift d = runConservation(p, 4.0, dt, 1.0);
+    ASSERT_EQ(p.jointLimitHits(), 0u);
+    drift_P[i] = d.P / d.scale.P;
+    PlantOptions proj;
+    proj.dt_s = dt;
+    Plant q(s, proj);
+    parkTarget(q);
+    runConservation(q, 4.0, dt, 1.0);
+    corr[i] = q.maxCorrection().linear_N_s / d.scale.P;
+    std::printf("dt %.0e: raw Bullet momentum drift %.3g relative; largest projection correction %.3g relative\n", dt,
+                drift_P[i], corr[i]);
+  }
+  EXPECT_GT(drift_P[0] / drift_P[1], 1.5);
+  EXPECT_LT(drift_P[0] / drift_P[1], 3.0);
+  EXPECT_GT(corr[0] / corr[1], 3.0);  // O(dt^2) per step
+  EXPECT_LT(corr[1], 1e-4);
+}
+
+TEST(PlantConservation, LatchedSystemConservesCentreOfMassAndMomentum) {
+  const scenario::Scenario s = zhang();
+  Plant p(s);
+  setUpImpact(p, Eigen::Vector3d(0, 90, -90) * kDeg, 0.2, 1e-7);
+  while (!p.latched() && p.time_s() < 0.1) ASSERT_TRUE(p.step(1e-3));
+  ASSERT_TRUE(p.latched());
+  const Drift d = runConservation(p, 20.0, 1e-3, 20.0);
+  std::printf("robot + latched target, 20 s at 1 kHz: com drift %.3g m (scale %.3g m), P %.3g (scale %.3g), L %.3g "
+              "(scale %.3g); largest correction P %.3g L %.3g\n",
+              d.com, d.scale.length, d.P, d.scale.P, d.L, d.scale.L, p.maxCorrection().linear_N_s,
+              p.maxCorrection().angular_N_m_s);
+  ASSERT_GT(d.scale.P, 1.0);
+  EXPECT_LT(d.com, 1e-6 * d.scale.length);
+  EXPECT_LT(d.P, 1e-6 * d.scale.P);
+  EXPECT_LT(d.L, 1e-6 * d.scale.L);
+}
+
+// Torque-free axisymmetric body I = diag(A, A, C): in the body frame w3 is constant and
+// (w1, w2) turns at Omega = (C - A)/A w3 (Euler's equations).
+TEST(PlantTarget, TorqueFreeAxisymmetricBodyMatchesEulersSolution) {
+  for (bool project : {true, false}) {
+    double worst[2];
+    for (int i = 0; i < 2; ++i) {
+      scenario::Scenario s = wang();
+      const double A = 8.0, C = 14.0;
+      s.target.truth.I_kgm2 = Eigen::Vector3d(A, A, C).asDiagonal();
+      PlantOptions o;
+      o.conserve_momentum = project;
+      o.dt_s = i == 0 ? 1e-3 : 5e-4;
+      Plant p(s, o);
+      const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+      const Eigen::Vector3d w0_T(0.2, 0.0, 0.5);
+      parkTarget(p, q0 * w0_T, q0);
+      const double Omega = (C - A) / A * w0_T.z();
+      worst[i] = 0;
+      while (p.time_s() < 20.0 - 1e-9) {
+        ASSERT_TRUE(p.step(1e-2));
+        const TargetMeasurement& t = p.target();
+        const Eigen::Vector3d w_T = t.X_IT.linear().transpose() * t.w_T_I;
+        const double tt = p.time_s();
+        const Eigen::Vector3d exact(0.2 * std::cos(Omega * tt), 0.2 * std::sin(Omega * tt), 0.5);
+        worst[i] = std::max(worst[i], (w_T - exact).norm() / 0.2);
+      }
+    }
+    std::printf("axisymmetric torque-free body, 20 s (projection %s): worst body-rate error / |w_perp| %.3g at 1 kHz, "
+                "%.3g at 2 kHz\n", project ? "on" : "off", worst[0], worst[1]);
+    // Bullet integrates the attitude to first order: a small phase error that halves with dt.
+    EXPECT_LT(worst[0], 5e-3);
+    EXPECT_GT(worst[0] / worst[1], 1.6);
+  }
+}
+
+TEST(PlantTarget, TorqueFreeAsymmetricBodyConservesEnergyAndAngularMomentum) {
+  scenario::Scenario s = wang();
+  const Eigen::Matrix3d I = Eigen::Vector3d(8.4, 12.18, 12.84).asDiagonal();
+  s.target.truth.I_kgm2 = I;
+  Plant p(s);
+  const Eigen::Vector3d w0(0.3, 0.05, 0.2);
+  parkTarget(p, w0);
+  const double E0 = 0.5 * w0.dot(I * w0);
+  const Eigen::Vector3d L0 = I * w0;
+  double dE = 0, dL = 0;
+  while (p.time_s() < 20.0 - 1e-9) {
+    ASSERT_TRUE(p.step(1e-2));
+    const TargetMeasurement& t = p.target();
+    const Eigen::Matrix3d R = t.X_IT.linear();
+    const Eigen::Vector3d L = R * I * R.transpose() * t.w_T_I;
+    const Eigen::Vector3d w_T = R.transpose() * t.w_T_I;
+    dE = std::max(dE, std::abs(0.5 * w_T.dot(I * w_T) - E0) / E0);
+    dL = std::max(dL, (L - L0).norm() / L0.norm());
+  }
+  std::printf("asymmetric torque-free body, 20 s: energy drift %.3g, angular momentum drift %.3g (relative)\n", dE, dL);
+  EXPECT_LT(dE, 1e-4);
+  EXPECT_LT(dL, 1e-6);
+}
+
+TEST(PlantDynamics, JointAccelerationsMatchTheModelsForwardDynamics) {
+  for (const char* name : {"zhang3dof", "wang7dof-20"}) {
+    const scenario::Scenario s = scenario::loadScenario(scenarioPath(name));
+    const model::Model& m = *s.robot.model;
+    model::Data d(m);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double worst = 0;
+    for (int trial = 0; trial < 10; ++trial) {
+      PlantOptions o;
+      o.dt_s = 1e-4;
+      o.conserve_momentum = false;
+      Plant p(s, o);
+      parkTarget(p);
+      model::State st = s.robot.initialState();
+      st.w_B_I = 0.1 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+      st.v_B_I = 0.1 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+      for (int j = 0; j < m.nj(); ++j) {
+        st.theta_rad[j] = 1.5 * u(rng);
+        st.theta_dot_rad_s[j] = 0.5 * u(rng);
+      }
+      p.setRobotState(st);
+      Actuation a;
+      a.joint_torque_Nm = Eigen::VectorXd::NullaryExpr(m.nj(), [&] { return 5.0 * u(rng); });
+      a.base_force_I_N = Eigen::Vector3d(u(rng), u(rng), u(rng));
+      a.base_torque_I_Nm = Eigen::Vector3d(u(rng), u(rng), u(rng));
+      p.setActuation(a);
+      Eigen::VectorXd tau(m.nv());
+      tau << a.base_force_I_N, a.base_torque_I_Nm, a.joint_torque_Nm;
+      ASSERT_TRUE(model::forwardDynamics(m, d, st, tau));
+      const Eigen::VectorXd qdd_model = d.phi_ddot.tail(m.nj());
+      ASSERT_TRUE(p.step(o.dt_s));
+      const Eigen::VectorXd qdd_plant = (p.robot().state.theta_dot_rad_s - st.theta_dot_rad_s) / o.dt_s;
+      worst = std::max(worst, (qdd_plant - qdd_model).norm() / qdd_model.norm());
+    }
+    std::printf("%s: plant vs model joint accelerations, worst relative difference %.3g\n", name, worst);
+    EXPECT_LT(worst, 1e-6) << name;
+  }
+}
+
+// Table 3 of capture.md §5: numerical column within 3.5 %.
+TEST(PlantImpact, ReproducesThePapersTable3) {
+  const scenario::Scenario s = zhang();
+  struct Row {
+    Eigen::Vector3d deg;
+    double fmax_kn;
+  };
+  for (const Row& row : {Row{{36, 30, -4}, 0.844}, Row{{0, 90, -90}, 1.861}, Row{{46, -45, 0}, 3.119}}) {
+    const ImpactExperimentResult r = runImpactExperiment(s, row.deg * kDeg, s.contact.law, 0.2);
+    std::printf("[%g, %g, %g]: F_max %.4g N (paper %.4g N, model exact %.4g N), duration %.3g ms, impulse %.4g N s, "
+                "v0 %.5g m/s (model %.5g), IEM %.4g kg, %llu sub-steps\n",
+                row.deg.x(), row.deg.y(), row.deg.z(), r.fmax_n, 1e3 * row.fmax_kn, r.fmax_model_exact_n,
+                1e3 * r.contact_duration_s, r.impulse_n_s, r.v0_m_s, r.v0_model_m_s, r.iem_kg,
+                static_cast<unsigned long long>(r.substeps));
+    ASSERT_TRUE(r.separated);
+    EXPECT_NEAR(r.fmax_n, 1e3 * row.fmax_kn, 0.035 * 1e3 * row.fmax_kn);
+    EXPECT_NEAR(r.v0_m_s, r.v0_model_m_s, 1e-4 * r.v0_model_m_s);
+  }
+}
+
+// Multibody peak vs the reduced model's exact peak (peakForceExact with the IEM), every model.
+TEST(PlantImpact, AgreesWithTheReducedModelForEveryDampingModel) {
+  const scenario::Scenario s = zhang();
+  double worst = 0;
+  for (const Eigen::Vector3d deg : {Eigen::Vector3d(36, 30, -4), Eigen::Vector3d(0, 90, -90), Eigen::Vector3d(46, -45, 0)}) {
+    for (contact::DampingModel dm : contact::kAllDampingModels) {
+      for (double c_r : {0.9, 0.5}) {
+        contact::ContactLaw law = s.contact.law;
+        law.model = dm;
+        law.restitution = c_r;
+        const ImpactExperimentResult r = runImpactExperiment(s, deg * kDeg, law, 0.2);
+        ASSERT_TRUE(r.separated);
+        const double rel = std::abs(r.fmax_n - r.fmax_model_exact_n) / r.fmax_model_exact_n;
+        worst = std::max(worst, rel);
+        EXPECT_LT(rel, 0.02) << contact::dampingModelName(dm) << " c_r " << c_r << " at " << deg.transpose()
+                             << ": plant " << r.fmax_n << " N, model " << r.fmax_model_exact_n << " N";
+      }
+    }
+  }
+  std::printf("worst plant vs reduced-model peak force over 3 configurations x 8 models x 2 c_r: %.3g\n", worst);
+}
+
+// c_r = 1: the law is elastic (f = 0) and the relative normal speed comes back.
+TEST(PlantImpact, ElasticImpactReturnsTheRelativeNormalSpeed) {
+  const scenario::Scenario s = zhang();
+  contact::ContactLaw law = s.contact.law;
+  law.restitution = 1.0;
+  const ImpactExperimentResult r = runImpactExperiment(s, Eigen::Vector3d(0, 90, -90) * kDeg, law, 0.2);
+  ASSERT_TRUE(r.separated);
+  std::printf("elastic: v0 %.6g m/s, exit %.6g m/s, impulse %.5g N s vs 2 M_ie v0 = %.5g N s\n", r.v0_m_s,
+              r.exit_rate_m_s, r.impulse_n_s, 2 * r.iem_kg * r.v0_m_s);
+  EXPECT_NEAR(-r.exit_rate_m_s, r.v0_m_s, 2e-3 * r.v0_m_s);
+  EXPECT_NEAR(r.impulse_n_s, 2 * r.iem_kg * r.v0_m_s, 0.01 * 2 * r.iem_kg * r.v0_m_s);
+}
+
+TEST(PlantLatch, ClosesAtMaximumCompressionAndHoldsTheRelativePose) {
+  const scenario::Scenario s = zhang();
+  Plant p(s);
+  setUpImpact(p, Eigen::Vector3d(0, 90, -90) * kDeg, 0.2, 1e-7);
+  while (!p.latched() && p.time_s() < 0.1) ASSERT_TRUE(p.step(1e-3));
+  ASSERT_TRUE(p.capture().has_value());
+  const CaptureRecord& c = *p.capture();
+  ASSERT_EQ(p.episodes().size(), 1u);
+  const ContactEpisode& e = p.episodes().front();
+  EXPECT_TRUE(e.ended_by_latch);
+  // At the latch d_dot has just crossed zero: within one sub-step of deceleration of v0.
+  EXPECT_LE(e.exit_rate_m_s, 0.0);
+  EXPECT_GT(e.exit_rate_m_s, -0.02 * e.onset_velocity_m_s);
+  EXPECT_GT(e.peak_force_n, 0.0);
+  EXPECT_NEAR(c.time_s, e.end_time_s, 1e-12);
+  // Joint torques for 2 s: the grasp frame stays where it was in the end-effector frame.
+  double worst_p = 0, worst_R = 0;
+  while (p.time_s() < c.time_s + 2.0) {
+    p.setActuation(wiggle(p, 20.0));
+    ASSERT_TRUE(p.step(1e-3));
+    const Eigen::Isometry3d X_EG = p.robot().X_IE.inverse() * p.target().X_IG;
+    worst_p = std::max(worst_p, (X_EG.translation() - c.X_EG.translation()).norm());
+    worst_R = std::max(worst_R, Eigen::AngleAxisd(X_EG.linear() * c.X_EG.linear().transpose()).angle());
+  }
+  std::printf("latched 2 s: grasp-in-ee drift %.3g m, %.3g rad\n", worst_p, worst_R);
+  EXPECT_LT(worst_p, 1e-4);
+  EXPECT_LT(worst_R, 1e-4);
+}
+
+TEST(PlantLatch, DisabledLatchLetsTheBodiesSeparate) {
+  scenario::Scenario s = zhang();
+  s.contact.latch = false;
+  Plant p(s);
+  setUpImpact(p, Eigen::Vector3d(0, 90, -90) * kDeg, 0.2, 1e-7);
+  while (p.time_s() < 0.05) ASSERT_TRUE(p.step(1e-3));
+  EXPECT_FALSE(p.latched());
+  ASSERT_EQ(p.episodes().size(), 1u);
+  EXPECT_FALSE(p.episodes().front().active);
+  EXPECT_GT(p.contact().gap_m, 0.0);
+}
+
+TEST(PlantCommands, RejectsNaNAndWrongJointCountAndKeepsThePreviousActuation) {
+  const scenario::Scenario s = wang();
+  Plant p(s);
+  Actuation good;
+  good.joint_torque_Nm = Eigen::VectorXd::Constant(7, 0.25);
+  p.setActuation(good);
+  Actuation nan = good;
+  nan.joint_torque_Nm[2] = std::nan("");
+  try {
+    p.setActuation(nan);
+    ADD_FAILURE() << "NaN accepted";
+  } catch (const PlantError& e) {
+    EXPECT_NE(std::string(e.what()).find("joint_torque_Nm[2]"), std::string::npos) << e.what();
+  }
+  Actuation inf = good;
+  inf.base_torque_I_Nm.y() = INFINITY;
+  EXPECT_THROW(p.setActuation(inf), PlantError);
+  Actuation shorter;
+  shorter.joint_torque_Nm = Eigen::VectorXd::Zero(3);
+  try {
+    p.setActuation(shorter);
+    ADD_FAILURE() << "wrong joint count accepted";
+  } catch (const PlantError& e) {
+    EXPECT_NE(std::string(e.what()).find("3 values"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("7 joints"), std::string::npos) << e.what();
+  }
+  ASSERT_TRUE(p.step(1e-3));
+  EXPECT_EQ(p.robot().tau_applied_Nm, good.joint_torque_Nm);
+}
+
+TEST(PlantLimits, JointLimitIsEnforcedAndReported) {
+  const scenario::Scenario s = wang();
+  Plant p(s);
+  parkTarget(p);
+  Actuation a;
+  a.joint_torque_Nm = Eigen::VectorXd::Zero(7);
+  a.joint_torque_Nm[6] = 2.0;  // the wrist roll, pushed into its upper limit
+  p.setActuation(a);
+  double worst_over = 0;
+  while (p.time_s() < 10.0) {
+    ASSERT_TRUE(p.step(1e-3));
+    worst_over = std::max(worst_over, p.robot().state.theta_rad[6] - s.robot.upper_rad[6]);
+  }
+  std::printf("joint 7 pushed into its limit: worst overshoot %.3g rad\n", worst_over);
+  EXPECT_LT(worst_over, 1e-2);
+  EXPECT_EQ(p.robot().at_limit[6], 1);
+  EXPECT_EQ(p.robot().at_limit[0], 0);
+  EXPECT_GE(p.jointLimitHits(), 1u);
+}
+
+std::string runDigest(double torque) {
+  const scenario::Scenario s = wang();
+  Plant p(s);
+  Digest d;
+  Actuation a;
+  a.joint_torque_Nm = Eigen::VectorXd::Constant(7, torque);
+  p.setActuation(a);
+  for (int k = 0; k < 200; ++k) {
+    p.step(1e-2);
+    const RobotMeasurement& r = p.robot();
+    for (int j = 0; j < 7; ++j) d.add(r.state.theta_rad[j]);
+    d.add(p.target().w_T_I.x());
+  }
+  return d.hex();
+}
+
+TEST(PlantDigest, EqualRunsGiveEqualDigestsAndDifferentRunsDiffer) {
+  EXPECT_EQ(runDigest(0.1), runDigest(0.1));
+  EXPECT_NE(runDigest(0.1), runDigest(0.1 + 1e-12));
+  Digest a, b;
+  a.add(1.0);
+  b.add(-1.0);
+  EXPECT_NE(a.value(), b.value());
+  Digest empty;
+  EXPECT_EQ(empty.hex(), "cbf29ce484222325");  // FNV-1a 64 offset basis
+}
+
+}  // namespace
+}  // namespace grapple::plant
