@@ -168,8 +168,8 @@ TEST(BulletWorld, SteppedMotionConservesMomentumAndFollowsTheMomentumBaseTwist) 
     // base twist after 2 s of torque-driven motion = the twist momentum conservation gives
     EXPECT_LT(fine.second, 1e-3) << name;
     EXPECT_LT(fine.second, 0.5 * coarse.second + 1e-9) << name << " coarse " << coarse.second << " fine " << fine.second;
-    std::printf("%s: momentum error %.3g (dt 2e-3) %.3g (dt 5e-4); base twist error %.3g / %.3g\n", name.c_str(),
-                coarse.first, fine.first, coarse.second, fine.second);
+    std::printf("%s: momentum error %.3g (dt 2e-3) %.3g (dt 5e-4) of |P|+|L| %.3g; base twist error %.3g / %.3g\n",
+                name.c_str(), coarse.first, fine.first, hscale, coarse.second, fine.second);
   }
 }
 
