@@ -12,5 +12,6 @@ extern "C" void onSignal(int) { g_stop.store(true); }
 int main(int argc, char** argv) {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  std::signal(SIGPIPE, SIG_IGN);  // `echo ... | head -1`: a failed write ends the loop instead
   return grapple::monitor::monitorMain(argc, argv, g_stop);
 }

@@ -47,6 +47,7 @@ int runEcho(SampleSource& source, const Options& o, RunContext& ctx) {
         ctx.out << toYaml(value, yaml) << "---\n";
       }
       ctx.out.flush();  // a pipe reader (tests, grep) sees each sample when it arrives
+      if (!ctx.out) return kExitOk;  // reader went away (`| head -1`): done, not an error
       ++received;
       if (o.count && received >= *o.count) return kExitOk;
     } else if (o.timeout_s && ctx.now_s() - last_s >= *o.timeout_s) {
@@ -89,6 +90,7 @@ int runHz(SampleSource& source, const Options& o, RunContext& ctx) {
                                  r->rate_hz, r->min_s, r->max_s, r->std_s, r->window + 1);
         }
         ctx.out.flush();
+        if (!ctx.out) return kExitOk;
         ++reports;
         if (o.count && reports >= *o.count) return kExitOk;
       }

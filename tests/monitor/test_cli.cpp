@@ -182,6 +182,26 @@ TEST(Loops, EchoJsonLinesWithField) {
   EXPECT_EQ(h.out.str(), "0\n1\n2\n");
 }
 
+TEST(Loops, EchoFieldIndexPastARealArrayThrows) {
+  Harness h;
+  msg::RobotState r;
+  r.q_rad = {1.0, 2.0};
+  FakeSource src(h.clock, {{100.1, toJson(r)}});
+  Options o = echoOptions();
+  o.topic = &resolveTopic("robot_state");
+  o.field = FieldPath::parse("q_rad.5");
+  o.field->validate(defaultSampleJson(*o.topic));  // passes: size unknown before data
+  EXPECT_THROW(runEcho(src, o, h.ctx), FieldError);
+}
+
+TEST(Loops, EchoEndsWhenTheOutputCloses) {
+  Harness h;
+  FakeSource src(h.clock, statusSamples(5, 100.1, 0.1));
+  h.out.setstate(std::ios::badbit);  // what a closed pipe does to std::cout
+  EXPECT_EQ(runEcho(src, echoOptions(), h.ctx), kExitOk);
+  EXPECT_LT(h.clock, 100.15);  // returned after the first sample, did not drain the rest
+}
+
 TEST(Loops, EchoTimeoutExitsTwoAfterSilence) {
   Harness h;
   FakeSource src(h.clock, statusSamples(2, 100.2, 0.2));
