@@ -80,6 +80,7 @@ class Conformance : public ::testing::TestWithParam<Pair> {
   int domain_ = 0;
   std::string run_;
   friend class Overrides;
+  friend class Crowd_TwelveMixedParticipantsAllDiscovered_Test;
 };
 
 // Every message type, all fields, with empty, short and long sequences (and strings): 100k
@@ -254,6 +255,42 @@ TEST_P(Conformance, DiscoveryReportsRemoteEndpoints) {
   EXPECT_TRUE(found->qos.transient_local);
   EXPECT_EQ(found->participant_guid.size(), 24u);
   EXPECT_EQ(found->participant_name, "probe");
+}
+
+// A dozen participants of both vendors on one host and domain (more than Cyclone's default
+// 10 participant indices), started interleaved: every observer discovers every writer.
+TEST(Crowd, TwelveMixedParticipantsAllDiscovered) {
+  const std::string name = "Crowd.TwelveMixedParticipantsAllDiscovered";
+  const int domain = testing::testDomain(name);
+  const std::string run = testing::testRunId(name);
+  std::vector<std::unique_ptr<Child>> probes;
+  for (int i = 0; i < 12; ++i) {
+    const Vendor v = i % 2 == 0 ? Vendor::kCycloneDds : Vendor::kFastDds;
+    probes.push_back(std::make_unique<Child>(
+        probePath(), std::vector<std::string>{"write", "--dds", std::string(vendorName(v)),
+                                              "--domain", std::to_string(domain), "--run-id", run,
+                                              "--topic", std::string(kClock.name), "--count", "1",
+                                              "--wait-readers", "0"}));
+  }
+  for (auto& p : probes) ASSERT_TRUE(Conformance::expectLine(*p, "WROTE 1", 30s));
+  for (Vendor observer : {Vendor::kCycloneDds, Vendor::kFastDds}) {
+    ParticipantOptions o;
+    o.vendor = observer;
+    o.domain = domain;
+    auto p = Participant::open(o);
+    int writers = 0;
+    const Clock::time_point deadline = Clock::now() + 30s;
+    while (writers < 12 && Clock::now() < deadline) {
+      writers = 0;
+      for (const TopicInfo& t : p->discoverTopics(250ms)) {
+        if (t.name != kClock.name) continue;
+        for (const EndpointInfo& e : t.endpoints) {
+          if (e.is_writer && !e.qos.partitions.empty() && e.qos.partitions[0] == run) ++writers;
+        }
+      }
+    }
+    EXPECT_EQ(writers, 12) << "observer " << vendorName(observer);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(VendorPairs, Conformance,
