@@ -118,7 +118,8 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
   }
   for (std::vector<double>* v : {&G0_, &G1_, &G2_, &F0_, &F1_, &F2_, &c0_, &c1_, &c2_})
     v->assign(3 * ns, 0.0);
-  for (std::vector<double>* v : {&sb_, &cb_, &sg_, &cg_}) v->assign(ns, 0.0);
+  for (std::vector<double>* v : {&sb_, &cb_, &sg_, &cg_, &sb_ref_, &cb_ref_, &sg_ref_, &cg_ref_})
+    v->assign(ns, 0.0);
   for (int c = 0; c < 3; ++c)
     for (int j = 0; j <= m; ++j)
       for (int k = 0; k < ns; ++k) {
@@ -127,6 +128,8 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
         G2_[c * ns + k] += basis2_[j * ns + k] * B_(c, j);
       }
   trig_depends_on_T_ = (w_s_.y() != 0.0 || w_s_.z() != 0.0);
+  G_max_ = 0.0;
+  for (int k = ns; k < 3 * ns; ++k) G_max_ = std::max(G_max_, std::abs(G0_[k]));
   // Start of the trig fixed point: per-axis bang-bang time of the initial body momentum.
   const double sb = std::sin(phi_s_.y()), cb = std::cos(phi_s_.y());
   const double sg = std::sin(phi_s_.z()), cg = std::cos(phi_s_.z());
@@ -184,6 +187,43 @@ void Evaluator::trigAt(double duration_s) {
     sg_[k] = std::sin(g);
     cg_[k] = std::cos(g);
   }
+}
+
+void Evaluator::trigShift(double duration_s) {
+  // sin(b + d) = sin b cos d + cos b sin d with d = (T - T_ref) G_b small (|d| <= 0.05 rad):
+  // Taylor series of sin d, cos d to d^9 and d^10, truncation below 1e-20.
+  const int ns = ns_;
+  const double dT = duration_s - T_ref_;
+  const double* Gb = &G0_[ns];
+  const double* Gg = &G0_[2 * ns];
+  const auto sincosSmall = [](double d, double& sd, double& cd) {
+    const double d2 = d * d;
+    sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+    cd = 1.0 -
+         d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+  };
+  for (int k = 0; k < ns; ++k) {
+    double sd, cd;
+    sincosSmall(dT * Gb[k], sd, cd);
+    sb_[k] = sb_ref_[k] * cd + cb_ref_[k] * sd;
+    cb_[k] = cb_ref_[k] * cd - sb_ref_[k] * sd;
+    sincosSmall(dT * Gg[k], sd, cd);
+    sg_[k] = sg_ref_[k] * cd + cg_ref_[k] * sd;
+    cg_[k] = cg_ref_[k] * cd - sg_ref_[k] * sd;
+  }
+}
+
+void Evaluator::trigFor(double duration_s) {
+  if (std::abs(duration_s - T_ref_) * G_max_ <= 0.05) {
+    trigShift(duration_s);
+    return;
+  }
+  trigAt(duration_s);
+  T_ref_ = duration_s;
+  sb_ref_ = sb_;
+  cb_ref_ = cb_;
+  sg_ref_ = sg_;
+  cg_ref_ = cg_;
 }
 
 void Evaluator::coefficients() {
@@ -310,8 +350,9 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
   double iterates[kMaxFixedPoint];
   double T_prev = 0.0, F_prev = 0.0;
   if (!trig_depends_on_T_) trigAt(T);
+  T_ref_ = -1e300;  // the reference trig belongs to the previous design
   for (iterations = 1; iterations <= kMaxFixedPoint; ++iterations) {
-    if (trig_depends_on_T_) trigAt(T);
+    if (trig_depends_on_T_) trigFor(T);
     coefficients();
     // Largest x (shortest T) admissible for every sample and axis: sweep the constraints,
     // lowering x to each one's largest admissible point, until a full pass changes nothing.
@@ -332,7 +373,7 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
     }
     if (!settled || !(x >= x_floor) || x <= 0.0) return false;  // none in [T_min, T_max]
     const double T_new = 1.0 / x;                               // Phi(T)
-    const bool done = !trig_depends_on_T_ || std::abs(T_new - T) <= 1e-13 * T_new;
+    const bool done = !trig_depends_on_T_ || std::abs(T_new - T) <= 1e-12 * T_new;
     iterates[iterations - 1] = T_new;
     if (!done) {
       // Secant step on F(T) = Phi(T) - T (the plain iteration converges only linearly), kept
@@ -351,7 +392,7 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
     T = T_new;
     {
       // The coefficients were computed with trig at the previous T, which equals T here (to
-      // 1e-13 relative) or does not depend on it.
+      // 1e-12 relative) or does not depend on it.
       duration_s = T;
       effort = effortFromCoefficients(x);
       return std::isfinite(effort);

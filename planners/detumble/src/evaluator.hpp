@@ -26,6 +26,11 @@ class Evaluator {
 
  private:
   void trigAt(double duration_s);
+  // Trig at T from the reference arrays by the angle-addition formulas (small shifts only).
+  void trigShift(double duration_s);
+  // trigShift when the angles moved by at most 0.05 rad since the reference, else trigAt and
+  // a new reference.
+  void trigFor(double duration_s);
   // True when every sampled constraint holds on the window of T, trig evaluated at T.
   bool admissibleAt(double duration_s);
   // Fills c0_, c1_, c2_ (torque = c0 + c1 x + c2 x^2, x = 1/T) from the current trig tables.
@@ -47,6 +52,9 @@ class Evaluator {
   std::vector<double> basis0_, basis1_, basis2_;
   std::vector<double> G0_, G1_, G2_, F0_, F1_, F2_;
   std::vector<double> sb_, cb_, sg_, cg_;
+  std::vector<double> sb_ref_, cb_ref_, sg_ref_, cg_ref_;  // trig at T_ref_
+  double T_ref_ = -1e300;
+  double G_max_ = 0.0;                // max |G0| of beta and gamma: angle change per second of T
   std::vector<double> c0_, c1_, c2_;  // torque = c0 + c1 x + c2 x^2
   bool trig_depends_on_T_;
 };
