@@ -1,5 +1,6 @@
 // grapple-bus-roundtrip: ping-pong of a small sample over the bus.
-//   pong: takes grapple/clock, answers each with a grapple/actuator_command of the same seq.
+//   pong: takes grapple/clock, answers each with a grapple/actuator_command of the same seq
+//         (--profile event: grapple/mission_status answered by grapple/contact_event).
 //   ping: after a warm-up, times --count round trips (write clock, take the answer) and prints
 //         one line: median / p99 / mean [us] and round trips per second.
 // Both a small Clock (~70 B) and an ActuatorCommand with no joints (~100 B) on the wire.
@@ -26,6 +27,7 @@ struct Flags {
   std::string run_id = "roundtrip";
   long count = 10000;
   long warmup = 500;
+  std::string profile = "state";  // state: clock -> actuator_command; event: mission_status -> contact_event
 };
 
 std::unique_ptr<bus::Participant> open(const Flags& f, const char* name) {
@@ -37,14 +39,15 @@ std::unique_ptr<bus::Participant> open(const Flags& f, const char* name) {
   return bus::Participant::open(o);
 }
 
-int pong(const Flags& f) {
+template <class Ping, class Pong>
+int pong(const Flags& f, const bus::Topic<Ping>& ping_topic, const bus::Topic<Pong>& pong_topic) {
   auto p = open(f, "pong");
-  auto in = p->createReader(bus::kClock);
-  auto out = p->createWriter(bus::kActuatorCommand);
+  auto in = p->createReader(ping_topic);
+  auto out = p->createWriter(pong_topic);
   in->requireMatch(1, 30s);
   out->requireMatch(1, 30s);
-  grapple::msg::Clock ping;
-  grapple::msg::ActuatorCommand answer;
+  Ping ping;
+  Pong answer;
   answer.header.writer_id = "pong";
   while (in->take(ping, 5s)) {  // the pinger going quiet ends the pong
     answer.header.seq = ping.header.seq;
@@ -54,15 +57,16 @@ int pong(const Flags& f) {
   return 0;
 }
 
-int ping(const Flags& f) {
+template <class Ping, class Pong>
+int ping(const Flags& f, const bus::Topic<Ping>& ping_topic, const bus::Topic<Pong>& pong_topic) {
   auto p = open(f, "ping");
-  auto out = p->createWriter(bus::kClock);
-  auto in = p->createReader(bus::kActuatorCommand);
+  auto out = p->createWriter(ping_topic);
+  auto in = p->createReader(pong_topic);
   out->requireMatch(1, 30s);
   in->requireMatch(1, 30s);
-  grapple::msg::Clock sample;
+  Ping sample;
   sample.header.writer_id = "ping";
-  grapple::msg::ActuatorCommand answer;
+  Pong answer;
   std::uint64_t seq = 0;
   // Warm-up; the first pings may be lost while the pong's reader still matches us, so resend.
   for (long ok = 0; ok < f.warmup;) {
@@ -90,9 +94,19 @@ int ping(const Flags& f) {
   double mean = 0;
   for (double v : rtt_us) mean += v;
   mean /= static_cast<double>(rtt_us.size());
-  std::printf("%-10s round trips %ld  median %.1f us  p99 %.1f us  mean %.1f us  rate %.0f rt/s\n",
-              f.dds.c_str(), f.count, pct(0.5), pct(0.99), mean, static_cast<double>(f.count) / total_s);
+  std::printf("%-10s %-5s round trips %ld  median %.1f us  p99 %.1f us  mean %.1f us  rate %.0f rt/s\n",
+              f.dds.c_str(), f.profile.c_str(), f.count, pct(0.5), pct(0.99), mean,
+              static_cast<double>(f.count) / total_s);
   return 0;
+}
+
+int run(const Flags& f) {
+  if (f.profile == "event") {
+    return f.role == "ping" ? ping(f, bus::kMissionStatus, bus::kContactEvent)
+                            : pong(f, bus::kMissionStatus, bus::kContactEvent);
+  }
+  return f.role == "ping" ? ping(f, bus::kClock, bus::kActuatorCommand)
+                          : pong(f, bus::kClock, bus::kActuatorCommand);
 }
 
 }  // namespace
@@ -106,6 +120,8 @@ int main(int argc, char** argv) {
   app.add_option("--run-id", f.run_id);
   app.add_option("--count", f.count);
   app.add_option("--warmup", f.warmup);
+  app.add_option("--profile", f.profile, "state (synchronous) or event (paced, transient-local)")
+      ->check(CLI::IsMember({"state", "event"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -113,7 +129,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return f.role == "ping" ? ping(f) : pong(f);
+    return run(f);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "grapple-bus-roundtrip: %s\n", e.what());
     return 1;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Round-trip latency over the bus for the 4 (ping vendor -> pong vendor) pairs, 10,000 ping-pongs
-# each, then Cyclone's own ddsperf ping/pong on the same loopback for reference.
-# Usage: bench/bus/run_roundtrip.sh <build-dir> [count]
+# each (state profile, then event profile), then Cyclone's own ddsperf ping/pong on the same
+# loopback for reference. Usage: bench/bus/run_roundtrip.sh <build-dir> [count]
+# (PROFILES="state" to skip the event profile.)
 set -euo pipefail
 build="${1:?usage: run_roundtrip.sh <build-dir> [count]}"
 count="${2:-10000}"
@@ -12,16 +13,21 @@ pong_pid=""
 cleanup() { [[ -n "$pong_pid" ]] && kill "$pong_pid" 2>/dev/null || true; }
 trap cleanup EXIT
 
-for pair in "cyclonedds cyclonedds" "fastdds fastdds" "cyclonedds fastdds" "fastdds cyclonedds"; do
-  set -- $pair
-  run="rt-$$-$1-$2"
-  "$bin" pong --dds "$2" --domain "$domain" --run-id "$run" &
-  pong_pid=$!
-  printf '%-24s ' "ping $1 -> pong $2:"
-  "$bin" ping --dds "$1" --domain "$domain" --run-id "$run" --count "$count"
-  kill "$pong_pid" 2>/dev/null || true
-  wait "$pong_pid" 2>/dev/null || true
-  pong_pid=""
+# state: clock -> actuator_command (synchronous writers); event: mission_status -> contact_event
+# (transient-local, paced asynchronous on Fast DDS).
+for profile in ${PROFILES:-state event}; do
+  for pair in "cyclonedds cyclonedds" "fastdds fastdds" "cyclonedds fastdds" "fastdds cyclonedds"; do
+    set -- $pair
+    run="rt-$$-$profile-$1-$2"
+    "$bin" pong --profile "$profile" --dds "$2" --domain "$domain" --run-id "$run" &
+    pong_pid=$!
+    printf '%-34s ' "ping $1 -> pong $2:"
+    "$bin" ping --profile "$profile" --dds "$1" --domain "$domain" --run-id "$run" --count "$count" \
+      || echo "(failed)"
+    kill "$pong_pid" 2>/dev/null || true
+    wait "$pong_pid" 2>/dev/null || true
+    pong_pid=""
+  done
 done
 
 # ddsperf: Cyclone's own latency tool (topic KS, 12 bytes, reliable), on its own domain, in its
