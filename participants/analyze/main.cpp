@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   // One line per subcommand.
   grapple::analyze::addIemCommand(app);
+  grapple::analyze::addImpactCommand(app);
   grapple::analyze::addDetumbleCommand(app);
   try {
     app.parse(argc, argv);
