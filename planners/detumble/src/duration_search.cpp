@@ -118,7 +118,8 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
   }
   for (std::vector<double>* v : {&G0_, &G1_, &G2_, &F0_, &F1_, &F2_, &c0_, &c1_, &c2_})
     v->assign(3 * ns, 0.0);
-  for (std::vector<double>* v : {&sb_, &cb_, &sg_, &cg_, &sb_ref_, &cb_ref_, &sg_ref_, &cg_ref_})
+  for (std::vector<double>* v :
+       {&sb_, &cb_, &sg_, &cg_, &sb_ref_, &cb_ref_, &sg_ref_, &cg_ref_, &angle_b_, &angle_g_})
     v->assign(ns, 0.0);
   for (int c = 0; c < 3; ++c)
     for (int j = 0; j <= m; ++j)
@@ -173,35 +174,61 @@ void Evaluator::controlPoints(double duration_s, ControlPoints& out) const {
   out = A_.leftCols(m_ + 1) + duration_s * B_.leftCols(m_ + 1);
 }
 
+namespace {
+// sin d, cos d for |d| <= 0.05 by their Taylor series to d^9 and d^10 (truncation below 1e-20).
+inline void sincosSmall(double d, double& sd, double& cd) {
+  // Reciprocals as constants: multiplications instead of divisions.
+  constexpr double k6 = 1.0 / 6.0, k20 = 1.0 / 20.0, k42 = 1.0 / 42.0, k72 = 1.0 / 72.0;
+  constexpr double k12 = 1.0 / 12.0, k30 = 1.0 / 30.0, k56 = 1.0 / 56.0, k90 = 1.0 / 90.0;
+  const double d2 = d * d;
+  sd = d * (1.0 - d2 * k6 * (1.0 - d2 * k20 * (1.0 - d2 * k42 * (1.0 - d2 * k72))));
+  cd = 1.0 - d2 * 0.5 * (1.0 - d2 * k12 * (1.0 - d2 * k30 * (1.0 - d2 * k56 * (1.0 - d2 * k90))));
+}
+// sin and cos of angle[k], k = 0..n-1: libm at anchors, angle addition from the last anchor
+// while the angle stays within 0.05 rad of it (the path angles vary slowly along s).
+inline void sincosAlong(const double* angle, int n, double* s_out, double* c_out) {
+  double a_ref = 0.0, s_ref = 0.0, c_ref = 1.0;
+  bool have_ref = false;
+  for (int k = 0; k < n; ++k) {
+    const double d = angle[k] - a_ref;
+    if (have_ref && std::abs(d) <= 0.05) {
+      double sd, cd;
+      sincosSmall(d, sd, cd);
+      s_out[k] = s_ref * cd + c_ref * sd;
+      c_out[k] = c_ref * cd - s_ref * sd;
+    } else {
+      a_ref = angle[k];
+      s_ref = std::sin(a_ref);
+      c_ref = std::cos(a_ref);
+      have_ref = true;
+      s_out[k] = s_ref;
+      c_out[k] = c_ref;
+    }
+  }
+}
+}  // namespace
+
 void Evaluator::trigAt(double duration_s) {
   const int ns = ns_;
   const double* Fb = &F0_[ns];
   const double* Fg = &F0_[2 * ns];
   const double* Gb = &G0_[ns];
   const double* Gg = &G0_[2 * ns];
+  // Angles first (into the cos arrays as scratch), then their sines and cosines.
   for (int k = 0; k < ns; ++k) {
-    const double b = Fb[k] + duration_s * Gb[k];
-    const double g = Fg[k] + duration_s * Gg[k];
-    sb_[k] = std::sin(b);
-    cb_[k] = std::cos(b);
-    sg_[k] = std::sin(g);
-    cg_[k] = std::cos(g);
+    angle_b_[k] = Fb[k] + duration_s * Gb[k];
+    angle_g_[k] = Fg[k] + duration_s * Gg[k];
   }
+  sincosAlong(angle_b_.data(), ns, sb_.data(), cb_.data());
+  sincosAlong(angle_g_.data(), ns, sg_.data(), cg_.data());
 }
 
 void Evaluator::trigShift(double duration_s) {
-  // sin(b + d) = sin b cos d + cos b sin d with d = (T - T_ref) G_b small (|d| <= 0.05 rad):
-  // Taylor series of sin d, cos d to d^9 and d^10, truncation below 1e-20.
+  // sin(b + d) = sin b cos d + cos b sin d with d = (T - T_ref) G_b small (|d| <= 0.05 rad).
   const int ns = ns_;
   const double dT = duration_s - T_ref_;
   const double* Gb = &G0_[ns];
   const double* Gg = &G0_[2 * ns];
-  const auto sincosSmall = [](double d, double& sd, double& cd) {
-    const double d2 = d * d;
-    sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-    cd = 1.0 -
-         d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
-  };
   for (int k = 0; k < ns; ++k) {
     double sd, cd;
     sincosSmall(dT * Gb[k], sd, cd);

@@ -53,6 +53,7 @@ class Evaluator {
   std::vector<double> G0_, G1_, G2_, F0_, F1_, F2_;
   std::vector<double> sb_, cb_, sg_, cg_;
   std::vector<double> sb_ref_, cb_ref_, sg_ref_, cg_ref_;  // trig at T_ref_
+  std::vector<double> angle_b_, angle_g_;                  // beta, gamma at the samples
   double T_ref_ = -1e300;
   double G_max_ = 0.0;                // max |G0| of beta and gamma: angle change per second of T
   std::vector<double> c0_, c1_, c2_;  // torque = c0 + c1 x + c2 x^2
