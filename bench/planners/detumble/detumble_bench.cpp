@@ -10,13 +10,14 @@ namespace gd = grapple::detumble;
 
 namespace {
 
-// args: case (0: 20 %, 1: 50 %, 2: heavy), degree, w2 (0 or 1)
+// args: case (0: 20 %, 1: 50 %, 2: heavy), degree, w2 (0 or 1), constraint samples (0: auto)
 void BM_SolveDetumble(benchmark::State& state) {
   static const char* kCases[] = {"20", "50", "heavy"};
   gd::DetumbleProblem p = gd::paperCase(kCases[state.range(0)]);
   p.degree = int(state.range(1));
   p.weight_effort = double(state.range(2));
   gd::PsoOptions o;
+  o.constraint_samples = int(state.range(3));
   std::uint64_t seed = 1;
   for (auto _ : state) {
     o.seed = seed++;  // a different swarm each run, as in the paper's 1000 runs
@@ -37,12 +38,13 @@ void BM_ShortestDuration(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_SolveDetumble)
-    ->ArgNames({"case", "m", "w2"})
-    ->Args({0, 4, 1})
-    ->Args({0, 4, 0})
-    ->Args({1, 4, 1})
-    ->Args({2, 4, 1})
-    ->Args({0, 8, 1})
+    ->ArgNames({"case", "m", "w2", "N"})
+    ->Args({0, 4, 1, 0})
+    ->Args({0, 4, 0, 0})
+    ->Args({0, 4, 1, 16})  // half the samples: half the time, same cost to 2e-5, slower convergence
+    ->Args({1, 4, 1, 0})
+    ->Args({2, 4, 1, 0})
+    ->Args({0, 8, 1, 0})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShortestDuration)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond);
 
