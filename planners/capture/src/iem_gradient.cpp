@@ -54,7 +54,7 @@ double iemGradientFromDynamics(const model::Model& m, model::Data& d, IemWorkspa
   }
   model::pointJacobian(m, d, pt, d.J);
   const Eigen::Vector3d& u = t.u_n_I;
-  d.w_nv.noalias() = d.J.topRows<3>().transpose() * u;  // w = J_v^T u
+  d.w_nv.noalias() = d.J.topRows<3>().transpose().lazyProduct(u);  // w = J_v^T u
   d.x_nv = d.w_nv;
   d.llt.solveInPlace(d.x_nv);                           // x = H^-1 w
   const double sv = d.w_nv.dot(d.x_nv);                 // 1 / m_e (eq. 4)

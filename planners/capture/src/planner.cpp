@@ -179,11 +179,13 @@ struct Resolver {
     const int nj = m.nj();
     model::crba(m, d, w.state);  // kinematics and H at the current base pose and joints
     model::pointJacobian(m, d, p.end_effector, d.J);
+    // Small products are written lazy: Eigen's blocked GEMM costs more than it saves at n <= 7.
     const Eigen::LLT<model::Matrix6d> llt_b(d.H.topLeftCorner<6, 6>());
-    d.X = d.H.topRightCorner(6, nj);
-    llt_b.solveInPlace(d.X);                               // H_b^-1 H_bm
+    for (int j = 0; j < nj; ++j) {  // H_b^-1 H_bm, column by column (vector solves)
+      d.X.col(j) = llt_b.solve(Vector6d(d.H.block<6, 1>(0, 6 + j)));
+    }
     w.J_f.noalias() = d.J.rightCols(nj);
-    w.J_f.noalias() -= d.J.leftCols<6>() * d.X;            // eq. 29
+    w.J_f.noalias() -= d.J.leftCols<6>().lazyProduct(d.X);          // eq. 29
     Eigen::Vector3d mc = Eigen::Vector3d::Zero();
     for (int i = 0; i < m.bodyCount(); ++i) mc += m.body(i).inertia.mass_kg * d.c_I[static_cast<std::size_t>(i)];
     Vector6d hb;                                            // momentum about p_B
@@ -214,9 +216,9 @@ struct Resolver {
       if (pose) task.tail<3>() = ps.w_I_rad_s + kp * e_o;
     }
     task -= drift;
-    w.Jt.noalias() = w.A * w.J_f;
+    w.Jt.noalias() = w.A.lazyProduct(w.J_f);
     y.noalias() = w.A * task;
-    JJt.noalias() = w.Jt * w.Jt.transpose();
+    JJt.noalias() = w.Jt.lazyProduct(w.Jt.transpose());
     JJt.diagonal().array() += o.pinv_damping * o.pinv_damping;
     ldlt.compute(JJt);
     z = ldlt.solve(y);
@@ -287,7 +289,7 @@ struct Resolver {
 
   // Base twist from momentum conservation, H_b^-1 (h_b - H_bm theta_dot); explicit Euler.
   void integrate(model::State& s, const Eigen::VectorXd& qd, double h) {
-    twist.noalias() = b0 - w.data.X * qd;
+    twist.noalias() = b0 - w.data.X.lazyProduct(qd);
     s.p_B_I += twist.head<3>() * h;
     const Eigen::Vector3d wdt = twist.tail<3>() * h;
     const double ang = wdt.norm();
@@ -310,21 +312,32 @@ struct Resolver {
 
 }  // namespace
 
+namespace {
+RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, const model::Model& m,
+                  Planner::Workspace& w, const PlannerOptions& o);
+}  // namespace
+
 RunResult Planner::run(const Problem& p, double rho, bool measure) {
-  RunResult out;
-  out.gain_rho = rho;
   const std::string bad = checkProblem(p, options_);
   if (!bad.empty()) {
+    RunResult out;
+    out.gain_rho = rho;
     out.status = Status::kBadProblem;
     out.message = bad;
     return out;
   }
-  const model::Model& m = *model_;
+  const Setup su = makeSetup(p, options_, ws_->data);
+  return runWith(p, su, rho, measure, *model_, *ws_, options_);
+}
+
+namespace {
+
+RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, const model::Model& m,
+                  Planner::Workspace& w, const PlannerOptions& o) {
+  RunResult out;
+  out.gain_rho = rho;
   const int nj = m.nj();
-  Workspace& w = *ws_;
   model::Data& d = w.data;
-  const PlannerOptions& o = options_;
-  const Setup su = makeSetup(p, o, d);
 
   // Task rows A (rows x 6) on [v; w].
   w.A.setZero(su.rows, 6);
@@ -451,6 +464,8 @@ RunResult Planner::run(const Problem& p, double rho, bool measure) {
   return out;
 }
 
+}  // namespace
+
 PlanResult Planner::plan(const Problem& p) {
   PlanResult r;
   const std::string bad = checkProblem(p, options_);
@@ -477,8 +492,8 @@ PlanResult Planner::plan(const Problem& p) {
     r.pre_contact_point_I_m = path.preContactPoint();
     r.approach_start_time_s = path.t1();
   }
-  r.optimized = run(p, p.gain_rho);
-  r.baseline = run(p, 0.0);
+  r.optimized = runWith(p, su, p.gain_rho, false, *model_, *ws_, options_);
+  r.baseline = runWith(p, su, 0.0, false, *model_, *ws_, options_);
   r.status = r.optimized.status;
   r.message = r.optimized.message;
   return r;
