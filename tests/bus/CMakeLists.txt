@@ -14,3 +14,4 @@ grapple_test(grapple_bus_conformance_test
   TIMEOUT 90
   LABELS bus)
 add_dependencies(grapple_bus_conformance_test grapple-bus-probe)
+add_dependencies(grapple_bus_conformance_test grapple-bus-demo)

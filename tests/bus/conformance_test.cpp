@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <thread>
 
@@ -31,6 +32,22 @@ struct Pair {
 std::string pairName(const ::testing::TestParamInfo<Pair>& info) {
   const auto n = [](Vendor v) { return v == Vendor::kFastDds ? std::string("FastDds") : std::string("Cyclone"); };
   return n(info.param.writer) + "To" + n(info.param.reader);
+}
+
+// Reads lines until one starts with `prefix`; fails (with the child's transcript) otherwise.
+::testing::AssertionResult expectLine(Child& c, const std::string& prefix,
+                                        std::chrono::milliseconds timeout) {
+  const Clock::time_point deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    const std::optional<std::string> line = c.readLine(left);
+    if (!line) break;
+    if (line->rfind(prefix, 0) == 0) return ::testing::AssertionSuccess();
+    if (line->rfind("FAIL", 0) == 0) break;
+  }
+  return ::testing::AssertionFailure()
+         << "probe " << c.pid() << " did not print '" << prefix << "' within " << timeout.count()
+         << " ms; its output:\n" << c.transcript();
 }
 
 class Conformance : public ::testing::TestWithParam<Pair> {
@@ -60,27 +77,9 @@ class Conformance : public ::testing::TestWithParam<Pair> {
     return a;
   }
 
-  // Reads lines until one starts with `prefix`; fails (with the child's transcript) otherwise.
-  static ::testing::AssertionResult expectLine(Child& c, const std::string& prefix,
-                                               std::chrono::milliseconds timeout) {
-    const Clock::time_point deadline = Clock::now() + timeout;
-    while (Clock::now() < deadline) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      const std::optional<std::string> line = c.readLine(left);
-      if (!line) break;
-      if (line->rfind(prefix, 0) == 0) return ::testing::AssertionSuccess();
-      if (line->rfind("FAIL", 0) == 0) break;
-    }
-    return ::testing::AssertionFailure()
-           << "probe " << c.pid() << " did not print '" << prefix << "' within " << timeout.count()
-           << " ms; its output:\n" << c.transcript();
-  }
-
   std::string name_;
   int domain_ = 0;
   std::string run_;
-  friend class Overrides;
-  friend class Crowd_TwelveMixedParticipantsAllDiscovered_Test;
 };
 
 // Every message type, all fields, with empty, short and long sequences (and strings): 100k
@@ -272,7 +271,7 @@ TEST(Crowd, TwelveMixedParticipantsAllDiscovered) {
                                               "--topic", std::string(kClock.name), "--count", "1",
                                               "--wait-readers", "0"}));
   }
-  for (auto& p : probes) ASSERT_TRUE(Conformance::expectLine(*p, "WROTE 1", 30s));
+  for (auto& p : probes) ASSERT_TRUE(expectLine(*p, "WROTE 1", 30s));
   for (Vendor observer : {Vendor::kCycloneDds, Vendor::kFastDds}) {
     ParticipantOptions o;
     o.vendor = observer;
@@ -338,10 +337,10 @@ class Overrides : public ::testing::Test {
     o.run_id = run_;
     auto ours = Participant::open(o);
     auto r = ours->createReader(kClock);
-    ASSERT_TRUE(Conformance::expectLine(reader, "MATCHED", 20s));
-    ASSERT_TRUE(Conformance::expectLine(writer, "MATCHED", 5s));
+    ASSERT_TRUE(expectLine(reader, "MATCHED", 20s));
+    ASSERT_TRUE(expectLine(writer, "MATCHED", 5s));
     writer.writeLine("GO");
-    ASSERT_TRUE(Conformance::expectLine(reader, "OK 5", 20s));
+    ASSERT_TRUE(expectLine(reader, "OK 5", 20s));
     EXPECT_EQ(r->matchedWriters(), 0) << "our default participant matched the user-configured writer";
     msg::Clock c;
     EXPECT_FALSE(r->take(c, 100ms));
@@ -398,6 +397,70 @@ TEST(Vendors, UnknownNameListsValidOnes) {
   ParticipantOptions o;
   o.domain = 233;
   EXPECT_THROW(Participant::open(o), BusError);
+}
+
+}  // namespace
+}  // namespace grapple::bus
+
+namespace grapple::bus {
+namespace {
+
+std::string demoPath() { return std::string(GRAPPLE_BIN_DIR) + "/grapple-bus-demo"; }
+
+// grapple-bus-demo: bad flags give one line on stderr and a non-zero exit.
+TEST(Demo, BadFlagsGiveOneLineAndNonZeroExit) {
+  for (const std::string flags : {"--dds nosuchdds --count 1", "--rate", "--count -3", "--bogus"}) {
+    Child sh("/bin/sh", {"-c", demoPath() + " " + flags + " 2>&1"});
+    std::vector<std::string> lines;
+    while (auto line = sh.readLine(10s)) lines.push_back(*line);
+    const std::optional<int> rc = sh.wait(10s);
+    ASSERT_TRUE(rc.has_value()) << flags;
+    EXPECT_NE(*rc, 0) << flags;
+    ASSERT_EQ(lines.size(), 1u) << flags << "\n" << sh.transcript();
+    EXPECT_EQ(lines[0].rfind("grapple-bus-demo: ", 0), 0u) << lines[0];
+  }
+  Child sh("/bin/sh", {"-c", demoPath() + " --dds nosuchdds --count 1 2>&1"});
+  ASSERT_TRUE(expectLine(sh, "grapple-bus-demo: unknown DDS vendor 'nosuchdds' (valid: cyclonedds, fastdds)", 10s));
+}
+
+// grapple-bus-demo publishes a 7-joint sinusoid (q_j = 0.5 sin((0.5 + 0.1 j) t + j)), the clock
+// and the mission status, for each vendor as the publisher.
+TEST(Demo, PublishesSinusoidalRobotStateClockAndStatus) {
+  for (Vendor v : {Vendor::kCycloneDds, Vendor::kFastDds}) {
+    const std::string name = std::string("Demo.Publishes.") + std::string(vendorName(v));
+    ParticipantOptions o;
+    o.vendor = v == Vendor::kFastDds ? Vendor::kCycloneDds : Vendor::kFastDds;  // mixed pair
+    o.domain = testing::testDomain(name);
+    o.run_id = testing::testRunId(name);
+    auto p = Participant::open(o);
+    auto robot = p->createReader(kRobotState);
+    auto clock = p->createReader(kClock);
+    auto status = p->createReader(kMissionStatus);
+    Child demo(demoPath(), {"--dds", std::string(vendorName(v)), "--domain", std::to_string(o.domain),
+                            "--run-id", o.run_id, "--rate", "200", "--count", "100",
+                            "--wait-readers", "1"});
+    robot->requireMatch(1, 20s);
+    msg::RobotState s;
+    int got = 0;
+    while (robot->take(s, 5s)) {
+      ASSERT_EQ(s.q_rad.size(), 7u);
+      const double t = static_cast<double>(s.header.step) / 200.0;
+      EXPECT_DOUBLE_EQ(s.header.sim_time_s, t);
+      for (int j = 0; j < 7; ++j) {
+        EXPECT_NEAR(s.q_rad[j], 0.5 * std::sin((0.5 + 0.1 * j) * t + j), 1e-12);
+      }
+      if (++got == 1) continue;
+      if (s.header.step == 99) break;
+    }
+    EXPECT_GE(got, 90) << vendorName(v);  // a few of the first may precede our side's match
+    msg::Clock c;
+    ASSERT_TRUE(clock->take(c, 5s));
+    EXPECT_DOUBLE_EQ(c.dt_s, 1.0 / 200.0);
+    msg::MissionStatus m;
+    ASSERT_TRUE(status->take(m, 5s));
+    EXPECT_EQ(m.phase, msg::Phase::kApproach);
+    EXPECT_EQ(demo.wait(10s), 0);
+  }
 }
 
 }  // namespace
