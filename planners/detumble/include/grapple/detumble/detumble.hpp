@@ -15,8 +15,19 @@
 // intervals with known ends, and the largest admissible x of their intersection (the global
 // shortest T on the samples) is found by sweeping the constraints, lowering x to each one's
 // largest admissible point until nothing changes. The trig terms are updated at the new T
-// until that fixed point converges (one pass for a pure spin about z). The final plan is
-// certified between samples by checkTorque and T widened if needed (solveDetumble).
+// until that fixed point converges (one pass for a pure spin about z; secant-accelerated; when
+// it does not converge, the shortest self-consistent iterate is taken and counted in
+// DetumbleResult::duration_search_failures). Two safeguards (PsoOptions): the search imposes
+// (1 - constraint_margin) x limit, and a T counts only if the whole window [T, (1 +
+// duration_margin) T] is admissible (otherwise the optimizer finds islands of zero width).
+//
+// Final plan (solveDetumble): the best design is re-searched on final_sample_factor x more
+// samples with the full limit, then certified between samples by checkTorque (Lipschitz bound,
+// torque_check.hpp) inside its window; T is widened only if that fails.
+//
+// Objective: int tau^T tau dt by composite Simpson on the samples (exact for the search's own
+// samples; O(h^4)). Cost reported in DetumbleResult is recomputed at the certified T on the
+// fine samples.
 #include <Eigen/Core>
 
 #include "grapple/detumble/bezier_path.hpp"
