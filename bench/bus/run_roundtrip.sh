@@ -12,6 +12,7 @@ domain=$((150 + $$ % 50))
 pong_pid=""
 cleanup() { [[ -n "$pong_pid" ]] && kill "$pong_pid" 2>/dev/null || true; }
 trap cleanup EXIT
+declare -A medians
 
 # state: clock -> actuator_command (synchronous writers); event: mission_status -> contact_event
 # (transient-local, paced asynchronous on Fast DDS).
@@ -22,8 +23,9 @@ for profile in ${PROFILES:-state event}; do
     "$bin" pong --profile "$profile" --dds "$2" --domain "$domain" --run-id "$run" &
     pong_pid=$!
     printf '%-34s ' "ping $1 -> pong $2:"
-    "$bin" ping --profile "$profile" --dds "$1" --domain "$domain" --run-id "$run" --count "$count" \
-      || echo "(failed)"
+    out="$("$bin" ping --profile "$profile" --dds "$1" --domain "$domain" --run-id "$run" --count "$count" || echo "(failed)")"
+    echo "$out"
+    medians["$profile $1 $2"]="$(sed -nE 's/.* median ([0-9.]+) us.*/\1/p' <<<"$out")"
     kill "$pong_pid" 2>/dev/null || true
     wait "$pong_pid" 2>/dev/null || true
     pong_pid=""
@@ -34,6 +36,7 @@ done
 # default listener mode (answers on the receive thread) and in waitset mode (answers on an
 # application thread, as grapple-bus-roundtrip does).
 dp_domain=$((domain + 1))
+declare -A dds_median
 for mode in listener waitset; do
   log="/tmp/ddsperf-$$-$mode.log"
   ddsperf -i "$dp_domain" -D 12 pong "$mode" > /dev/null 2>&1 &
@@ -47,4 +50,13 @@ for mode in listener waitset; do
   line="$(grep -E ' 50% ' "$log" | tail -n 2 | head -n 1 | sed -E 's/^\[[0-9]+\] [0-9.]+ +//' || true)"
   median="$(sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p' <<<"$line")"
   printf '%-24s median %s us   (%s)\n' "ddsperf $mode:" "${median:-?}" "${line:-no output, see $log}"
+  dds_median["$mode"]="$median"
+done
+# The ratio asked for: our Cyclone -> Cyclone state round trip against ddsperf's.
+ours="${medians["state cyclonedds cyclonedds"]:-}"
+for mode in listener waitset; do
+  if [[ -n "$ours" && -n "${dds_median[$mode]:-}" ]]; then
+    awk -v a="$ours" -v b="${dds_median[$mode]}" -v m="$mode" \
+      'BEGIN { printf "ratio grapple-bus cyclonedds/cyclonedds median / ddsperf %s median: %.2f\n", m, a / b }'
+  fi
 done
