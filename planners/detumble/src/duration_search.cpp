@@ -385,16 +385,24 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
     // lowering x to each one's largest admissible point, until a full pass changes nothing.
     // x only decreases and lands on root values, so this terminates.
     double x = x_cap;
+    // The constraint that bound the previous search first: x then starts near the answer and
+    // most constraints pass the fast window test (only the order changes, not the result).
+    if (binding_ >= 0) {
+      const int j = binding_, i = j / ns_;
+      x = largestAdmissibleBelow(c0_[j], c1_[j], c2_[j], limit_(i), x, shrink_);
+      if (x < 0.0) x = x_cap;  // no admissible point for it at all: let the sweep decide
+    }
     bool settled = false;
     for (int pass = 0; pass < 256 && !settled && x >= x_floor; ++pass) {
       settled = true;
-      for (int k = 0; k <= n_ && x >= x_floor; ++k)
-        for (int i = 0; i < 3; ++i) {
-          const double xn = largestAdmissibleBelow(c0_[i * ns_ + k], c1_[i * ns_ + k],
-                                                   c2_[i * ns_ + k], limit_(i), x, shrink_);
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k <= n_ && x >= x_floor; ++k) {
+          const int j = i * ns_ + k;
+          const double xn = largestAdmissibleBelow(c0_[j], c1_[j], c2_[j], limit_(i), x, shrink_);
           if (xn != x) {
             x = xn;
             settled = false;
+            binding_ = j;
           }
         }
     }

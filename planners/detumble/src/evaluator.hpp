@@ -55,7 +55,8 @@ class Evaluator {
   std::vector<double> sb_ref_, cb_ref_, sg_ref_, cg_ref_;  // trig at T_ref_
   std::vector<double> angle_b_, angle_g_;                  // beta, gamma at the samples
   double T_ref_ = -1e300;
-  double G_max_ = 0.0;                // max |G0| of beta and gamma: angle change per second of T
+  double G_max_ = 0.0;
+  int binding_ = -1;  // index of the constraint that last lowered x (ordering hint only)                // max |G0| of beta and gamma: angle change per second of T
   std::vector<double> c0_, c1_, c2_;  // torque = c0 + c1 x + c2 x^2
   bool trig_depends_on_T_;
 };
