@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   grapple::analyze::addIemCommand(app);
   grapple::analyze::addImpactCommand(app);
   grapple::analyze::addDetumbleCommand(app);
+  grapple::analyze::addCaptureCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

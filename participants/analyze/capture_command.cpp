@@ -1,0 +1,124 @@
+// grapple-analyze capture --scenario FILE [--task position|pose] [--gain RHO] [--rate-hz R] [--json]
+// Runs the capture planner (planners/capture) on the scenario's initial state: the optimized
+// run (gain RHO, default the scenario's gain_rho) and the baseline (gain 0) on the same path.
+#include "capture_command.hpp"
+
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "commands.hpp"
+#include "grapple/capture/from_scenario.hpp"
+#include "grapple/scenario/scenario.hpp"
+
+namespace grapple::analyze {
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+struct CaptureFlags {
+  std::string scenario;
+  std::string task;
+  double gain = 0.0;
+  double rate_hz = 0.0;
+  CLI::Option* gain_opt = nullptr;
+  CLI::Option* rate_opt = nullptr;
+  bool json = false;
+};
+
+nlohmann::json runJson(const capture::RunResult& r) {
+  nlohmann::json q = nlohmann::json::array();
+  for (int j = 0; j < r.capture_q_rad.size(); ++j) q.push_back(r.capture_q_rad[j] * kDeg);
+  return {
+      {"status", capture::statusName(r.status)},
+      {"message", r.message},
+      {"gain_rho", r.gain_rho},
+      {"final_joints_deg", q},
+      {"m_e_kg", r.m_e_kg},
+      {"iem_kg", r.iem_kg},
+      {"v0_m_s", r.v0_m_s},
+      {"fmax_n", r.fmax_n},
+      {"final_ee_error_m", r.final_ee_error_m},
+      {"final_ee_angle_error_deg", r.final_ee_angle_error_rad * kDeg},
+      {"max_tracking_error_m", r.max_tracking_error_m},
+      {"min_joint_margin_deg", r.min_joint_margin_rad * kDeg},
+  };
+}
+
+void run(const CaptureFlags& f) {
+  const scenario::Scenario s = scenario::loadScenario(f.scenario);
+  capture::Problem p = capture::problemFromScenario(s);
+  if (!f.task.empty()) p.task = f.task == "pose" ? capture::TaskMode::kPose : capture::TaskMode::kPosition;
+  if (f.gain_opt->count() > 0) {
+    if (!(std::isfinite(f.gain) && f.gain >= 0.0)) throw std::invalid_argument(fmt::format("--gain must be >= 0, got {}", f.gain));
+    p.gain_rho = f.gain;
+  } else {
+    p.gain_rho = s.capture.gain_rho;  // the baseline is always computed: compare with the scenario's gain
+  }
+  capture::PlannerOptions o = capture::optionsFromScenario(s);
+  if (f.rate_opt->count() > 0) o.rate_hz = f.rate_hz;
+  capture::Planner planner(p.model, o);
+  const auto t0 = std::chrono::steady_clock::now();
+  const capture::PlanResult r = planner.plan(p);
+  const double plan_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (r.optimized.status == capture::Status::kBadProblem) throw std::invalid_argument(f.scenario + ": " + r.message);
+  const nlohmann::json j = captureSummaryJson(p, r, plan_time_s);
+  if (f.json) {
+    fmt::print("{}\n", j.dump());
+    return;
+  }
+  fmt::print("scenario           {}\n", f.scenario);
+  fmt::print("task               {} ({} rows{}, redundancy {})\n", p.task == capture::TaskMode::kPose ? "pose" : "position",
+             r.task_rows, r.planar ? ", planar" : "", r.redundancy);
+  fmt::print("capture time       {:.6g} s, grasp point [{:.4f}, {:.4f}, {:.4f}] m\n", p.capture_time_s,
+             r.grasp_pose_I.translation().x(), r.grasp_pose_I.translation().y(), r.grasp_pose_I.translation().z());
+  for (const char* name : {"baseline", "optimized"}) {
+    const nlohmann::json& x = j[name];
+    std::string q;
+    for (const auto& v : x["final_joints_deg"]) q += fmt::format(" {:.2f}", v.get<double>());
+    fmt::print("{:<10} rho {:<6g} [{} ] deg  M_ie {:.4f} kg  F_max {:.1f} N  ee error {:.3g} m / {:.3g} deg  "
+               "margin {:.2f} deg  {}\n",
+               name, x["gain_rho"].get<double>(), q, x["iem_kg"].get<double>(), x["fmax_n"].get<double>(),
+               x["final_ee_error_m"].get<double>(), x["final_ee_angle_error_deg"].get<double>(),
+               x["min_joint_margin_deg"].get<double>(), x["status"].get<std::string>());
+  }
+  fmt::print("IEM reduction      {:.1f} %\n", 100.0 * j["iem_reduction"].get<double>());
+  fmt::print("F_max reduction    {:.1f} %\n", 100.0 * j["fmax_reduction"].get<double>());
+  fmt::print("plan time          {:.4f} s ({} steps per run)\n", plan_time_s, r.optimized.steps);
+}
+
+}  // namespace
+
+nlohmann::json captureSummaryJson(const capture::Problem& p, const capture::PlanResult& r, double plan_time_s) {
+  const Eigen::Vector3d g = r.grasp_pose_I.translation();
+  return {
+      {"baseline", runJson(r.baseline)},
+      {"optimized", runJson(r.optimized)},
+      {"iem_reduction", 1.0 - r.optimized.iem_kg / r.baseline.iem_kg},
+      {"fmax_reduction", 1.0 - r.optimized.fmax_n / r.baseline.fmax_n},
+      {"plan_time_s", plan_time_s},
+      {"task", p.task == capture::TaskMode::kPose ? "pose" : "position"},
+      {"planar", r.planar},
+      {"redundancy", r.redundancy},
+      {"capture_time_s", p.capture_time_s},
+      {"capture_point_m", {g.x(), g.y(), g.z()}},
+      {"steps", r.optimized.steps},
+  };
+}
+
+void addCaptureCommand(CLI::App& app) {
+  auto f = std::make_shared<CaptureFlags>();
+  CLI::App* cmd = app.add_subcommand("capture", "Plan the capture approach offline: optimized vs plain pseudo-inverse");
+  cmd->add_option("--scenario", f->scenario, "Scenario YAML file")->required();
+  cmd->add_option("--task", f->task, "position | pose (default: the scenario's)")->check(CLI::IsMember({"position", "pose"}));
+  f->gain_opt = cmd->add_option("--gain", f->gain, "Null-space gain rho [kg^-1 rad^2/s] (default: the scenario's gain_rho)");
+  f->rate_opt = cmd->add_option("--rate-hz", f->rate_hz, "Integration rate [Hz] (default 100)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--json", f->json, "Print one JSON object");
+  cmd->callback([f] { run(*f); });
+}
+
+}  // namespace grapple::analyze
