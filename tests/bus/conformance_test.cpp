@@ -252,6 +252,9 @@ TEST_P(Conformance, DiscoveryReportsRemoteEndpoints) {
   EXPECT_EQ(found->vendor, vendorName(pair.writer));
   EXPECT_TRUE(found->qos.reliable);
   EXPECT_TRUE(found->qos.transient_local);
+  // HISTORY travels only between Cyclone peers; otherwise "unknown" (0), never a guessed default.
+  EXPECT_EQ(found->qos.history_depth,
+            pair.writer == Vendor::kCycloneDds && pair.reader == Vendor::kCycloneDds ? 1 : 0);
   EXPECT_EQ(found->participant_guid.size(), 24u);
   EXPECT_EQ(found->participant_name, "probe");
 }

@@ -76,6 +76,8 @@ std::vector<TopicInfo> CycloneParticipant::discoverTopics(std::chrono::milliseco
       const auto it = names.find(info.participant_guid);
       if (it != names.end()) info.participant_name = it->second;
       info.qos = summarize(e.qos);
+      // Cyclone fills policies a peer did not send with defaults; only Cyclone sends HISTORY.
+      if (info.vendor != "cyclonedds") info.qos.history_depth = 0;
       endpoints.push_back(std::move(info));
     };
   };

@@ -67,7 +67,8 @@ struct ParticipantOptions {
 struct QosSummary {
   bool reliable = false;
   bool transient_local = false;
-  int history_depth = 0;  // -1 = keep-all
+  int history_depth = 0;  // -1 = keep-all; 0 = unknown (only Cyclone writers/readers announce
+                          // HISTORY in discovery; Fast DDS endpoints always report 0)
   std::vector<std::string> partitions;
 };
 
@@ -93,8 +94,9 @@ template <class T>
 class Writer {
  public:
   virtual ~Writer() = default;
-  // Publishes one sample. [blocks: only while a reliable reader's keep-all history is full,
-  // at most 10 s, then BusError] [allocates: vendor serialization buffers] [thread-compatible]
+  // Publishes one sample. [blocks: only while the keep-all history is full (1000 samples not yet
+  // acknowledged by every reader, or a reader holding 100000), at most 10 s, then BusError]
+  // [allocates: vendor serialization buffers] [thread-compatible]
   virtual void write(const T& sample) = 0;
   // Waits until at least `count` readers match. [blocks up to timeout] [no alloc]
   // Returns false on time-out (callers turn that into a clear error).
