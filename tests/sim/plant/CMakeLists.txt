@@ -2,3 +2,12 @@ grapple_test(grapple_plant_test
   SOURCES plant_test.cpp
   DEPS grapple_plant grapple_scenario grapple_contact grapple_model
   TIMEOUT 300)
+
+# Multi-process tests of grapple-plant on the bus, with a trivial command source.
+grapple_executable(grapple-test-zero-commander SOURCES zero_commander.cpp DEPS grapple_bus CLI11::CLI11)
+grapple_test(grapple_plant_node_test
+  SOURCES plant_node_test.cpp
+  DEPS grapple_plant_node
+  TIMEOUT 120
+  LABELS dds)
+add_dependencies(grapple_plant_node_test grapple-plant grapple-test-zero-commander)

@@ -1,0 +1,52 @@
+// grapple-plant as a library (style.md 3): the conversions between the plant core and the bus
+// messages, the command checks, the state digest, and the run loop that main() calls.
+// docs/plant.md describes the time stepping and what is published when.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "grapple/bus/bus.hpp"
+#include "grapple/bus/messages.hpp"
+#include "grapple/plant/plant.hpp"
+
+namespace grapple::plant_node {
+
+struct NodeOptions {
+  std::string scenario;
+  bus::Vendor vendor = bus::Vendor::kCycloneDds;
+  int domain = 0;
+  std::string run_id;
+  double realtime = 0.0;   // 0: lockstep; X > 0: paced at X times wall clock
+  double end_time_s = 0.0; // 0: scenario sim end
+  double wait_s = 10.0;    // lockstep: longest wait for a command (and for a command writer)
+};
+
+// Robot/target state messages from the plant's measurements (header filled by the caller).
+void fillRobotState(plant::Plant& p, msg::RobotState& out);
+void fillTargetState(plant::Plant& p, msg::TargetState& out);
+void fillContactEvent(const plant::ContactEpisode& e, const plant::ContactSample& c, bool in_contact,
+                      msg::ContactEvent& out);
+void fillCaptureEvent(const plant::CaptureRecord& c, const plant::Plant& p, msg::CaptureEvent& out);
+
+// Converts a command to an actuation. Returns "" if it can be applied, else the reason (unknown
+// mode, wrong joint count, NaN/Inf naming the field and index). kZero and kSafe give zero torques.
+std::string toActuation(const msg::ActuatorCommand& cmd, int nj, plant::Actuation& out);
+
+// Adds the exact bytes of every field of a published state to the digest.
+void digestRobotState(plant::Digest& d, const msg::RobotState& s);
+void digestTargetState(plant::Digest& d, const msg::TargetState& s);
+
+struct RunSummary {
+  std::uint64_t steps = 0;    // control steps published
+  double sim_time_s = 0.0;
+  std::string digest;         // hex FNV-1a of every robot and target state published
+  std::uint64_t rejected_commands = 0;
+  bool safe = false;          // entered SAFE (watchdog or controller request)
+};
+
+// Runs the participant. Throws bus::BusError / scenario::ScenarioError / plant::PlantError on
+// set-up problems and std::runtime_error when a lockstep command never comes (exit non-zero).
+RunSummary run(const NodeOptions& options);
+
+}  // namespace grapple::plant_node

@@ -1,0 +1,222 @@
+// grapple-plant as a process on the bus, driven by grapple-test-zero-commander: lockstep and
+// real time on both vendors, equal digests across vendors, the watchdog, the lockstep time-out,
+// and rejected commands (NaN, wrong joint count, unknown mode). Each test uses its own domain and
+// run id (pid + test name); children are killed if a test fails or times out.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "plant_node.hpp"
+
+extern char** environ;
+
+namespace {
+
+const std::string kBin = GRAPPLE_BIN_DIR;
+const std::string kScenario = std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/wang7dof-20.yaml";
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// A child process with stdout/stderr in files; killed on destruction if still running.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const std::string& tag) {
+    out_ = "/tmp/grapple_plant_node_test_" + std::to_string(getpid()) + "_" + tag + ".out";
+    err_ = "/tmp/grapple_plant_node_test_" + std::to_string(getpid()) + "_" + tag + ".err";
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    if (posix_spawn(&pid_, args[0], &fa, nullptr, args.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&fa);
+  }
+  ~Child() {
+    if (pid_ > 0 && !done_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    std::remove(out_.c_str());
+    std::remove(err_.c_str());
+  }
+  bool started() const { return pid_ > 0; }
+  // Exit code, or -1 on time-out (the child is then killed).
+  int wait(double timeout_s) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < deadline) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        done_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    done_ = true;
+    return -1;
+  }
+  std::string out() const { return slurp(out_); }
+  std::string err() const { return slurp(err_); }
+
+ private:
+  pid_t pid_ = -1;
+  bool done_ = false;
+  std::string out_, err_;
+};
+
+struct Ids {
+  std::string domain, run_id;
+};
+Ids idsFor() {
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::size_t h = std::hash<std::string>{}(name) + static_cast<std::size_t>(getpid());
+  return {std::to_string(10 + h % 200), "plant-test-" + std::to_string(getpid()) + "-" + name};
+}
+
+struct RunResult {
+  int plant_rc = 0, cmd_rc = 0;
+  std::string plant_out, plant_err, cmd_out;
+  double wall_s = 0;
+};
+
+RunResult runPair(const std::string& vendor, const std::vector<std::string>& plant_extra,
+            const std::vector<std::string>& cmd_extra, const std::string& tag, double timeout_s = 60) {
+  const Ids ids = idsFor();
+  std::vector<std::string> cmd = {kBin + "/grapple-test-zero-commander", "--dds", vendor, "--domain", ids.domain,
+                                  "--run-id", ids.run_id + tag, "--idle-s", "1.5"};
+  cmd.insert(cmd.end(), cmd_extra.begin(), cmd_extra.end());
+  std::vector<std::string> pl = {kBin + "/grapple-plant", "--scenario", kScenario, "--dds", vendor, "--domain",
+                                 ids.domain, "--run-id", ids.run_id + tag, "--wait-s", "10"};
+  pl.insert(pl.end(), plant_extra.begin(), plant_extra.end());
+  Child c(cmd, tag + "_cmd");
+  const auto t0 = std::chrono::steady_clock::now();
+  Child p(pl, tag + "_plant");
+  EXPECT_TRUE(c.started() && p.started());
+  RunResult r;
+  r.plant_rc = p.wait(timeout_s);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cmd_rc = c.wait(timeout_s);
+  r.plant_out = p.out();
+  r.plant_err = p.err();
+  r.cmd_out = c.out();
+  return r;
+}
+
+std::string digestOf(const std::string& out) {
+  std::smatch m;
+  return std::regex_search(out, m, std::regex("digest ([0-9a-f]{16})")) ? m[1].str() : "";
+}
+
+class PlantNode : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlantNode, LockstepRunsEveryStepWithTheCommandSource) {
+  const RunResult r = runPair(GetParam(), {"--end-time", "2"}, {}, "ls");
+  ASSERT_EQ(r.plant_rc, 0) << r.plant_err;
+  EXPECT_NE(r.plant_out.find("steps 201, sim time 2.000000 s"), std::string::npos) << r.plant_out;
+  EXPECT_NE(r.plant_out.find("rejected commands 0"), std::string::npos) << r.plant_out;
+  EXPECT_EQ(r.cmd_rc, 0);
+  EXPECT_NE(r.cmd_out.find("states 201 answered 201"), std::string::npos) << r.cmd_out;
+  EXPECT_EQ(digestOf(r.plant_out).size(), 16u);
+}
+
+TEST_P(PlantNode, RealTimeRunsAtTheControlRate) {
+  const RunResult r = runPair(GetParam(), {"--end-time", "2", "--realtime", "1"}, {}, "rt");
+  ASSERT_EQ(r.plant_rc, 0) << r.plant_err;
+  EXPECT_NE(r.plant_out.find("steps 201"), std::string::npos) << r.plant_out;
+  EXPECT_EQ(r.plant_out.find("SAFE"), std::string::npos) << r.plant_out << r.plant_err;
+  // Rate of robot_state seen by the commander (wall clock): control.rate_hz = 100.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.cmd_out, m, std::regex("rate_hz ([0-9.]+)"))) << r.cmd_out;
+  const double hz = std::stod(m[1].str());
+  std::printf("%s real time x1: robot_state received at %.2f Hz, run took %.2f s wall\n", GetParam().c_str(), hz,
+              r.wall_s);
+  EXPECT_NEAR(hz, 100.0, 5.0);
+  EXPECT_GT(r.wall_s, 1.9);
+}
+
+TEST_P(PlantNode, RealTimeWatchdogPutsThePlantInSafe) {
+  // The commander stops answering after 50 states; the watchdog (0.5 s) trips.
+  const RunResult r = runPair(GetParam(), {"--end-time", "2", "--realtime", "1"}, {"--answer", "50"}, "wd");
+  ASSERT_EQ(r.plant_rc, 0) << r.plant_err;
+  EXPECT_NE(r.plant_out.find("SAFE"), std::string::npos) << r.plant_out;
+  EXPECT_NE(r.plant_err.find("watchdog"), std::string::npos) << r.plant_err;
+  // The MissionStatus SAFE from writer "plant" reached the commander.
+  EXPECT_NE(r.cmd_out.find("[plant: watchdog"), std::string::npos) << r.cmd_out;
+}
+
+TEST_P(PlantNode, LockstepWithoutACommandExitsNonZeroNamingTheStep) {
+  const Ids ids = idsFor();
+  Child c({kBin + "/grapple-test-zero-commander", "--dds", GetParam(), "--domain", ids.domain, "--run-id",
+           ids.run_id, "--idle-s", "3", "--answer", "5"},
+          "to_cmd");
+  Child p({kBin + "/grapple-plant", "--scenario", kScenario, "--dds", GetParam(), "--domain", ids.domain, "--run-id",
+           ids.run_id, "--wait-s", "1.5", "--end-time", "2"},
+          "to_plant");
+  EXPECT_EQ(p.wait(30), 1);
+  EXPECT_NE(p.err().find("no actuator command for step 5"), std::string::npos) << p.err();
+  c.wait(30);
+}
+
+TEST_P(PlantNode, BadCommandsAreRejectedAndNotApplied) {
+  for (const char* bad : {"nan", "count", "mode"}) {
+    const RunResult r = runPair(GetParam(), {"--end-time", "0.5"}, {"--bad", bad, "--bad-step", "3"}, bad);
+    ASSERT_EQ(r.plant_rc, 0) << bad << ": " << r.plant_err;
+    EXPECT_NE(r.plant_out.find("rejected commands 1"), std::string::npos) << bad << ": " << r.plant_out;
+    EXPECT_NE(r.plant_err.find("rejected actuator command for step 3"), std::string::npos) << r.plant_err;
+    const std::string why = std::string(bad) == "nan" ? "joint_torque_Nm[0] is nan"
+                            : std::string(bad) == "count" ? "has 8 values, the robot has 7 joints"
+                                                          : "unknown mode 7";
+    EXPECT_NE(r.plant_err.find(why), std::string::npos) << bad << ": " << r.plant_err;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, PlantNode, ::testing::Values("cyclonedds", "fastdds"));
+
+TEST(PlantNodeDeterminism, BothVendorsGiveTheSameDigest) {
+  const RunResult a = runPair("cyclonedds", {"--end-time", "1"}, {}, "dc");
+  const RunResult b = runPair("fastdds", {"--end-time", "1"}, {}, "df");
+  ASSERT_EQ(a.plant_rc, 0) << a.plant_err;
+  ASSERT_EQ(b.plant_rc, 0) << b.plant_err;
+  EXPECT_EQ(digestOf(a.plant_out), digestOf(b.plant_out));
+  EXPECT_FALSE(digestOf(a.plant_out).empty());
+}
+
+// The converters without a bus.
+TEST(PlantNodeConvert, CommandChecksNameTheProblem) {
+  namespace pn = grapple::plant_node;
+  grapple::msg::ActuatorCommand c;
+  c.joint_torque_Nm.assign(7, 0.0);
+  grapple::plant::Actuation a;
+  EXPECT_EQ(pn::toActuation(c, 7, a), "");
+  c.joint_torque_Nm[4] = INFINITY;
+  EXPECT_NE(pn::toActuation(c, 7, a).find("joint_torque_Nm[4]"), std::string::npos);
+  c.joint_torque_Nm[4] = 1.0;
+  c.mode = grapple::msg::CommandMode::kZero;
+  ASSERT_EQ(pn::toActuation(c, 7, a), "");
+  EXPECT_EQ(a.joint_torque_Nm.norm(), 0.0);  // zero mode coasts
+  c.mode = static_cast<grapple::msg::CommandMode>(9);
+  EXPECT_NE(pn::toActuation(c, 7, a).find("unknown mode 9"), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,86 @@
+// grapple-test-zero-commander: a trivial command source for the grapple-plant tests. For every
+// robot_state it receives it answers an actuator_command of the same step with zero torques
+// (mode torque), optionally a bad one at one step (--bad nan|count|mode --bad-step K), and stops
+// answering after --answer N states. Exits after --idle-s without a robot_state. Prints one line:
+// "states N answered M rate_hz R" (R: receive rate of robot_state by wall clock, first 20 skipped)
+// and the SAFE reasons it saw on mission_status.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "grapple/bus/bus.hpp"
+
+int main(int argc, char** argv) {
+  namespace bus = grapple::bus;
+  namespace msg = grapple::msg;
+  CLI::App app{"zero-torque command source for grapple-plant tests"};
+  std::string dds, run_id, bad;
+  int domain = 0;
+  long answer = -1, bad_step = -1;
+  double idle_s = 5.0;
+  app.add_option("--dds", dds);
+  app.add_option("--domain", domain);
+  app.add_option("--run-id", run_id);
+  app.add_option("--answer", answer, "answer at most N states (-1: all)");
+  app.add_option("--bad", bad, "nan | count | mode")->check(CLI::IsMember({"nan", "count", "mode"}));
+  app.add_option("--bad-step", bad_step);
+  app.add_option("--idle-s", idle_s);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    bus::ParticipantOptions po;
+    po.vendor = dds.empty() ? bus::defaultVendor() : bus::parseVendor(dds);
+    po.domain = domain;
+    po.run_id = run_id;
+    po.name = "controller";
+    auto p = bus::Participant::open(po);
+    auto state_r = p->createReader(bus::kRobotState);
+    auto status_r = p->createReader(bus::kMissionStatus);
+    auto cmd_w = p->createWriter(bus::kActuatorCommand);
+    msg::RobotState rs;
+    msg::ActuatorCommand cmd;
+    long states = 0, answered = 0;
+    constexpr long kSkip = 20;
+    std::uint64_t seq = 0;
+    using Clock = std::chrono::steady_clock;
+    Clock::time_point first{}, last{};
+    std::string safe_reasons;
+    while (state_r->take(rs, std::chrono::milliseconds(static_cast<long long>(idle_s * 1000)))) {
+      last = Clock::now();
+      if (states == kSkip) first = last;  // rate after start-up (discovery can bunch the first ones)
+      ++states;
+      msg::MissionStatus st;
+      while (status_r->take(st, std::chrono::nanoseconds(0))) {
+        if (st.phase == msg::Phase::kSafe) safe_reasons += " [" + st.header.writer_id + ": " + st.reason + "]";
+      }
+      if (answer >= 0 && answered >= answer) continue;
+      cmd = msg::ActuatorCommand{};
+      cmd.header.step = rs.header.step;
+      cmd.header.sim_time_s = rs.header.sim_time_s;
+      cmd.header.writer_id = "controller";
+      cmd.header.seq = seq++;
+      cmd.mode = msg::CommandMode::kTorque;
+      cmd.joint_torque_Nm.assign(rs.q_rad.size(), 0.0);
+      if (static_cast<long>(rs.header.step) == bad_step) {
+        if (bad == "nan") cmd.joint_torque_Nm[0] = std::nan("");
+        if (bad == "count") cmd.joint_torque_Nm.resize(rs.q_rad.size() + 1, 0.0);
+        if (bad == "mode") cmd.mode = static_cast<msg::CommandMode>(7);
+      }
+      cmd_w->write(cmd);
+      ++answered;
+    }
+    msg::MissionStatus st;
+    while (status_r->take(st, std::chrono::nanoseconds(0))) {
+      if (st.phase == msg::Phase::kSafe) safe_reasons += " [" + st.header.writer_id + ": " + st.reason + "]";
+    }
+    const double span = std::chrono::duration<double>(last - first).count();
+    std::printf("states %ld answered %ld rate_hz %.3f safe%s\n", states, answered,
+                states > kSkip + 1 && span > 0 ? static_cast<double>(states - kSkip - 1) / span : 0.0,
+                safe_reasons.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "zero-commander: %s\n", e.what());
+    return 1;
+  }
+}
