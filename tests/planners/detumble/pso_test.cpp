@@ -221,8 +221,8 @@ TEST(Pso, PaperSettingsConvergence) {
           "(converged_iteration) at %d, cost %.9f\n",
           w2, int(seed), it3, it4, r.converged_iteration, r.cost);
       // Issue 6 asks for 1e-6 within 40 iterations; measured (printed): 1e-6 at 44-64 for
-      // w = (1, 1) and 58-100 for (1, 0), whose optimum is a kink with all three axes at the
-      // limit. What holds and is asserted: within 1e-3 by iteration 60.
+      // w = (1, 1) and 79-94 for (1, 0), whose optimum is a kink with all three axes at the
+      // limit. What holds and is asserted: within 1e-3 by iteration 60 (worst seed: 57).
       EXPECT_LE(it3, 60) << "seed " << seed << " w2 " << w2;
     }
 }
