@@ -11,3 +11,6 @@ grapple_test(grapple_plant_node_test
   TIMEOUT 120
   LABELS dds)
 add_dependencies(grapple_plant_node_test grapple-plant grapple-test-zero-commander)
+if(TARGET grapple-monitor)
+  add_dependencies(grapple_plant_node_test grapple-monitor)
+endif()

@@ -191,6 +191,36 @@ TEST_P(PlantNode, BadCommandsAreRejectedAndNotApplied) {
   }
 }
 
+// `grapple-monitor hz grapple/robot_state` (monitor/, another component) sees the control rate
+// (last of 4 reports, a 150-period window: the start-up, where discovery can bunch samples, is out).
+TEST_P(PlantNode, MonitorHzShowsTheControlRateInRealTime) {
+  const std::string monitor = kBin + "/grapple-monitor";
+  if (access(monitor.c_str(), X_OK) != 0) GTEST_SKIP() << "grapple-monitor not built";
+  const Ids ids = idsFor();
+  Child c({kBin + "/grapple-test-zero-commander", "--dds", GetParam(), "--domain", ids.domain, "--run-id",
+           ids.run_id, "--idle-s", "1.5"},
+          "hz_cmd");
+  Child p({kBin + "/grapple-plant", "--scenario", kScenario, "--dds", GetParam(), "--domain", ids.domain, "--run-id",
+           ids.run_id, "--end-time", "6", "--realtime", "1"},
+          "hz_plant");
+  Child m({monitor, "--dds", GetParam(), "--domain", ids.domain, "--run-id", ids.run_id, "--json", "--timeout", "10",
+           "hz", "grapple/robot_state", "--count", "4", "--window", "150"},
+          "hz_mon");
+  ASSERT_EQ(m.wait(30), 0) << m.err();
+  const std::string out = m.out();
+  std::string last;
+  const std::regex rate_re("\"rate_hz\":([0-9.eE+-]+)");
+  for (auto it = std::sregex_iterator(out.begin(), out.end(), rate_re);
+       it != std::sregex_iterator(); ++it) {
+    last = (*it)[1].str();
+  }
+  ASSERT_FALSE(last.empty()) << out;
+  std::printf("%s: grapple-monitor hz grapple/robot_state -> %s Hz\n", GetParam().c_str(), last.c_str());
+  EXPECT_NEAR(std::stod(last), 100.0, 5.0) << out;
+  EXPECT_EQ(p.wait(30), 0) << p.err();
+  c.wait(30);
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, PlantNode, ::testing::Values("cyclonedds", "fastdds"));
 
 TEST(PlantNodeDeterminism, BothVendorsGiveTheSameDigest) {
