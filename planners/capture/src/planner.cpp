@@ -487,10 +487,11 @@ PlanResult Planner::plan(const Problem& p) {
     model::forwardKinematics(*model_, ws_->data, p.robot);
     const Eigen::Isometry3d X0 = model::pointPose(*model_, ws_->data, p.end_effector);
     const Vector6d V0 = model::pointVelocity(*model_, ws_->data, p.end_effector);
-    const ApproachPath path(p.start_time_s, p.capture_time_s, X0.translation(), V0.head<3>(), X0.linear(), su.p_c,
-                            su.v_G + p.approach_speed_m_s * su.u_n, su.R_c, options_.approach_distance_m);
-    r.pre_contact_point_I_m = path.preContactPoint();
-    r.approach_start_time_s = path.t1();
+    r.path = std::make_shared<const ApproachPath>(p.start_time_s, p.capture_time_s, X0.translation(), V0.head<3>(),
+                                                  X0.linear(), su.p_c, su.v_G + p.approach_speed_m_s * su.u_n, su.R_c,
+                                                  options_.approach_distance_m);
+    r.pre_contact_point_I_m = r.path->preContactPoint();
+    r.approach_start_time_s = r.path->t1();
   }
   r.optimized = runWith(p, su, p.gain_rho, false, *model_, *ws_, options_);
   r.baseline = runWith(p, su, 0.0, false, *model_, *ws_, options_);

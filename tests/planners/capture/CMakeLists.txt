@@ -15,3 +15,16 @@ if(TARGET grapple-analyze)
     TIMEOUT 120)
   add_dependencies(grapple_analyze_capture_test grapple-analyze)
 endif()
+
+# The participant, multi-process, with a fake state publisher (own domain and run id).
+if(TARGET grapple-capture-planner)
+  grapple_executable(grapple-capture-fake-states
+    SOURCES fake_states.cpp
+    DEPS grapple_capture grapple_scenario grapple_bus CLI11::CLI11)
+  grapple_test(grapple_capture_node_test
+    SOURCES node_test.cpp
+    DEPS grapple_capture grapple_scenario grapple_bus
+    TIMEOUT 180
+    LABELS bus)
+  add_dependencies(grapple_capture_node_test grapple-capture-planner grapple-capture-fake-states)
+endif()

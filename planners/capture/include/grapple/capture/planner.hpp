@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "grapple/capture/path.hpp"
 #include "grapple/capture/target_motion.hpp"
 #include "grapple/contact/contact_law.hpp"
 #include "grapple/model/model.hpp"
@@ -130,6 +131,7 @@ struct PlanResult {
   Eigen::Vector3d u_n_I = Eigen::Vector3d::UnitX();                // normal at tc
   Eigen::Vector3d pre_contact_point_I_m = Eigen::Vector3d::Zero();
   double approach_start_time_s = 0.0;  // start of the final approach segment
+  std::shared_ptr<const ApproachPath> path;  // the planned end-effector path (for re-plan checks)
   bool planar = false;                 // task rows reduced to the plane
   int task_rows = 0;
   int redundancy = 0;                  // nj - task rows

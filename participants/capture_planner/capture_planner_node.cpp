@@ -1,0 +1,208 @@
+#include "capture_planner_node.hpp"
+
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "grapple/capture/from_scenario.hpp"
+
+namespace grapple::capture_node {
+namespace {
+
+Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
+msg::Vec3 arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Quaterniond quat(const msg::Quat& q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(); }
+
+void flatten(const Eigen::MatrixXd& M, std::vector<double>& out) {  // nj x N -> row-major by sample
+  out.resize(static_cast<std::size_t>(M.size()));
+  std::size_t k = 0;
+  for (int i = 0; i < M.cols(); ++i)
+    for (int j = 0; j < M.rows(); ++j) out[k++] = M(j, i);
+}
+
+std::vector<double> toVector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+// Planned joint angles at t (linear between samples) -> end-effector position (base pose of
+// the robot state: the check is on the arm's tracking, the base is not commanded).
+class Checker {
+ public:
+  Checker(const capture::Problem& p, const capture::PlanResult& r) : p_(p), r_(r) {}
+  // Distance of the measured end-effector from the planned path at t [m].
+  double eeError(double t, const msg::RobotState& m) const {
+    const capture::PathSample s = r_.path->at(std::min(t, p_.capture_time_s), false);
+    return (vec(m.ee_pose_I.position_m) - s.p_I_m).norm();
+  }
+  // Distance of the observed grasp point from its prediction at t [m].
+  double targetError(double t, const msg::TargetState& m) const {
+    const capture::TargetMotionState pred = capture::propagateTorqueFree(p_.target, p_.target_model.I_T_kgm2, t);
+    return (vec(m.grasp_pose_I.position_m) - capture::graspPosition(pred, p_.target_model.p_TG_T_m)).norm();
+  }
+
+ private:
+  const capture::Problem& p_;
+  const capture::PlanResult& r_;
+};
+
+}  // namespace
+
+model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m) {
+  if (static_cast<int>(m.q_rad.size()) != model.nj() || static_cast<int>(m.qd_rad_s.size()) != model.nj()) {
+    throw std::invalid_argument(fmt::format("robot_state from '{}' has {} joint angles and {} rates; the robot has {} joints",
+                                            m.header.writer_id, m.q_rad.size(), m.qd_rad_s.size(), model.nj()));
+  }
+  model::State s = model.zeroState();
+  s.p_B_I = vec(m.base_pose_I.position_m);
+  s.q_IB = quat(m.base_pose_I.orientation);
+  s.v_B_I = vec(m.base_twist_I.linear_m_s);
+  s.w_B_I = vec(m.base_twist_I.angular_rad_s);
+  for (int j = 0; j < model.nj(); ++j) {
+    s.theta_rad[j] = m.q_rad[static_cast<std::size_t>(j)];
+    s.theta_dot_rad_s[j] = m.qd_rad_s[static_cast<std::size_t>(j)];
+  }
+  return s;
+}
+
+capture::TargetMotionState targetStateFromMsg(const msg::TargetState& m) {
+  capture::TargetMotionState t;
+  t.time_s = m.header.sim_time_s;
+  t.p_T_I_m = vec(m.pose_I.position_m);
+  t.q_IT = quat(m.pose_I.orientation);
+  t.v_T_I_m_s = vec(m.twist_I.linear_m_s);
+  t.w_T_I_rad_s = vec(m.twist_I.angular_rad_s);
+  return t;
+}
+
+msg::CapturePlan planToMsg(const capture::Problem& p, const capture::PlanResult& r, std::uint64_t plan_id,
+                           const msg::Header& answers) {
+  msg::CapturePlan out;
+  out.header.step = answers.step;
+  out.header.sim_time_s = answers.sim_time_s;
+  out.header.writer_id = "capture-planner";
+  out.header.seq = plan_id - 1;
+  out.plan_id = plan_id;
+  out.task = p.task == capture::TaskMode::kPose ? msg::TaskMode::kPose : msg::TaskMode::kPosition;
+  out.gain = r.optimized.gain_rho;
+  out.joint_count = static_cast<std::uint32_t>(p.model->nj());
+  out.t_s = r.optimized.trajectory.t_s;
+  flatten(r.optimized.trajectory.q_rad, out.q_rad);
+  flatten(r.optimized.trajectory.qd_rad_s, out.qd_rad_s);
+  flatten(r.optimized.trajectory.qdd_rad_s2, out.qdd_rad_s2);
+  out.capture_time_s = p.capture_time_s;
+  out.capture_q_rad = toVector(r.optimized.capture_q_rad);
+  out.capture_grasp_pose_I.position_m = arr(r.grasp_pose_I.translation());
+  const Eigen::Quaterniond q(r.grasp_pose_I.linear());
+  out.capture_grasp_pose_I.orientation = {q.w(), q.x(), q.y(), q.z()};
+  out.predicted_iem_kg = r.optimized.iem_kg;
+  out.predicted_fmax_N = r.optimized.fmax_n;
+  out.baseline_capture_q_rad = toVector(r.baseline.capture_q_rad);
+  out.baseline_iem_kg = r.baseline.iem_kg;
+  out.baseline_fmax_N = r.baseline.fmax_n;
+  return out;
+}
+
+RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
+  const scenario::Scenario sc = scenario::loadScenario(o.scenario);
+  const capture::Problem base_problem = capture::problemFromScenario(sc);
+  const capture::PlannerOptions popt = capture::optionsFromScenario(sc);
+  capture::Planner planner(base_problem.model, popt);
+
+  bus::ParticipantOptions po;
+  po.vendor = o.vendor;
+  po.domain = o.domain;
+  po.run_id = o.run_id;
+  po.name = "capture-planner";
+  auto participant = bus::Participant::open(po);
+  auto robot_r = participant->createReader(bus::kRobotState);
+  auto target_r = participant->createReader(bus::kTargetState);
+  auto plan_w = participant->createWriter(bus::kCapturePlan);
+
+  RunSummary summary;
+  std::optional<msg::RobotState> robot;
+  std::optional<msg::TargetState> target;
+  msg::RobotState rs;
+  msg::TargetState ts;
+  capture::Problem problem = base_problem;
+  capture::PlanResult current;
+  bool have_plan = false;
+  double last_plan_sim_s = -1e300;
+  const auto start = std::chrono::steady_clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+
+  // Plans from the latest robot + target state; publishes unless the planner could not plan
+  // at all (bad problem or numerical fault: reported, retried after replan_min_interval_s).
+  auto publishPlan = [&](const std::string& why) {
+    capture::Problem next = problem;
+    next.robot = robotStateFromMsg(*next.model, *robot);
+    next.start_time_s = robot->header.sim_time_s;
+    next.target = targetStateFromMsg(*target);
+    if (!have_plan) next.capture_time_s = next.start_time_s + sc.capture.duration_s;
+    const auto t0 = std::chrono::steady_clock::now();
+    capture::PlanResult r = planner.plan(next);
+    const double dt_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    last_plan_sim_s = next.start_time_s;
+    if (r.optimized.status == capture::Status::kBadProblem || r.optimized.status == capture::Status::kNumerical) {
+      std::fprintf(stderr, "grapple-capture-planner: no plan (%s) at t = %.3f s: %s: %s\n", why.c_str(),
+                   next.start_time_s, capture::statusName(r.optimized.status), r.message.c_str());
+      return;
+    }
+    problem = next;
+    current = std::move(r);
+    have_plan = true;
+    ++summary.plans;
+    summary.last_status = capture::statusName(current.optimized.status);
+    plan_w->write(planToMsg(problem, current, summary.plans, robot->header));
+    std::printf("grapple-capture-planner: plan %llu (%s) at t = %.3f s: capture at %.3f s, M_ie %.4f kg "
+                "(baseline %.4f), F_max %.1f N, status %s, %.3f s\n",
+                static_cast<unsigned long long>(summary.plans), why.c_str(), problem.start_time_s,
+                problem.capture_time_s, current.optimized.iem_kg, current.baseline.iem_kg, current.optimized.fmax_n,
+                summary.last_status.c_str(), dt_s);
+    std::fflush(stdout);
+  };
+
+  // Robot and target samples are paired by step (DDS orders per writer only, mission.md "Time").
+  std::deque<msg::TargetState> pending;
+  while (!stop) {
+    const bool got_robot = robot_r->take(rs, std::chrono::milliseconds(20));
+    while (target_r->take(ts, std::chrono::nanoseconds(0))) pending.push_back(ts);
+    if (!have_plan && wall() > o.wait_s) {
+      throw std::runtime_error(fmt::format("no robot_state + target_state pair within --wait-s {} s (domain {}, run id '{}')",
+                                           o.wait_s, o.domain, o.run_id));
+    }
+    if (got_robot) robot = rs;
+    if (!robot) continue;
+    while (!pending.empty() && pending.front().header.step < robot->header.step) pending.pop_front();
+    if (pending.empty() || pending.front().header.step != robot->header.step) continue;
+    target = pending.front();
+    pending.pop_front();
+    if (!have_plan) {
+      if (robot->header.sim_time_s - last_plan_sim_s >= popt.replan_min_interval_s) publishPlan("first state");
+      continue;
+    }
+    // Re-plan checks, not more often than allowed, never after the latch or too close to tc.
+    if (target->latched) continue;
+    const double t = robot->header.sim_time_s;
+    if (t - last_plan_sim_s < popt.replan_min_interval_s) continue;
+    const double horizon = problem.capture_time_s - t;
+    if (horizon < 2.0 * (problem.capture_time_s - current.approach_start_time_s)) continue;  // too late to change
+    ++summary.states;
+    const Checker check(problem, current);
+    last_plan_sim_s = t;  // throttle the checks too (the target check propagates the prediction)
+    const double e_ee = check.eeError(t, *robot);
+    const double e_t = check.targetError(t, *target);
+    if (e_ee > popt.replan_ee_error_m) {
+      publishPlan(fmt::format("ee off the path by {:.3g} m", e_ee));
+    } else if (e_t > popt.replan_target_error_m) {
+      publishPlan(fmt::format("target off its prediction by {:.3g} m", e_t));
+    }
+  }
+  plan_w->waitForAcknowledgments(std::chrono::seconds(2));
+  return summary;
+}
+
+}  // namespace grapple::capture_node

@@ -1,0 +1,44 @@
+#pragma once
+// grapple-capture-planner on the bus (mission.md "Participants", issue 5): reads robot and
+// target state, publishes msg::CapturePlan (reliable, transient-local) from the first
+// robot + target state pair, and re-plans (a new plan_id, the same absolute capture time) when
+// the end-effector strays from the planned path or the target from its prediction by more
+// than the planner options' bounds, at most once per replan_min_interval_s (1 / plan_rate_hz).
+// The core (planners/capture) knows nothing of DDS; this file converts and decides when.
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "grapple/bus/bus.hpp"
+#include "grapple/capture/planner.hpp"
+#include "grapple/scenario/scenario.hpp"
+
+namespace grapple::capture_node {
+
+struct NodeOptions {
+  std::string scenario;
+  bus::Vendor vendor = bus::Vendor::kCycloneDds;
+  int domain = 0;
+  std::string run_id;
+  double realtime = 0.0;  // accepted; the planner is event driven either way
+  double wait_s = 60.0;   // how long to wait for the first robot + target state [s wall]
+};
+
+struct RunSummary {
+  std::uint64_t plans = 0;          // plans published
+  std::uint64_t states = 0;         // robot + target pairs evaluated
+  std::string last_status;          // status of the last plan's optimized run
+};
+
+// msg <-> planner conversions (pure; tested without a bus).
+model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m);
+capture::TargetMotionState targetStateFromMsg(const msg::TargetState& m);
+msg::CapturePlan planToMsg(const capture::Problem& problem, const capture::PlanResult& result,
+                           std::uint64_t plan_id, const msg::Header& answers);
+
+// Blocks until stop becomes true (SIGINT/SIGTERM in main). Throws on set-up failure: bad
+// scenario, bus error, no state within wait_s.
+RunSummary run(const NodeOptions& options, const std::atomic<bool>& stop);
+
+}  // namespace grapple::capture_node
