@@ -48,6 +48,11 @@ int main(int argc, char** argv) {
     auto target_w = p->createWriter(bus::kTargetState);
     robot_w->requireMatch(wait_readers, std::chrono::seconds(30));
     target_w->requireMatch(wait_readers, std::chrono::seconds(30));
+    // Volatile states are lost until both sides have matched; seeing the planner's plan writer
+    // from here too (discovery in our direction) and a short settle make the start reliable.
+    auto plan_r = p->createReader(bus::kCapturePlan);
+    if (wait_readers > 0) plan_r->requireMatch(1, std::chrono::seconds(30));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
     msg::RobotState rs;
     rs.base_pose_I.position_m = {s0.p_B_I.x(), s0.p_B_I.y(), s0.p_B_I.z()};
