@@ -433,6 +433,7 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
   // Samples: at sample_rate_hz, every step of the final approach, and tc.
   const int stride = p.sample_rate_hz > 0.0 ? std::max(1, static_cast<int>(std::lround(o.rate_hz / p.sample_rate_hz))) : 1;
   std::vector<int> idx;
+  idx.reserve(static_cast<std::size_t>(N) + 1);  // one allocation, whatever N (alloc test)
   for (int k = 0; k <= N; ++k) {
     const double t = p.start_time_s + k * dt;
     if (k % stride == 0 || t >= path.t1() - 1e-9 * T || k == N) idx.push_back(k);
