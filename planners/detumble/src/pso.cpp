@@ -155,6 +155,10 @@ DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& o
       X(d, p) = lower(d) + uniform() * width(d);
       V(d, p) = (2.0 * uniform() - 1.0) * options.initial_velocity_fraction * width(d);
     }
+  // For m > 4 half of the swarm starts with zero inner offsets, i.e. on quartic paths (the
+  // degree-m space contains them), so the search does not start worse than the quartic's.
+  if (options.start_on_quartic)
+    for (int p = 0; p < P; p += 2) X.block(3, p, D - 3, 1).setZero();
   xg = X.col(0);
   for (int p = 0; p < P; ++p) {
     double T = 0.0;

@@ -32,6 +32,8 @@ struct PsoOptions {
   BoundaryVelocity boundary_velocity = BoundaryVelocity::kZero;
   // Initial velocities uniform in +-fraction * (box width); not given by the paper.
   double initial_velocity_fraction = 0.1;
+  // Degree m > 4: every other particle starts with zero inner offsets (a quartic path).
+  bool start_on_quartic = true;
   // Samples of s in [0, 1] (even, >= 8) on which the torque limit is imposed during the search;
   // the best plan is then re-searched on final_sample_factor times as many samples and
   // certified between samples (checkTorque) inside its margin window, T widened if needed.
