@@ -25,6 +25,31 @@ double angleBetween(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return Eigen::AngleAxisd(A * B.transpose()).angle();
 }
 
+// Solves H_b x = y for the system's composite spatial inertia about the base point,
+// H_b = [[m E, -m [c]x], [m [c]x, I_C - m [c]x [c]x]] (c: CoM from p_B, I_C: about the CoM):
+// w = I_C^-1 (n - c x f), v = f / m + c x w. Cheaper than a 6x6 Cholesky per right-hand side.
+class BaseInertiaSolver {
+ public:
+  explicit BaseInertiaSolver(const Eigen::Ref<const model::Matrix6d>& Hb) {
+    m_ = Hb(0, 0);
+    const Eigen::Matrix3d cx = -Hb.block<3, 3>(0, 3) / m_;
+    c_ = Eigen::Vector3d(cx(2, 1), cx(0, 2), cx(1, 0));
+    const Eigen::Matrix3d I_C = Hb.block<3, 3>(3, 3) + m_ * cx * cx;
+    I_C_inv_ = I_C.inverse();  // 3x3: closed form
+  }
+  Vector6d solve(const Eigen::Ref<const Vector6d>& y) const {
+    Vector6d x;
+    x.tail<3>() = I_C_inv_ * (y.tail<3>() - c_.cross(y.head<3>()));
+    x.head<3>() = y.head<3>() / m_ + c_.cross(x.tail<3>());
+    return x;
+  }
+
+ private:
+  double m_ = 1.0;
+  Eigen::Vector3d c_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_C_inv_ = Eigen::Matrix3d::Identity();
+};
+
 }  // namespace
 
 const char* statusName(Status s) {
@@ -180,9 +205,9 @@ struct Resolver {
     model::crba(m, d, w.state);  // kinematics and H at the current base pose and joints
     model::pointJacobian(m, d, p.end_effector, d.J);
     // Small products are written lazy: Eigen's blocked GEMM costs more than it saves at n <= 7.
-    const Eigen::LLT<model::Matrix6d> llt_b(d.H.topLeftCorner<6, 6>());
-    for (int j = 0; j < nj; ++j) {  // H_b^-1 H_bm, column by column (vector solves)
-      d.X.col(j) = llt_b.solve(Vector6d(d.H.block<6, 1>(0, 6 + j)));
+    const BaseInertiaSolver hb_solver(d.H.topLeftCorner<6, 6>());
+    for (int j = 0; j < nj; ++j) {  // H_b^-1 H_bm, column by column
+      d.X.col(j) = hb_solver.solve(d.H.block<6, 1>(0, 6 + j));
     }
     w.J_f.noalias() = d.J.rightCols(nj);
     w.J_f.noalias() -= d.J.leftCols<6>().lazyProduct(d.X);          // eq. 29
@@ -191,7 +216,7 @@ struct Resolver {
     Vector6d hb;                                            // momentum about p_B
     hb.head<3>() = su.h.P_I;
     hb.tail<3>() = su.h.L_I + (mc / mtot - w.state.p_B_I).cross(su.h.P_I);
-    b0 = llt_b.solve(hb);                                   // base twist at theta_dot = 0
+    b0 = hb_solver.solve(hb);                               // base twist at theta_dot = 0
     drift.noalias() = d.J.leftCols<6>() * b0;               // x_e_dot = J_f theta_dot + drift
 
     Xe = model::pointPose(m, d, p.end_effector);

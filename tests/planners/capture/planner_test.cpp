@@ -173,3 +173,32 @@ TEST(Planner, Wang7dofPoseTask) {
 
 }  // namespace
 }  // namespace grapple::capture
+
+namespace grapple::capture {
+namespace {
+
+// Planar pose task: 2 positions + the rotation about the joint axis = 3 rows, no redundancy;
+// at tc the target is back at its initial attitude, so the tool (link 3) must point along +x.
+TEST(Planner, Zhang3dofPlanarPoseTask) {
+  const scenario::Scenario sc = load("zhang3dof.yaml");
+  Problem p = problemFromScenario(sc);
+  p.task = TaskMode::kPose;
+  const PlanResult r = plan(p);
+  print("planar pose", r.optimized);
+  ASSERT_EQ(r.optimized.status, Status::kOk) << r.optimized.message;
+  EXPECT_TRUE(r.planar);
+  EXPECT_EQ(r.task_rows, 3);
+  EXPECT_EQ(r.redundancy, 0);
+  EXPECT_LT(r.optimized.final_ee_error_m, 1e-3);
+  EXPECT_LT(r.optimized.final_ee_angle_error_rad, 1.0 * kDeg);
+  const Eigen::Vector3d& q = r.optimized.capture_q_rad;
+  const double base_yaw = Eigen::AngleAxisd(r.optimized.capture_state.q_IB).angle();
+  EXPECT_NEAR(q.sum() + base_yaw * (r.optimized.capture_state.q_IB.z() >= 0 ? 1 : -1), 0.0, 1.0 * kDeg);
+  // That is (nearly, the base turned ~1 deg) Table 3's [0, 90, -90] deg row: M_ie 5.817 kg.
+  EXPECT_NEAR(r.optimized.iem_kg, 5.817, 0.06);
+  // No redundancy: the gain changes nothing.
+  EXPECT_NEAR(r.optimized.iem_kg, r.baseline.iem_kg, 1e-9);
+}
+
+}  // namespace
+}  // namespace grapple::capture
