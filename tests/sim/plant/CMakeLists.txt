@@ -7,10 +7,13 @@ grapple_test(grapple_plant_test
 grapple_executable(grapple-test-zero-commander SOURCES zero_commander.cpp DEPS grapple_bus CLI11::CLI11)
 grapple_test(grapple_plant_node_test
   SOURCES plant_node_test.cpp
-  DEPS grapple_plant_node
+  DEPS grapple_plant_node nlohmann_json::nlohmann_json
   TIMEOUT 120
   LABELS dds)
 add_dependencies(grapple_plant_node_test grapple-plant grapple-test-zero-commander)
 if(TARGET grapple-monitor)
   add_dependencies(grapple_plant_node_test grapple-monitor)
+endif()
+if(TARGET grapple-analyze)
+  add_dependencies(grapple_plant_node_test grapple-analyze)
 endif()

@@ -19,6 +19,10 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "grapple/model/model.hpp"
+#include "grapple/scenario/scenario.hpp"
 #include "plant_node.hpp"
 
 extern char** environ;
@@ -136,7 +140,7 @@ TEST_P(PlantNode, LockstepRunsEveryStepWithTheCommandSource) {
   EXPECT_NE(r.plant_out.find("steps 201, sim time 2.000000 s"), std::string::npos) << r.plant_out;
   EXPECT_NE(r.plant_out.find("rejected commands 0"), std::string::npos) << r.plant_out;
   EXPECT_EQ(r.cmd_rc, 0);
-  EXPECT_NE(r.cmd_out.find("states 201 answered 201"), std::string::npos) << r.cmd_out;
+  EXPECT_NE(r.cmd_out.find(" answered 201 "), std::string::npos) << r.cmd_out;  // states: 201 + re-sends of step 0
   EXPECT_EQ(digestOf(r.plant_out).size(), 16u);
 }
 
@@ -230,6 +234,82 @@ TEST(PlantNodeDeterminism, BothVendorsGiveTheSameDigest) {
   ASSERT_EQ(b.plant_rc, 0) << b.plant_err;
   EXPECT_EQ(digestOf(a.plant_out), digestOf(b.plant_out));
   EXPECT_FALSE(digestOf(a.plant_out).empty());
+}
+
+// A target drifting into the tip (zero torques): touch, latch, capture event on the bus.
+TEST(PlantNodeContact, ContactAndCaptureEventsArePublished) {
+  const std::string src = std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/zhang3dof.yaml";
+  const grapple::scenario::Scenario s = grapple::scenario::loadScenario(src);
+  const grapple::model::Model& m = *s.robot.model;
+  grapple::model::Data d(m);
+  const grapple::model::State st = s.robot.initialState();
+  grapple::model::forwardKinematics(m, d, st);
+  const Eigen::Vector3d p_ee = grapple::model::pointPose(m, d, s.robot.endEffector()).translation();
+  const Eigen::Vector3d u = s.target.q_IT * s.target.u_n_T;
+  const Eigen::Vector3d p_T = p_ee + (0.03 + 0.005) * u - s.target.q_IT * s.target.p_TG_T_m;
+  std::string y = slurp(src);
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = y.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    y.replace(at, from.size(), to);
+  };
+  replace("urdf: robots/zhang3dof.urdf", "urdf: " + std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/robots/zhang3dof.urdf");
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "  position_m: [%.12g, %.12g, %.12g]", p_T.x(), p_T.y(), p_T.z());
+  replace("  position_m: [2.75, 1.45, 0]", buf);
+  std::snprintf(buf, sizeof buf, "  velocity_m_s: [%.12g, %.12g, %.12g]  # into the tip", -0.1 * u.x(), -0.1 * u.y(),
+                -0.1 * u.z());
+  replace("  velocity_m_s: [0, 0, 0]\n  angular_velocity_deg_s", std::string(buf) + "\n  angular_velocity_deg_s");
+  const std::string path = "/tmp/grapple_plant_node_test_" + std::to_string(getpid()) + "_contact.yaml";
+  {
+    std::ofstream f(path);
+    f << y;
+  }
+  const Ids ids = idsFor();
+  Child c({kBin + "/grapple-test-zero-commander", "--domain", ids.domain, "--run-id", ids.run_id, "--idle-s", "1.5"},
+          "ct_cmd");
+  Child p({kBin + "/grapple-plant", "--scenario", path, "--domain", ids.domain, "--run-id", ids.run_id, "--end-time",
+           "0.5", "--wait-s", "10"},
+          "ct_plant");
+  EXPECT_EQ(p.wait(60), 0) << p.err();
+  EXPECT_EQ(c.wait(60), 0);
+  std::remove(path.c_str());
+  const std::string out = c.out();
+  std::smatch mt;
+  ASSERT_TRUE(std::regex_search(out, mt, std::regex("contacts ([0-9]+) peak_N ([0-9.eE+-]+) captures ([0-9]+)"))) << out;
+  std::printf("contact run: %s", out.c_str());
+  EXPECT_GE(std::stoi(mt[1].str()), 2);  // touch and the end of the episode (latch)
+  EXPECT_GT(std::stod(mt[2].str()), 0.0);
+  EXPECT_EQ(std::stoi(mt[3].str()), 1);
+  EXPECT_NE(p.err().find("capture at"), std::string::npos) << p.err();
+}
+
+// grapple-analyze impact --json: exactly the documented keys, Table 3 within 3.5 %, and the model's
+// exact peak within 2 %; a wrong joint count is one line on stderr and a non-zero exit.
+TEST(AnalyzeImpact, JsonReproducesTable3) {
+  const std::string analyze = kBin + "/grapple-analyze";
+  if (access(analyze.c_str(), X_OK) != 0) GTEST_SKIP() << "grapple-analyze not built";
+  const std::string scen = std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/zhang3dof.yaml";
+  struct Row {
+    const char* deg;
+    double fmax_n;
+  };
+  for (const Row& row : {Row{"36,30,-4", 844}, Row{"0,90,-90", 1861}, Row{"46,-45,0", 3119}}) {
+    Child a({analyze, "impact", "--scenario", scen, "--joints-deg", row.deg, "--json"}, "an");
+    ASSERT_EQ(a.wait(60), 0) << a.err();
+    const nlohmann::json j = nlohmann::json::parse(a.out());
+    std::vector<std::string> keys;
+    for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+    EXPECT_EQ(keys, (std::vector<std::string>{"contact_duration_s", "fmax_model_exact_n", "fmax_n", "iem_kg",
+                                              "impulse_n_s", "substeps", "v0_m_s"}));
+    const double f = j.at("fmax_n").get<double>();
+    EXPECT_NEAR(f, row.fmax_n, 0.035 * row.fmax_n) << row.deg;
+    EXPECT_NEAR(f, j.at("fmax_model_exact_n").get<double>(), 0.02 * f) << row.deg;
+    EXPECT_GT(j.at("substeps").get<long>(), 0);
+  }
+  Child bad({analyze, "impact", "--scenario", scen, "--joints-deg", "1,2"}, "an_bad");
+  EXPECT_NE(bad.wait(30), 0);
+  EXPECT_NE(bad.err().find("has 3 joints, got 2 values"), std::string::npos) << bad.err();
 }
 
 // The converters without a bus.

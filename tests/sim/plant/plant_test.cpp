@@ -209,17 +209,24 @@ TEST(PlantTarget, TorqueFreeAsymmetricBodyConservesEnergyAndAngularMomentum) {
   parkTarget(p, w0);
   const double E0 = 0.5 * w0.dot(I * w0);
   const Eigen::Vector3d L0 = I * w0;
-  double dE = 0, dL = 0;
+  double dE = 0, dL = 0, euler = 0, gyro = 0;
   while (p.time_s() < 20.0 - 1e-9) {
     ASSERT_TRUE(p.step(1e-2));
     const TargetMeasurement& t = p.target();
+    // No torque acts: the measured Euler torque I w_dot + w x I w (differenced) is ~0, while
+    // each of its two terms alone is not.
+    const Eigen::Vector3d wT = t.X_IT.linear().transpose() * t.w_T_I;
+    euler = std::max(euler, t.euler_torque_T_Nm.norm());
+    gyro = std::max(gyro, wT.cross(I * wT).norm());
     const Eigen::Matrix3d R = t.X_IT.linear();
     const Eigen::Vector3d L = R * I * R.transpose() * t.w_T_I;
     const Eigen::Vector3d w_T = R.transpose() * t.w_T_I;
     dE = std::max(dE, std::abs(0.5 * w_T.dot(I * w_T) - E0) / E0);
     dL = std::max(dL, (L - L0).norm() / L0.norm());
   }
-  std::printf("asymmetric torque-free body, 20 s: energy drift %.3g, angular momentum drift %.3g (relative)\n", dE, dL);
+  std::printf("asymmetric torque-free body, 20 s: energy drift %.3g, angular momentum drift %.3g (relative); "
+              "measured Euler torque %.3g N m vs |w x I w| %.3g N m\n", dE, dL, euler, gyro);
+  EXPECT_LT(euler, 1e-3 * gyro);
   EXPECT_LT(dE, 1e-4);
   EXPECT_LT(dL, 1e-6);
 }

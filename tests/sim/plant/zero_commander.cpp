@@ -6,6 +6,7 @@
 // and the SAFE reasons it saw on mission_status.
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -38,10 +39,24 @@ int main(int argc, char** argv) {
     auto state_r = p->createReader(bus::kRobotState);
     auto status_r = p->createReader(bus::kMissionStatus);
     auto cmd_w = p->createWriter(bus::kActuatorCommand);
+    auto contact_r = p->createReader(bus::kContactEvent);
+    auto capture_r = p->createReader(bus::kCaptureEvent);
+    long contacts = 0, captures = 0;
+    double peak_N = 0;
+    auto drainEvents = [&] {
+      msg::ContactEvent ce;
+      while (contact_r->take(ce, std::chrono::nanoseconds(0))) {
+        ++contacts;
+        peak_N = std::max(peak_N, ce.peak_force_N);
+      }
+      msg::CaptureEvent cap;
+      while (capture_r->take(cap, std::chrono::nanoseconds(0))) ++captures;
+    };
     msg::RobotState rs;
     msg::ActuatorCommand cmd;
     long states = 0, answered = 0;
     constexpr long kSkip = 20;
+    long next_step = 0;
     std::uint64_t seq = 0;
     using Clock = std::chrono::steady_clock;
     Clock::time_point first{}, last{};
@@ -54,7 +69,11 @@ int main(int argc, char** argv) {
       while (status_r->take(st, std::chrono::nanoseconds(0))) {
         if (st.phase == msg::Phase::kSafe) safe_reasons += " [" + st.header.writer_id + ": " + st.reason + "]";
       }
-      if (answer >= 0 && answered >= answer) continue;
+      drainEvents();
+      // A re-sent state (the plant repeats step 0 until it hears from us) is answered again but
+      // not counted: --answer counts distinct steps.
+      const bool repeat = answered > 0 && static_cast<long>(rs.header.step) < next_step;
+      if (!repeat && answer >= 0 && answered >= answer) continue;
       cmd = msg::ActuatorCommand{};
       cmd.header.step = rs.header.step;
       cmd.header.sim_time_s = rs.header.sim_time_s;
@@ -68,16 +87,20 @@ int main(int argc, char** argv) {
         if (bad == "mode") cmd.mode = static_cast<msg::CommandMode>(7);
       }
       cmd_w->write(cmd);
-      ++answered;
+      if (!repeat) {
+        ++answered;
+        next_step = static_cast<long>(rs.header.step) + 1;
+      }
     }
     msg::MissionStatus st;
     while (status_r->take(st, std::chrono::nanoseconds(0))) {
       if (st.phase == msg::Phase::kSafe) safe_reasons += " [" + st.header.writer_id + ": " + st.reason + "]";
     }
+    drainEvents();
     const double span = std::chrono::duration<double>(last - first).count();
-    std::printf("states %ld answered %ld rate_hz %.3f safe%s\n", states, answered,
-                states > kSkip + 1 && span > 0 ? static_cast<double>(states - kSkip - 1) / span : 0.0,
-                safe_reasons.c_str());
+    std::printf("states %ld answered %ld rate_hz %.3f contacts %ld peak_N %.6g captures %ld safe%s\n", states,
+                answered, states > kSkip + 1 && span > 0 ? static_cast<double>(states - kSkip - 1) / span : 0.0,
+                contacts, peak_N, captures, safe_reasons.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "zero-commander: %s\n", e.what());
