@@ -248,6 +248,7 @@ RunSummary run(const NodeOptions& o) {
   std::size_t episodes_seen = 0;  // episodes whose touch event was published
   std::size_t episodes_closed = 0;
   bool capture_sent = false;
+  std::uint64_t limit_hits = 0;
 
   auto header = [&](msg::Header& h, std::uint64_t step, double t, std::uint64_t& seq) {
     h.step = step;
@@ -388,6 +389,15 @@ RunSummary run(const NodeOptions& o) {
       throw std::runtime_error(plant.fault());
     }
     publishEvents(k + 1);
+    if (plant.jointLimitHits() != limit_hits) {  // reported when hit (the flags are in robot_state)
+      limit_hits = plant.jointLimitHits();
+      const plant::RobotMeasurement& r = plant.robot();
+      std::string joints;
+      for (int j = 0; j < nj; ++j) {
+        if (r.at_limit[static_cast<std::size_t>(j)]) joints += (joints.empty() ? "" : ", ") + plant.model().jointNames()[static_cast<std::size_t>(j)];
+      }
+      log->warn("joint limit reached at t = {:.3f} s: {}", plant.time_s(), joints);
+    }
     if (realtime) {
       std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
                                                 std::chrono::duration<double>(static_cast<double>(k + 1) * period / o.realtime)));

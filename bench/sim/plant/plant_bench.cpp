@@ -1,6 +1,7 @@
 // Plant steps per second for the 7-DOF robot (wang7dof-20), out of contact and during contact.
 // One plant step = one internal step of sim.dt_s (1 ms); in contact it runs dt / substep_s
-// (100) Bullet sub-steps with the contact law.
+// (100) Bullet sub-steps with the contact law. Out of contact each iteration also reads the
+// robot measurement (as the participant does every control step, here every plant step).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -23,10 +24,17 @@ void BM_PlantStepOutOfContact(benchmark::State& state) {
   Plant p(wang());
   p.setTargetState(Eigen::Vector3d(100, 100, 100), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),
                    Eigen::Vector3d::Zero());
+  // Joints moving (a sinusoid plus a spring-damper about the initial configuration, as a
+  // controller would keep them), away from their limits.
   Actuation a;
-  a.joint_torque_Nm = Eigen::VectorXd::Constant(7, 0.1);
-  p.setActuation(a);
+  a.joint_torque_Nm = Eigen::VectorXd::Zero(7);
+  const Eigen::VectorXd theta0 = wang().robot.theta0_rad;
   for (auto _ : state) {
+    const grapple::model::State& st = p.robot().state;
+    for (int j = 0; j < 7; ++j) {
+      a.joint_torque_Nm[j] = std::sin(0.7 * p.time_s() + j) - 2.0 * (st.theta_rad[j] - theta0[j]) - st.theta_dot_rad_s[j];
+    }
+    p.setActuation(a);
     p.step(p.dt_s());
   }
   state.counters["plant_steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
