@@ -17,3 +17,7 @@ endif()
 if(TARGET grapple-analyze)
   add_dependencies(grapple_plant_node_test grapple-analyze)
 endif()
+# Own binary: it interposes malloc.
+grapple_test(grapple_plant_alloc_test
+  SOURCES alloc_test.cpp
+  DEPS grapple_plant grapple_scenario)
