@@ -313,6 +313,26 @@ TEST(PlantImpact, AgreesWithTheReducedModelForEveryDampingModel) {
   std::printf("worst plant vs reduced-model peak force over 3 configurations x 8 models x 2 c_r: %.3g\n", worst);
 }
 
+// Refining the contact sub-step, the multibody peak converges (first order) to the reduced
+// model's exact peak: the remaining gap is integration error, not a modelling difference.
+TEST(PlantImpact, PeakForceConvergesToTheReducedModelWithTheSubstep) {
+  const scenario::Scenario s = zhang();
+  double err[3];
+  const double h[3] = {2e-5, 1e-5, 5e-6};
+  for (int i = 0; i < 3; ++i) {
+    ImpactExperimentOptions o;
+    o.substep_s = h[i];
+    const ImpactExperimentResult r = runImpactExperiment(s, Eigen::Vector3d(36, 30, -4) * kDeg, s.contact.law, 0.2, o);
+    err[i] = (r.fmax_n - r.fmax_model_exact_n) / r.fmax_model_exact_n;
+    std::printf("sub-step %.0e s: plant peak - model exact = %.3g relative\n", h[i], err[i]);
+  }
+  EXPECT_GT(err[0] / err[1], 1.7);
+  EXPECT_LT(err[0] / err[1], 2.5);
+  EXPECT_GT(err[1] / err[2], 1.7);
+  EXPECT_LT(err[1] / err[2], 2.5);
+  EXPECT_LT(std::abs(err[2]), 1e-3);
+}
+
 // c_r = 1: the law is elastic (f = 0) and the relative normal speed comes back.
 TEST(PlantImpact, ElasticImpactReturnsTheRelativeNormalSpeed) {
   const scenario::Scenario s = zhang();
