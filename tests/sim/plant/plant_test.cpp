@@ -231,6 +231,33 @@ TEST(PlantTarget, TorqueFreeAsymmetricBodyConservesEnergyAndAngularMomentum) {
   EXPECT_LT(dL, 1e-6);
 }
 
+// A known torque on the target: the contact force of an impact. The measured Euler torque,
+// summed over the internal steps, is the angular impulse of the contact about the target CoM.
+TEST(PlantTarget, EulerTorqueIntegratesToTheContactsAngularImpulse) {
+  scenario::Scenario s = zhang();
+  s.contact.latch = false;
+  Plant p(s);
+  setUpImpact(p, Eigen::Vector3d(0, 90, -90) * kDeg, 0.2, 1e-7);
+  Eigen::Vector3d sum_T = Eigen::Vector3d::Zero();
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
+  while (p.episodes().empty() || p.episodes().front().active) {
+    ASSERT_TRUE(p.step(p.dt_s()));
+    sum_T += p.target().euler_torque_T_Nm * p.dt_s();
+    if (p.episodes().front().active) {
+      point = p.contact().point_I;
+      normal = p.contact().normal_I;
+    }
+    ASSERT_LT(p.time_s(), 0.1);
+  }
+  const TargetMeasurement& t = p.target();
+  const double J = p.episodes().front().impulse_n_s;
+  const Eigen::Vector3d expected_T = t.X_IT.linear().transpose() * ((point - t.X_IT.translation()).cross(-J * normal));
+  std::printf("angular impulse on the target: measured [%.6g %.6g %.6g], from the contact [%.6g %.6g %.6g] N m s\n",
+              sum_T.x(), sum_T.y(), sum_T.z(), expected_T.x(), expected_T.y(), expected_T.z());
+  ASSERT_GT(expected_T.norm(), 0.1);
+  EXPECT_LT((sum_T - expected_T).norm(), 1e-3 * expected_T.norm());
+}
+
 TEST(PlantDynamics, JointAccelerationsMatchTheModelsForwardDynamics) {
   for (const char* name : {"zhang3dof", "wang7dof-20"}) {
     const scenario::Scenario s = scenario::loadScenario(scenarioPath(name));
