@@ -202,3 +202,42 @@ TEST(Planner, Zhang3dofPlanarPoseTask) {
 
 }  // namespace
 }  // namespace grapple::capture
+
+namespace grapple::capture {
+namespace {
+
+// The base moves as momentum conservation requires, checked with independent quantities of the
+// model: the momentum of the capture state (summed body by body) equals the initial one, and
+// the system CoM moves on the straight line P / m t (fixed for zero momentum). With non-zero
+// momentum the drift term of eq. 29 is exercised: the path is still tracked.
+TEST(Planner, BaseMotionConservesMomentum) {
+  for (const char* file : {"zhang3dof.yaml", "wang7dof-20.yaml"}) {
+    for (bool drifting : {false, true}) {
+      const scenario::Scenario sc = load(file);
+      Problem p = problemFromScenario(sc);
+      p.task = TaskMode::kPosition;
+      if (drifting) {
+        p.robot.v_B_I = Eigen::Vector3d(0.002, -0.001, sc.robot.model->nj() == 3 ? 0.0 : 0.001);
+        p.robot.w_B_I = Eigen::Vector3d(0.0, 0.0, 0.001);
+      }
+      const model::Model& m = *p.model;
+      model::Data d(m);
+      const model::Momentum h0 = model::momentum(m, d, p.robot);
+      const Eigen::Vector3d com0 = model::centerOfMass(m, d, p.robot);
+      const RunResult r = Planner(p.model).run(p, 0.3);
+      ASSERT_EQ(r.status, Status::kOk) << file << ": " << r.message;
+      EXPECT_LT(r.final_ee_error_m, 1e-5) << file;
+      const model::Momentum h1 = model::momentum(m, d, r.capture_state);
+      EXPECT_LT((h1.P_I - h0.P_I).norm(), 1e-9 * std::max(1.0, h0.P_I.norm())) << file;
+      EXPECT_LT((h1.L_I - h0.L_I).norm(), 1e-9 * std::max(1.0, h0.L_I.norm())) << file;
+      const Eigen::Vector3d com1 = model::centerOfMass(m, d, r.capture_state);
+      const Eigen::Vector3d expect = com0 + h0.P_I / m.totalMass_kg() * (p.capture_time_s - p.start_time_s);
+      std::printf("%s drifting %d: CoM error %.3g m over %.1f s\n", file, drifting, (com1 - expect).norm(),
+                  p.capture_time_s - p.start_time_s);
+      EXPECT_LT((com1 - expect).norm(), 1e-4) << file;  // forward Euler on the base: first order
+    }
+  }
+}
+
+}  // namespace
+}  // namespace grapple::capture
