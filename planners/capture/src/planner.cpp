@@ -281,6 +281,13 @@ struct Resolver {
   // Returns false on a numerical fault.
   bool advance(double h) {
     const int nj = m.nj();
+    // Near a singularity (or out of reach) J^+ asks for huge rates: cap the step so the Euler
+    // integration of joints and base stays meaningful; the path is then not tracked (reported).
+    const double step = (w.qd_task + w.qd_null).lpNorm<Eigen::Infinity>() * h;
+    if (step > o.max_joint_step_rad) {
+      w.qd_task *= o.max_joint_step_rad / step;
+      w.qd_null *= o.max_joint_step_rad / step;
+    }
     // Shrink the null-space part so no joint comes within the guard of a limit; a task part
     // that needs more is clamped (reported as kJointLimit).
     double alpha = 1.0;
@@ -481,11 +488,11 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
   if (r.limit_hit) {
     out.status = Status::kJointLimit;
     out.message = "the task needed a joint beyond its limit; it was held at the limit";
-  } else if (out.final_ee_error_m > o.success_tolerance_m ||
+  } else if (out.final_ee_error_m > o.success_tolerance_m || out.max_tracking_error_m > o.success_tolerance_m ||
              (pose && out.final_ee_angle_error_rad > M_PI / 180.0)) {
     out.status = Status::kInaccurate;
-    out.message = fmt::format("end-effector ends {:.3g} m / {:.3g} deg from the grasp frame",
-                              out.final_ee_error_m, out.final_ee_angle_error_rad * 180 / M_PI);
+    out.message = fmt::format("end-effector ends {:.3g} m / {:.3g} deg from the grasp frame, {:.3g} m off the path at worst",
+                              out.final_ee_error_m, out.final_ee_angle_error_rad * 180 / M_PI, out.max_tracking_error_m);
   }
   return out;
 }

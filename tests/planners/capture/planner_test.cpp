@@ -241,3 +241,29 @@ TEST(Planner, BaseMotionConservesMomentum) {
 
 }  // namespace
 }  // namespace grapple::capture
+
+namespace grapple::capture {
+namespace {
+
+// A target out of reach: a reported status (inaccurate / joint-limit / numerical), no crash,
+// and no joint outside its limits.
+TEST(Planner, UnreachableTargetIsReported) {
+  const scenario::Scenario sc = load("zhang3dof.yaml");
+  Problem p = problemFromScenario(sc);
+  p.target.p_T_I_m += Eigen::Vector3d(5.0, 0.0, 0.0);  // ~6 m away, the arm reaches 3.5 m
+  const PlanResult r = plan(p);
+  print("unreachable", r.optimized);
+  EXPECT_NE(r.optimized.status, Status::kOk);
+  EXPECT_NE(r.baseline.status, Status::kOk);
+  if (r.optimized.status != Status::kNumerical) {
+    EXPECT_GT(r.optimized.final_ee_error_m, 1.0);
+    EXPECT_GE(r.optimized.min_joint_margin_rad, 0.0);
+  }
+  // And a problem that makes no sense is a status too.
+  Problem bad = problemFromScenario(sc);
+  bad.capture_time_s = -1.0;
+  EXPECT_EQ(plan(bad).status, Status::kBadProblem);
+}
+
+}  // namespace
+}  // namespace grapple::capture

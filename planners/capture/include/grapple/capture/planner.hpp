@@ -45,6 +45,7 @@ struct PlannerOptions {
   double max_null_step_rad = 5e-4;      // cap on |null-space increment|_inf per (sub-)step
   int max_substeps = 32;                // a step whose null-space increment exceeds the cap is
                                         // cut into up to this many sub-steps
+  double max_joint_step_rad = 0.05;     // cap on |joint increment|_inf per (sub-)step (singular J)
   double limit_margin_rad = 5.0 * M_PI / 180.0;   // joint-limit barrier acts inside this margin
   double limit_weight_kg = 20.0;        // barrier w (margin - d)^2 / margin^2 per joint [kg]
   double limit_guard_rad = 1e-6;        // a step never brings a joint closer than this to a limit
@@ -52,7 +53,7 @@ struct PlannerOptions {
   GradientMethod gradient = GradientMethod::kAnalytic;
   double fd_step_rad = 1e-6;            // central-difference step
   double target_max_step_s = 0.01;      // target propagation RK4 step bound
-  double success_tolerance_m = 1e-3;    // final end-effector error for Status::kOk
+  double success_tolerance_m = 1e-3;    // final and path end-effector error for Status::kOk
   // Re-planning bounds (used by the participant, grapple-capture-planner):
   double replan_ee_error_m = 0.02;      // |x_e - planned x_e| beyond this triggers a re-plan
   double replan_target_error_m = 0.02;  // |observed - predicted grasp point| beyond this too
@@ -87,7 +88,7 @@ struct Problem {
 
 enum class Status {
   kOk,            // the end-effector ends within success_tolerance_m (and 1 deg for pose)
-  kInaccurate,    // it ends farther (unreachable or singular path)
+  kInaccurate,    // it ends farther, or left the path by more than that (unreachable, singular)
   kJointLimit,    // the task needed a joint beyond its limit; the joint was held there
   kNumerical,     // a non-finite value or a singular inertia; the run stopped early
   kBadProblem,    // the problem is inconsistent (sizes, times, v0 <= 0)
