@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "grapple/detumble/detumble.hpp"
+#include "grapple/detumble/from_scenario.hpp"
 #include "grapple/detumble/paper_cases.hpp"
 
 namespace grapple::analyze {
@@ -53,7 +54,9 @@ void run(const DetumbleOptions& o) {
   detumble::DetumbleProblem problem;
   detumble::PsoOptions options;
   if (!o.scenario.empty()) {
-    detumbleFromScenario(scenario::loadScenario(o.scenario), &problem, &options);
+    const scenario::Scenario sc = scenario::loadScenario(o.scenario);
+    problem = detumble::problemFromScenarioCaptureState(sc);
+    options = detumble::optionsFromScenario(sc);
   } else {
     // Built-in case with the scenario format's defaults (docs/scenarios.md: w1 = w2 = 1).
     problem = detumble::paperCase(o.case_name);
@@ -131,34 +134,6 @@ void run(const DetumbleOptions& o) {
 }
 
 }  // namespace
-
-void detumbleFromScenario(const scenario::Scenario& s, detumble::DetumbleProblem* problem,
-                          detumble::PsoOptions* options) {
-  const scenario::Detumble& d = s.detumble;
-  if (!d.capture_state)
-    throw std::invalid_argument(
-        fmt::format("{}: detumble.capture_state: missing (needed for offline detumble)", s.file));
-  *problem = detumble::DetumbleProblem{};
-  *options = detumble::PsoOptions{};
-  problem->phi_start_rad = d.capture_state->euler_zyx_rad;
-  problem->phi_dot_start_rad_s = d.capture_state->euler_rates_rad_s;
-  problem->inertia_B_kgm2 = s.estimate.mass.I_kgm2;
-  problem->torque_limit_Nm = d.torque_limit_nm;
-  problem->phi_f_lower_rad = d.final_euler_min_rad;
-  problem->phi_f_upper_rad = d.final_euler_max_rad;
-  problem->weight_time = d.w1;
-  problem->weight_effort = d.w2;
-  problem->degree = d.bezier_degree;
-  options->particles = d.pso.particles;
-  options->iterations = d.pso.iterations;
-  options->c1 = d.pso.c1;
-  options->c2 = d.pso.c2;
-  options->w_max = d.pso.w_max;
-  options->w_min = d.pso.w_min;
-  options->seed = d.pso.seed;
-  options->duration_min_s = d.duration_min_s;
-  options->duration_max_s = d.duration_max_s;
-}
 
 void addDetumbleCommand(CLI::App& app) {
   auto o = std::make_shared<DetumbleOptions>();

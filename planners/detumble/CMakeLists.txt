@@ -1,4 +1,5 @@
-# Detumbler core (detumble.md §2-3): Bezier path, torque check, PSO. No DDS inside (style.md 3).
+# Detumbler core (detumble.md §2-3): Bezier path, torque check, PSO, the scenario mapping and
+# the workspace check on the model's inverse kinematics. No DDS inside (style.md 3).
 grapple_library(grapple_detumble
   SOURCES
     src/euler.cpp
@@ -7,4 +8,6 @@ grapple_library(grapple_detumble
     src/duration_search.cpp
     src/pso.cpp
     src/paper_cases.cpp
-  PUBLIC_DEPS Eigen3::Eigen)
+    src/from_scenario.cpp
+    src/workspace.cpp
+  PUBLIC_DEPS grapple_model grapple_scenario Eigen3::Eigen)

@@ -1,0 +1,153 @@
+#include "detumbler_node.hpp"
+
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "grapple/detumble/from_scenario.hpp"
+#include "grapple/detumble/workspace.hpp"
+
+namespace grapple::detumbler_node {
+namespace {
+
+Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
+Eigen::Quaterniond quat(const msg::Quat& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+}
+
+model::State robotFromMsg(const model::Model& model, const msg::RobotState& m) {
+  if (static_cast<int>(m.q_rad.size()) != model.nj())
+    throw std::invalid_argument(fmt::format(
+        "capture event: robot state from '{}' has {} joint angles; the robot has {} joints",
+        m.header.writer_id, m.q_rad.size(), model.nj()));
+  model::State s = model.zeroState();
+  s.p_B_I = vec(m.base_pose_I.position_m);
+  s.q_IB = quat(m.base_pose_I.orientation);
+  for (int j = 0; j < model.nj(); ++j) s.theta_rad[j] = m.q_rad[static_cast<std::size_t>(j)];
+  return s;
+}
+
+}  // namespace
+
+detumble::DetumbleProblem problemFromCapture(const scenario::Scenario& s,
+                                             const msg::CaptureEvent& event, bool workspace) {
+  const Eigen::Vector3d phi_s = detumble::eulerZyxFromQuaternion(quat(event.target.pose_I.orientation));
+  const Eigen::Vector3d phi_dot_s =
+      detumble::eulerRatesFromAngularVelocity(phi_s, vec(event.target.twist_I.angular_rad_s));
+  detumble::DetumbleProblem p = detumble::problemFromScenario(s, phi_s, phi_dot_s);
+  if (workspace) {
+    const model::State robot = robotFromMsg(*s.robot.model, event.robot);
+    const model::PointRef ee = s.robot.endEffector();
+    const detumble::GraspGeometry g = detumble::graspFromRobot(
+        *s.robot.model, ee, robot, vec(event.target.pose_I.position_m), phi_s);
+    p.workspace_ok = detumble::makeWorkspaceCheck(s.robot.model, ee, robot, g);
+  }
+  return p;
+}
+
+msg::DetumblePlan planToMsg(const detumble::DetumbleResult& r, std::uint64_t plan_id,
+                            const msg::CaptureEvent& event) {
+  msg::DetumblePlan out;
+  out.header.step = event.header.step;
+  out.header.sim_time_s = event.capture_time_s;
+  out.header.writer_id = "detumbler";
+  out.plan_id = plan_id;
+  out.capture_id = event.capture_id;
+  const int m = r.path.degree;
+  out.degree = static_cast<std::uint32_t>(m);
+  out.control_points_rad.resize(static_cast<std::size_t>(3 * (m + 1)));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j <= m; ++j)
+      out.control_points_rad[static_cast<std::size_t>(i * (m + 1) + j)] = r.path.control_points(i, j);
+  out.phi_f_rad = {r.phi_f_rad.x(), r.phi_f_rad.y(), r.phi_f_rad.z()};
+  out.T_s = r.path.duration_s;
+  out.start_time_s = event.capture_time_s;
+  out.cost = r.cost;
+  out.iterations = static_cast<std::uint32_t>(r.iterations);
+  out.converged_iteration = static_cast<std::uint32_t>(r.converged_iteration);
+  out.solve_time_s = r.solve_time_s;
+  return out;
+}
+
+RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
+  const scenario::Scenario sc = scenario::loadScenario(o.scenario);
+  const detumble::PsoOptions options = detumble::optionsFromScenario(sc);
+
+  bus::ParticipantOptions po;
+  po.vendor = o.vendor;
+  po.domain = o.domain;
+  po.run_id = o.run_id;
+  po.name = "detumbler";
+  auto participant = bus::Participant::open(po);
+  auto event_r = participant->createReader(bus::kCaptureEvent);
+  auto plan_w = participant->createWriter(bus::kDetumblePlan);
+
+  RunSummary summary;
+  std::map<std::uint32_t, msg::DetumblePlan> answered;  // capture_id -> its plan
+  std::uint64_t written = 0;
+  msg::CaptureEvent ev;
+  const auto start = std::chrono::steady_clock::now();
+  const auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  const auto publish = [&](msg::DetumblePlan plan) {
+    plan.header.seq = written++;
+    plan_w->write(plan);
+  };
+
+  while (!stop) {
+    if (!event_r->take(ev, std::chrono::milliseconds(50))) {
+      if (answered.empty() && o.wait_s > 0.0 && wall() > o.wait_s)
+        throw std::runtime_error(fmt::format(
+            "no capture event within --wait-s {} s (domain {}, run id '{}')", o.wait_s, o.domain,
+            o.run_id));
+      continue;
+    }
+    if (const auto it = answered.find(ev.capture_id); it != answered.end()) {
+      publish(it->second);  // same capture: the same plan, not a new solve
+      ++summary.republished;
+      std::printf("grapple-detumbler: capture %u again: plan %llu re-sent\n", ev.capture_id,
+                  static_cast<unsigned long long>(it->second.plan_id));
+      std::fflush(stdout);
+      continue;
+    }
+    detumble::DetumbleResult r;
+    try {
+      r = detumble::solveDetumble(problemFromCapture(sc, ev, o.workspace), options);
+    } catch (const std::exception& e) {  // a bad event is reported, the node keeps running
+      std::fprintf(stderr, "grapple-detumbler: capture %u: %s\n", ev.capture_id, e.what());
+      continue;
+    }
+    summary.last_status = detumble::toString(r.status);
+    if (r.status != detumble::DetumbleStatus::kSolved) {
+      std::fprintf(stderr, "grapple-detumbler: capture %u at t = %.3f s: no plan (%s)\n",
+                   ev.capture_id, ev.capture_time_s, summary.last_status.c_str());
+      continue;
+    }
+    ++summary.plans;
+    msg::DetumblePlan plan = planToMsg(r, summary.plans, ev);
+    answered[ev.capture_id] = plan;
+    publish(plan);
+    std::printf(
+        "grapple-detumbler: plan %llu for capture %u at t = %.3f s: T %.4f s, cost %.6g, "
+        "max |tau| (%.4f, %.4f, %.4f) N m, converged at %d of %d, %.3f s\n",
+        static_cast<unsigned long long>(plan.plan_id), ev.capture_id, ev.capture_time_s,
+        r.path.duration_s, r.cost, r.max_abs_torque_Nm.x(), r.max_abs_torque_Nm.y(),
+        r.max_abs_torque_Nm.z(), r.converged_iteration, r.iterations, r.solve_time_s);
+    std::fflush(stdout);
+  }
+  // Best effort on shutdown: the plans are transient-local and were delivered long ago. (Fast DDS
+  // reports an error here, not a time-out, when a matched reader left without acknowledging,
+  // seen with a Cyclone late joiner that closed; that must not turn a clean stop into a failure.)
+  try {
+    if (!plan_w->waitForAcknowledgments(std::chrono::seconds(2)))
+      std::fprintf(stderr, "grapple-detumbler: not every reader acknowledged the last plan\n");
+  } catch (const bus::BusError& e) {
+    std::fprintf(stderr, "grapple-detumbler: on shutdown: %s\n", e.what());
+  }
+  return summary;
+}
+
+}  // namespace grapple::detumbler_node
