@@ -1,4 +1,5 @@
-// grapple-analyze capture --scenario FILE [--task position|pose] [--gain RHO] [--rate-hz R] [--json]
+// grapple-analyze capture --scenario FILE [--task position|pose] [--gain RHO] [--rate-hz R]
+//   [--approach-velocity relative|inertial] [--json]
 // Runs the capture planner (planners/capture) on the scenario's initial state: the optimized
 // run (gain RHO, default the scenario's gain_rho) and the baseline (gain 0) on the same path.
 #include "capture_command.hpp"
@@ -23,6 +24,7 @@ constexpr double kDeg = 180.0 / M_PI;
 struct CaptureFlags {
   std::string scenario;
   std::string task;
+  std::string approach = "relative";
   double gain = 0.0;
   double rate_hz = 0.0;
   CLI::Option* gain_opt = nullptr;
@@ -61,6 +63,8 @@ void run(const CaptureFlags& f) {
   }
   capture::PlannerOptions o = capture::optionsFromScenario(s);
   if (f.rate_opt->count() > 0) o.rate_hz = f.rate_hz;
+  o.approach_velocity = f.approach == "inertial" ? capture::ApproachVelocity::kInertial
+                                                 : capture::ApproachVelocity::kRelativeToGraspPoint;
   capture::Planner planner(p.model, o);
   const auto t0 = std::chrono::steady_clock::now();
   const capture::PlanResult r = planner.plan(p);
@@ -117,6 +121,10 @@ void addCaptureCommand(CLI::App& app) {
   cmd->add_option("--task", f->task, "position | pose (default: the scenario's)")->check(CLI::IsMember({"position", "pose"}));
   f->gain_opt = cmd->add_option("--gain", f->gain, "Null-space gain rho [kg^-1 rad^2/s] (default: the scenario's gain_rho)");
   f->rate_opt = cmd->add_option("--rate-hz", f->rate_hz, "Integration rate [Hz] (default 100)")->check(CLI::PositiveNumber);
+  cmd->add_option("--approach-velocity", f->approach,
+                  "relative: touch moving with the grasp point + approach speed (v0 = speed, default); "
+                  "inertial: approach speed along u_n in I (capture.md §5: v0 = speed - u_n . v_tp)")
+      ->check(CLI::IsMember({"relative", "inertial"}));
   cmd->add_flag("--json", f->json, "Print one JSON object");
   cmd->callback([f] { run(*f); });
 }

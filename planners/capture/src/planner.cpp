@@ -117,6 +117,14 @@ struct Setup {
   model::Momentum h;
 };
 
+// End-effector velocity at first touch (path.hpp): with the grasp point plus the approach
+// speed along the normal (v0 = approach speed), or the approach speed alone (capture.md §5:
+// v0 = approach speed - u_n . v_tp).
+Eigen::Vector3d finalVelocity(const PlannerOptions& o, const Setup& su, const Problem& p) {
+  const Eigen::Vector3d v = p.approach_speed_m_s * su.u_n;
+  return o.approach_velocity == ApproachVelocity::kRelativeToGraspPoint ? Eigen::Vector3d(su.v_G + v) : v;
+}
+
 std::string checkProblem(const Problem& p, const PlannerOptions& o) {
   if (!p.model) return "no robot model";
   const model::Model& m = *p.model;
@@ -389,7 +397,7 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
   model::forwardKinematics(m, d, w.state);
   const Eigen::Isometry3d X0 = model::pointPose(m, d, p.end_effector);
   const Vector6d V0 = model::pointVelocity(m, d, p.end_effector);
-  const Eigen::Vector3d v_f = su.v_G + p.approach_speed_m_s * su.u_n;
+  const Eigen::Vector3d v_f = finalVelocity(o, su, p);
   const ApproachPath path(p.start_time_s, p.capture_time_s, X0.translation(), V0.head<3>(),
                           X0.linear(), su.p_c, v_f, su.R_c, o.approach_distance_m);
   const bool pose = p.task == TaskMode::kPose;
@@ -521,7 +529,7 @@ PlanResult Planner::plan(const Problem& p) {
     const Eigen::Isometry3d X0 = model::pointPose(*model_, ws_->data, p.end_effector);
     const Vector6d V0 = model::pointVelocity(*model_, ws_->data, p.end_effector);
     r.path = std::make_shared<const ApproachPath>(p.start_time_s, p.capture_time_s, X0.translation(), V0.head<3>(),
-                                                  X0.linear(), su.p_c, su.v_G + p.approach_speed_m_s * su.u_n, su.R_c,
+                                                  X0.linear(), su.p_c, finalVelocity(options_, su, p), su.R_c,
                                                   options_.approach_distance_m);
     r.pre_contact_point_I_m = r.path->preContactPoint();
     r.approach_start_time_s = r.path->t1();

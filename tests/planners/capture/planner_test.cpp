@@ -267,3 +267,32 @@ TEST(Planner, UnreachableTargetIsReported) {
 
 }  // namespace
 }  // namespace grapple::capture
+
+namespace grapple::capture {
+namespace {
+
+// capture.md §5's impact: the end-effector at 0.2 m/s along u_n in I, v0 = 0.2 + 0.15 m w_tz.
+// The planner's v0 comes from its planned final velocity; here it must equal that formula,
+// and the force the exact peak at (M_ie, v0). The reductions do not depend on the choice.
+TEST(Planner, InertialApproachVelocityGivesCaptureMdV0) {
+  const scenario::Scenario sc = load("zhang3dof.yaml");
+  const Problem p = problemFromScenario(sc);
+  PlannerOptions o;
+  o.approach_velocity = ApproachVelocity::kInertial;
+  const PlanResult r = plan(p, o);
+  print("inertial approach", r.optimized);
+  ASSERT_EQ(r.optimized.status, Status::kOk) << r.optimized.message;
+  const double w_tz = 2.0 * kDeg;
+  EXPECT_NEAR(r.optimized.v0_m_s, 0.2 + 0.15 * w_tz, 1e-4);
+  EXPECT_NEAR(r.baseline.v0_m_s, 0.2 + 0.15 * w_tz, 1e-4);
+  EXPECT_NEAR(r.optimized.fmax_n,
+              contact::peakForceExact(p.contact_law, r.optimized.iem_kg, r.optimized.v0_m_s).force_n, 1e-9);
+  const PlanResult rel = plan(p);
+  EXPECT_NEAR(r.optimized.iem_kg, rel.optimized.iem_kg, 0.01);  // same end point, ~same configuration
+  EXPECT_GE(1.0 - r.optimized.fmax_n / r.baseline.fmax_n, 0.55);
+  std::printf("inertial approach: F %.1f / %.1f N (relative: %.1f / %.1f N)\n", r.optimized.fmax_n,
+              r.baseline.fmax_n, rel.optimized.fmax_n, rel.baseline.fmax_n);
+}
+
+}  // namespace
+}  // namespace grapple::capture

@@ -37,11 +37,15 @@ enum class TaskMode { kPosition, kPose };
 // pose: 2 positions + the rotation about the axis); kFull always uses 3 or 6 rows.
 enum class TaskRows { kAuto, kFull, kPlanar };
 enum class GradientMethod { kAnalytic, kCentralDifference };
+// End-effector velocity at first touch: v_G + s u_n (moves with the grasp point, relative normal
+// velocity v0 = s; the default), or s u_n in I (capture.md §5's case: v0 = s - u_n . v_tp).
+enum class ApproachVelocity { kRelativeToGraspPoint, kInertial };
 
 struct PlannerOptions {
   double rate_hz = 100.0;               // integration rate of the resolution loop
   double feedback_per_step = 1.0;       // fraction of the end-effector error removed per step (K_p dt)
   double approach_distance_m = 0.05;    // d_a of the final approach segment (path.hpp)
+  ApproachVelocity approach_velocity = ApproachVelocity::kRelativeToGraspPoint;
   double max_null_step_rad = 5e-4;      // cap on |null-space increment|_inf per (sub-)step
   int max_substeps = 32;                // a step whose null-space increment exceeds the cap is
                                         // cut into up to this many sub-steps
