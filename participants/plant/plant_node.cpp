@@ -273,7 +273,7 @@ RunSummary run(const NodeOptions& o) {
     status_w->write(st);
     log->error("SAFE: {}", reason);
   };
-  auto publishState = [&](std::uint64_t k, bool count) {
+  auto publishState = [&](std::uint64_t k) {
     const double t = plant.time_s();
     header(clk.header, k, t, seq_clock);
     clk.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
@@ -281,10 +281,15 @@ RunSummary run(const NodeOptions& o) {
     header(rs.header, k, t, seq_robot);
     fillTargetState(plant, ts);
     header(ts.header, k, t, seq_target);
-    if (count) {
-      digestRobotState(digest, rs);
-      digestTargetState(digest, ts);
-    }
+    digestRobotState(digest, rs);
+    digestTargetState(digest, ts);
+    clock_w->write(clk);
+    robot_w->write(rs);
+    target_w->write(ts);
+  };
+  // The same samples again (same seq): a re-send is not a new state, and equal runs must keep
+  // equal headers whatever discovery did.
+  auto resendState = [&] {
     clock_w->write(clk);
     robot_w->write(rs);
     target_w->write(ts);
@@ -347,7 +352,7 @@ RunSummary run(const NodeOptions& o) {
 
   std::uint64_t k = 0;
   for (;; ++k) {
-    publishState(k, true);
+    publishState(k);
     if (plant.time_s() >= end_time - 1e-9) break;
     if (!realtime) {
       // Lockstep: the command of step k; stale ones (earlier steps) are discarded.
@@ -361,7 +366,7 @@ RunSummary run(const NodeOptions& o) {
               "lockstep: no actuator command for step {} (t = {} s) within --wait-s {} s", k, plant.time_s(), o.wait_s));
         }
         if (k == 0 && now >= resend) {  // a reader may have matched after the first write
-          publishState(k, false);
+          resendState();
           resend = now + std::chrono::milliseconds(500);
         }
         if (!cmd_r->take(cmd, std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(50)))) continue;

@@ -105,9 +105,11 @@ struct RunResult {
 };
 
 RunResult runPair(const std::string& vendor, const std::vector<std::string>& plant_extra,
-            const std::vector<std::string>& cmd_extra, const std::string& tag, double timeout_s = 60) {
+            const std::vector<std::string>& cmd_extra, const std::string& tag, double timeout_s = 60,
+            const std::string& cmd_vendor = "") {
   const Ids ids = idsFor();
-  std::vector<std::string> cmd = {kBin + "/grapple-test-zero-commander", "--dds", vendor, "--domain", ids.domain,
+  std::vector<std::string> cmd = {kBin + "/grapple-test-zero-commander", "--dds",
+                                  cmd_vendor.empty() ? vendor : cmd_vendor, "--domain", ids.domain,
                                   "--run-id", ids.run_id + tag, "--idle-s", "1.5"};
   cmd.insert(cmd.end(), cmd_extra.begin(), cmd_extra.end());
   std::vector<std::string> pl = {kBin + "/grapple-plant", "--scenario", kScenario, "--dds", vendor, "--domain",
@@ -234,6 +236,20 @@ TEST(PlantNodeDeterminism, BothVendorsGiveTheSameDigest) {
   ASSERT_EQ(b.plant_rc, 0) << b.plant_err;
   EXPECT_EQ(digestOf(a.plant_out), digestOf(b.plant_out));
   EXPECT_FALSE(digestOf(a.plant_out).empty());
+}
+
+// Plant on one vendor, command source on the other: same steps, same digest.
+TEST(PlantNodeDeterminism, MixedVendorsRunInLockstepWithTheSameDigest) {
+  const RunResult a = runPair("cyclonedds", {"--end-time", "1"}, {}, "m1", 60, "fastdds");
+  const RunResult b = runPair("fastdds", {"--end-time", "1"}, {}, "m2", 60, "cyclonedds");
+  const RunResult c = runPair("cyclonedds", {"--end-time", "1"}, {}, "m3");
+  ASSERT_EQ(a.plant_rc, 0) << a.plant_err;
+  ASSERT_EQ(b.plant_rc, 0) << b.plant_err;
+  ASSERT_EQ(c.plant_rc, 0) << c.plant_err;
+  EXPECT_NE(a.cmd_out.find(" answered 101 "), std::string::npos) << a.cmd_out;
+  EXPECT_NE(b.cmd_out.find(" answered 101 "), std::string::npos) << b.cmd_out;
+  EXPECT_EQ(digestOf(a.plant_out), digestOf(c.plant_out));
+  EXPECT_EQ(digestOf(b.plant_out), digestOf(c.plant_out));
 }
 
 // A target drifting into the tip (zero torques): touch, latch, capture event on the bus.
