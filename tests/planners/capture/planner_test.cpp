@@ -155,20 +155,25 @@ TEST(Planner, Wang7dofPositionTask) {
 
 TEST(Planner, Wang7dofPoseTask) {
   const scenario::Scenario sc = load("wang7dof-20.yaml");
-  Problem p = problemFromScenario(sc);
-  p.task = TaskMode::kPose;
-  const PlanResult r = plan(p);
-  print("wang pose opt ", r.optimized);
-  print("wang pose base", r.baseline);
-  ASSERT_EQ(r.optimized.status, Status::kOk) << r.optimized.message;
-  EXPECT_EQ(r.redundancy, 1);
-  EXPECT_LT(r.optimized.final_ee_angle_error_rad, 1.0 * kDeg);
-  EXPECT_LT(r.baseline.final_ee_angle_error_rad, 1.0 * kDeg);
-  EXPECT_LT(r.optimized.final_ee_error_m, 1e-3);
-  const double red = 1.0 - r.optimized.iem_kg / r.baseline.iem_kg;
-  std::printf("wang7dof pose: IEM reduction %.1f %%, force reduction %.1f %%\n", 100 * red,
-              100 * (1.0 - r.optimized.fmax_n / r.baseline.fmax_n));
-  EXPECT_GE(red, 0.0);
+  for (double rho : {0.03, 3.0}) {  // the scenario's gain, and the one proposed for this robot
+    Problem p = problemFromScenario(sc);
+    p.task = TaskMode::kPose;
+    p.gain_rho = rho;
+    const PlanResult r = plan(p);
+    print("wang pose opt ", r.optimized);
+    print("wang pose base", r.baseline);
+    ASSERT_EQ(r.optimized.status, Status::kOk) << r.optimized.message;
+    ASSERT_EQ(r.baseline.status, Status::kOk) << r.baseline.message;
+    EXPECT_EQ(r.redundancy, 1);
+    EXPECT_LT(r.optimized.final_ee_angle_error_rad, 1.0 * kDeg);
+    EXPECT_LT(r.baseline.final_ee_angle_error_rad, 1.0 * kDeg);
+    EXPECT_LT(r.optimized.final_ee_error_m, 1e-3);
+    EXPECT_GT(r.optimized.min_joint_margin_rad, 0.0);
+    const double red = 1.0 - r.optimized.iem_kg / r.baseline.iem_kg;
+    std::printf("wang7dof pose rho %g: IEM reduction %.1f %%, force reduction %.1f %%\n", rho, 100 * red,
+                100 * (1.0 - r.optimized.fmax_n / r.baseline.fmax_n));
+    EXPECT_GE(red, 0.0);
+  }
 }
 
 }  // namespace
