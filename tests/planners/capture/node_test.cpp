@@ -178,6 +178,41 @@ TEST_P(CapturePlannerNode, PublishesLatchesAndReplans) {
   EXPECT_EQ(planner.wait(20s), 0) << planner.output();
 }
 
+// A robot that does not follow the plan (the fake holds it at rest): once the path has moved
+// more than replan_ee_error_m (2 cm, about 19.5 s into zhang3dof's quintic line) the planner
+// re-plans from where the robot is, for the same capture time.
+TEST(CapturePlannerNodeTracking, EndEffectorOffThePathReplans) {
+  const int domain = 40 + static_cast<int>((::getpid() + 77) % 150);
+  const std::string run_id = "capture-test-ee-" + std::to_string(::getpid());
+  const std::string bin = GRAPPLE_BIN_DIR;
+  bus::ParticipantOptions po;
+  po.vendor = bus::Vendor::kCycloneDds;
+  po.domain = domain;
+  po.run_id = run_id;
+  po.name = "test";
+  auto participant = bus::Participant::open(po);
+  auto reader = participant->createReader(bus::kCapturePlan);
+  Child planner(bin + "/grapple-capture-planner",
+                {"--scenario", kScenario, "--dds", "cyclonedds", "--domain", std::to_string(domain), "--run-id", run_id},
+                "/tmp/grapple-capture-planner-" + run_id + ".log");
+  Child fake(bin + "/grapple-capture-fake-states",
+             {"--scenario", kScenario, "--dds", "cyclonedds", "--domain", std::to_string(domain), "--run-id", run_id,
+              "--dt-s", "0.1", "--rate", "50", "--duration-s", "25"},
+             "/tmp/grapple-capture-fake-" + run_id + ".log");
+  msg::CapturePlan first, second;
+  ASSERT_TRUE(reader->take(first, 60s)) << planner.output() << fake.output();
+  ASSERT_TRUE(reader->take(second, 60s)) << "no re-plan:\n" << planner.output();
+  EXPECT_EQ(second.plan_id, 2u);
+  EXPECT_DOUBLE_EQ(second.capture_time_s, first.capture_time_s);
+  EXPECT_GT(second.header.sim_time_s, 15.0);
+  EXPECT_LT(second.header.sim_time_s, 25.0);
+  EXPECT_NE(planner.output().find("ee off the path"), std::string::npos) << planner.output();
+  // It starts from the robot as it is (held at the initial joints).
+  const scenario::Scenario sc = scenario::loadScenario(kScenario);
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(second.q_rad[static_cast<std::size_t>(j)], sc.robot.theta0_rad[j], 1e-12);
+  EXPECT_EQ(fake.wait(60s), 0) << fake.output();
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, CapturePlannerNode,
                          ::testing::Values(Vendors{"cyclonedds", "cyclonedds"}, Vendors{"fastdds", "fastdds"},
                                            Vendors{"cyclonedds", "fastdds"}),
