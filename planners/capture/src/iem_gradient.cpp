@@ -57,6 +57,13 @@ double iemGradientFromDynamics(const model::Model& m, model::Data& d, IemWorkspa
   d.w_nv.noalias() = d.J.topRows<3>().transpose().lazyProduct(u);  // w = J_v^T u
   d.x_nv = d.w_nv;
   d.llt.solveInPlace(d.x_nv);                           // x = H^-1 w
+  return iemGradientFromVelocity(m, d, ws, pt, t, grad);
+}
+
+double iemGradientFromVelocity(const model::Model& m, model::Data& d, IemWorkspace& ws,
+                               const model::PointRef& pt, const IemTarget& t,
+                               Eigen::Ref<Eigen::VectorXd> grad) {
+  const Eigen::Vector3d& u = t.u_n_I;
   const double sv = d.w_nv.dot(d.x_nv);                 // 1 / m_e (eq. 4)
   const double m_ie = 1.0 / (targetTerm(t) + sv);
 

@@ -91,12 +91,16 @@ struct Planner::Workspace {
     qd_null.resize(nj);
     qd.resize(nj);
     tmp_nj.resize(nj);
+    S.resize(nj, nj);
+    S_llt = Eigen::LLT<Eigen::MatrixXd>(nj);
   }
   model::Data data, data_probe;
   IemWorkspace iem;
   model::State state, probe;
   Eigen::MatrixXd J_f, Jt, A;
   Eigen::VectorXd grad, grad_lim, qd_task, qd_null, qd, tmp_nj;
+  Eigen::MatrixXd S;                 // Schur complement of H_b in H (nj x nj)
+  Eigen::LLT<Eigen::MatrixXd> S_llt;
 };
 
 Planner::Planner(std::shared_ptr<const model::Model> model, PlannerOptions options)
@@ -261,7 +265,20 @@ struct Resolver {
     if (rho <= 0.0 || h <= 0.0) return 0.0;
     double g;
     if (o.gradient == GradientMethod::kAnalytic) {
-      g = iemGradientFromDynamics(m, d, w.iem, p.end_effector, su.iem_target, w.grad);
+      // x = H^-1 J_v^T u by blocks: the Schur complement S = H_m - H_bm^T H_b^-1 H_bm is
+      // nj x nj and H_b^-1 H_bm (d.X) is known, so no (6+nj)-square factorization.
+      d.w_nv.noalias() = d.J.topRows<3>().transpose().lazyProduct(su.u_n);
+      w.S.noalias() = d.H.bottomRightCorner(nj, nj);
+      w.S.noalias() -= d.H.topRightCorner(6, nj).transpose().lazyProduct(d.X);
+      w.S_llt.compute(w.S);
+      if (w.S_llt.info() != Eigen::Success) return -1.0;
+      w.tmp_nj.noalias() = d.w_nv.tail(nj);
+      w.tmp_nj.noalias() -= d.X.transpose().lazyProduct(d.w_nv.head<6>());
+      w.S_llt.solveInPlace(w.tmp_nj);
+      d.x_nv.tail(nj) = w.tmp_nj;
+      d.x_nv.head<6>() = hb_solver.solve(d.w_nv.head<6>());
+      d.x_nv.head<6>().noalias() -= d.X.lazyProduct(w.tmp_nj);
+      g = iemGradientFromVelocity(m, d, w.iem, p.end_effector, su.iem_target, w.grad);
     } else {
       g = iemGradientCentral(m, w.data_probe, w.iem, w.state, p.end_effector, su.iem_target, o.fd_step_rad, w.grad);
     }

@@ -58,6 +58,12 @@ double iemGradientFromDynamics(const model::Model& model, model::Data& data, Iem
                                const model::PointRef& point, const IemTarget& target,
                                Eigen::Ref<Eigen::VectorXd> grad_nj);
 
+// The last part of both: with data.J (the point's Jacobian), data.w_nv = J_v^T u and
+// data.x_nv = H^-1 w already filled for the state (the planner solves with H's blocks).
+double iemGradientFromVelocity(const model::Model& model, model::Data& data, IemWorkspace& ws,
+                               const model::PointRef& point, const IemTarget& target,
+                               Eigen::Ref<Eigen::VectorXd> grad_nj);
+
 // Central finite differences with step h_rad; returns M_ie at the state. 2 nj + 1 crba runs.
 double iemGradientCentral(const model::Model& model, model::Data& data, IemWorkspace& ws,
                           const model::State& state, const model::PointRef& point,
