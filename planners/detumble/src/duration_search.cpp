@@ -121,6 +121,24 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
   for (std::vector<double>* v :
        {&sb_, &cb_, &sg_, &cg_, &sb_ref_, &cb_ref_, &sg_ref_, &cg_ref_, &angle_b_, &angle_g_})
     v->assign(ns, 0.0);
+  // setDesign's tables: S = sum_j (e_j0 + e_j1) basis_j phi_s (per angle), H = sum_j (e_j2 +
+  // e_j3 + e_j4) basis_j (the weight of phi_f), per derivative order.
+  for (std::vector<double>* v : {&S0_, &S1_, &S2_}) v->assign(3 * ns, 0.0);
+  for (std::vector<double>* v : {&H0_, &H1_, &H2_}) v->assign(ns, 0.0);
+  for (int j = 0; j <= m; ++j) {
+    const double es = elevate_(j, 0) + elevate_(j, 1);
+    const double ef = elevate_(j, 2) + elevate_(j, 3) + elevate_(j, 4);
+    for (int k = 0; k < ns; ++k) {
+      H0_[k] += ef * basis0_[j * ns + k];
+      H1_[k] += ef * basis1_[j * ns + k];
+      H2_[k] += ef * basis2_[j * ns + k];
+      for (int c = 0; c < 3; ++c) {
+        S0_[c * ns + k] += es * phi_s_(c) * basis0_[j * ns + k];
+        S1_[c * ns + k] += es * phi_s_(c) * basis1_[j * ns + k];
+        S2_[c * ns + k] += es * phi_s_(c) * basis2_[j * ns + k];
+      }
+    }
+  }
   for (int c = 0; c < 3; ++c)
     for (int j = 0; j <= m; ++j)
       for (int k = 0; k < ns; ++k) {
@@ -148,23 +166,28 @@ void Evaluator::setDesign(const double* x) {
                 (elevate_(j, 2) + elevate_(j, 3) + elevate_(j, 4)) * phi_f;
   for (int j = 2; j <= m - 3; ++j)
     A_.col(j) += Eigen::Vector3d(x[3 * (j - 1)], x[3 * (j - 1) + 1], x[3 * (j - 1) + 2]);
-  // F = sum_j basis_j A_j; only beta and gamma of F0 enter the torque (through the trig).
-  std::fill(F0_.begin(), F0_.end(), 0.0);
-  std::fill(F1_.begin(), F1_.end(), 0.0);
-  std::fill(F2_.begin(), F2_.end(), 0.0);
-  for (int j = 0; j <= m; ++j) {
-    const double* b0 = &basis0_[j * ns];
-    const double* b1 = &basis1_[j * ns];
-    const double* b2 = &basis2_[j * ns];
-    for (int c = 0; c < 3; ++c) {
-      const double a = A_(c, j);
-      double* f0 = &F0_[c * ns];
-      double* f1 = &F1_[c * ns];
-      double* f2 = &F2_[c * ns];
-      if (c > 0)
-        for (int k = 0; k < ns; ++k) f0[k] += b0[k] * a;
-      for (int k = 0; k < ns; ++k) f1[k] += b1[k] * a;
-      for (int k = 0; k < ns; ++k) f2[k] += b2[k] * a;
+  // F = sum_j basis_j A_j with A_j = (e_j0 + e_j1) phi_s + (e_j2 + e_j3 + e_j4) phi_f + offset_j:
+  // the phi_s part and the phi_f weights per sample are tables of the constructor, so a design
+  // costs two multiply-adds per entry (plus one per inner offset for m > 4). Only beta and gamma
+  // of F0 enter the torque (through the trig).
+  const double* tables[3][3] = {{&S0_[0], &basis0_[0], &H0_[0]},
+                                {&S1_[0], &basis1_[0], &H1_[0]},
+                                {&S2_[0], &basis2_[0], &H2_[0]}};
+  double* outs[3] = {&F0_[0], &F1_[0], &F2_[0]};
+  for (int d = 0; d < 3; ++d) {
+    const double* __restrict S = tables[d][0];
+    const double* __restrict basis = tables[d][1];
+    const double* __restrict H = tables[d][2];
+    for (int c = d == 0 ? 1 : 0; c < 3; ++c) {
+      double* __restrict f = outs[d] + c * ns;
+      const double* __restrict sc = S + c * ns;
+      const double pf = phi_f(c);
+      for (int k = 0; k < ns; ++k) f[k] = sc[k] + H[k] * pf;
+      for (int j = 2; j <= m - 3; ++j) {
+        const double off = x[3 * (j - 1) + c];
+        const double* __restrict b = basis + j * ns;
+        for (int k = 0; k < ns; ++k) f[k] += b[k] * off;
+      }
     }
   }
 }

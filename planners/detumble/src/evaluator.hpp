@@ -51,6 +51,7 @@ class Evaluator {
   // loops vectorize: basis tables [j * ns_ + k]; G = sum_j basis B_j, F = sum_j basis A_j.
   std::vector<double> basis0_, basis1_, basis2_;
   std::vector<double> G0_, G1_, G2_, F0_, F1_, F2_;
+  std::vector<double> S0_, S1_, S2_, H0_, H1_, H2_;  // setDesign's phi_s part and phi_f weights
   std::vector<double> sb_, cb_, sg_, cg_;
   std::vector<double> sb_ref_, cb_ref_, sg_ref_, cg_ref_;  // trig at T_ref_
   std::vector<double> angle_b_, angle_g_;                  // beta, gamma at the samples

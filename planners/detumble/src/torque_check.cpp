@@ -38,12 +38,23 @@ struct PathDerivatives {
   }
 };
 
+// tau_B at s. Body-frame rates straight from the Euler rates (only beta and gamma enter, so two
+// sin/cos pairs per sample instead of the rotation and both Euler-rate matrices):
+//   w_B = (g' - sb a', cg b' + sg cb a', -sg b' + cg cb a') = R^T J_phi phi_dot,
+// and w_dot_B its time derivative. BezierPath::torqueB computes the same through R^T J_phi
+// (tests compare the two).
 Eigen::Vector3d torqueAt(const PathDerivatives& pd, const Eigen::Matrix3d& I, double s) {
   const Eigen::Vector3d a = pd.eval(0, s), ad = pd.eval(1, s), add = pd.eval(2, s);
-  const Eigen::Matrix3d Rt = rotationZyx(a).transpose();
-  const Eigen::Vector3d w_I = eulerRateToInertial(a) * ad;
-  const Eigen::Vector3d wd_I = eulerRateToInertialDot(a, ad) * ad + eulerRateToInertial(a) * add;
-  return eulerTorque(I, Rt * w_I, Rt * wd_I);
+  const double sb = std::sin(a.y()), cb = std::cos(a.y());
+  const double sg = std::sin(a.z()), cg = std::cos(a.z());
+  const double da = ad.x(), db = ad.y(), dg = ad.z();
+  const Eigen::Vector3d w(dg - sb * da, cg * db + sg * cb * da, -sg * db + cg * cb * da);
+  const Eigen::Vector3d wd(add.z() - sb * add.x() - cb * db * da,
+                           cg * add.y() + sg * cb * add.x() - sg * dg * db +
+                               (cg * cb * dg - sg * sb * db) * da,
+                           -sg * add.y() + cg * cb * add.x() - cg * dg * db +
+                               (-sg * cb * dg - cg * sb * db) * da);
+  return eulerTorque(I, w, wd);
 }
 
 double lipschitzFrom(const PathDerivatives& pd, const Eigen::Matrix3d& I) {

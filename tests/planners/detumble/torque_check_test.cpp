@@ -62,3 +62,16 @@ TEST(TorqueCheck, CertifiesExactlyWhenTheFineGridAgrees) {
   tight(2) = 0.999 * peak(2);
   EXPECT_FALSE(gd::checkTorque(path, p.inertia_B_kgm2, tight, 64, 24).certified);
 }
+
+TEST(TorqueCheck, ItsTorqueFormulaAgreesWithBezierPathTorqueB) {
+  // The checker evaluates the body-frame rates from the Euler rates directly; BezierPath::torqueB
+  // goes through R^T J_phi. Same grid (no bisection): same largest samples.
+  for (const char* name : {"20", "heavy"}) {
+    gd::DetumbleProblem p = gd::paperCase(name);
+    const gd::BezierPath path = gd::makePath(p, Eigen::Vector3d(-0.4, -0.8, 0.5), 12.0);
+    const gd::TorqueCheck c = gd::checkTorque(path, p.inertia_B_kgm2,
+                                              Eigen::Vector3d::Constant(1e9), 500, 0);
+    const Eigen::Vector3d ref = bruteMax(path, p.inertia_B_kgm2, 500);
+    EXPECT_LT((c.max_sampled_Nm - ref).cwiseAbs().maxCoeff(), 1e-12 * ref.maxCoeff()) << name;
+  }
+}
