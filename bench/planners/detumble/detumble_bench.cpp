@@ -5,6 +5,8 @@
 
 #include "grapple/detumble/detumble.hpp"
 #include "grapple/detumble/paper_cases.hpp"
+#include "grapple/detumble/from_scenario.hpp"
+#include "grapple/detumble/workspace.hpp"
 
 namespace gd = grapple::detumble;
 
@@ -35,8 +37,26 @@ void BM_ShortestDuration(benchmark::State& state) {
   }
 }
 
+// The participant's solve: scenario wang7dof-20 with the inverse-kinematics workspace hook
+// (every evaluated particle's path checked by warm-started pose IK on the 7-DOF arm).
+void BM_SolveWithWorkspace(benchmark::State& state) {
+  const grapple::scenario::Scenario s =
+      grapple::scenario::loadScenario(GRAPPLE_SOURCE_DIR "/scenarios/wang7dof-20.yaml");
+  gd::DetumbleProblem p = gd::problemFromScenarioCaptureState(s);
+  p.workspace_ok = gd::makeWorkspaceCheck(s.robot.model, s.robot.endEffector(),
+                                          s.robot.initialState(),
+                                          gd::graspFromScenario(s, p.phi_start_rad));
+  gd::PsoOptions o = gd::optionsFromScenario(s);
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    o.seed = seed++;
+    benchmark::DoNotOptimize(gd::solveDetumble(p, o).path.duration_s);
+  }
+}
+
 }  // namespace
 
+BENCHMARK(BM_SolveWithWorkspace)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SolveDetumble)
     ->ArgNames({"case", "m", "w2", "N"})
     ->Args({0, 4, 1, 0})
