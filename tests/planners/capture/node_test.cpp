@@ -206,7 +206,13 @@ TEST(CapturePlannerNodeTracking, EndEffectorOffThePathReplans) {
   EXPECT_DOUBLE_EQ(second.capture_time_s, first.capture_time_s);
   EXPECT_GT(second.header.sim_time_s, 15.0);
   EXPECT_LT(second.header.sim_time_s, 25.0);
-  EXPECT_NE(planner.output().find("ee off the path"), std::string::npos) << planner.output();
+  // The planner logs the reason right after publishing: give the line a moment to land.
+  bool logged = false;
+  for (int i = 0; i < 100 && !logged; ++i) {
+    logged = planner.output().find("ee off the path") != std::string::npos;
+    if (!logged) std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_TRUE(logged) << planner.output();
   // It starts from the robot as it is (held at the initial joints).
   const scenario::Scenario sc = scenario::loadScenario(kScenario);
   for (int j = 0; j < 3; ++j) EXPECT_NEAR(second.q_rad[static_cast<std::size_t>(j)], sc.robot.theta0_rad[j], 1e-12);
