@@ -6,7 +6,8 @@
 //  1. predicts the grasp frame at the capture time by propagating the target's torque-free
 //     motion (target_motion.hpp);
 //  2. builds the straight-line approach path (path.hpp) ending at the grasp point with the
-//     grasp point's velocity plus the approach speed along the contact normal;
+//     grasp point's velocity plus the approach speed along the contact normal (or, by option,
+//     the approach speed alone: capture.md §5);
 //  3. resolves it with the generalized Jacobian (eq. 29) and the null-space IEM descent:
 //       theta_dot = J_f^+ (x_d_dot - drift + K_p (x_d - x_e)) + rho (E - J_f^+ J_f)(-grad g)
 //     (capture.md §4; g = M_ie plus a joint-limit barrier), integrating the joints and the
@@ -121,7 +122,7 @@ struct RunResult {
   double max_tracking_error_m = 0.0;      // max over steps of |x_e - x_d| (all 3 components)
   double min_joint_margin_rad = 0.0;      // min over the run of the distance to a limit
   double max_null_disturbance_m = 0.0;    // max per-step |x_e change due to the null-space term|
-                                          // (only measured when options ask: see measure_*)
+                                          // (measured only by run(..., measure_null_disturbance = true))
   int steps = 0;
 };
 
