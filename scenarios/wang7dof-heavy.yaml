@@ -51,7 +51,7 @@ capture:
   duration_s: 29.02                   # ours: the paper's capture instant t*
   task: pose
   optimize: true
-  gain_rho: 0.03
+  gain_rho: 3.0                       # ours: 0.03 lowers the 7-DOF IEM by 42 % only; 3 by 51 % (position task)
   approach_speed_m_s: 0.05
   plan_rate_hz: 1
 

@@ -32,6 +32,8 @@ Problem problemFromScenario(const scenario::Scenario& s) {
 PlannerOptions optionsFromScenario(const scenario::Scenario& s) {
   PlannerOptions o;
   if (s.capture.plan_rate_hz > 0.0) o.replan_min_interval_s = 1.0 / s.capture.plan_rate_hz;
+  o.replan_ee_error_m = s.capture.replan_ee_error_m;
+  o.replan_target_error_m = s.capture.replan_target_error_m;
   return o;
 }
 

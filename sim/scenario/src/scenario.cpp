@@ -280,6 +280,8 @@ Capture readCapture(MapReader m) {
   c.gain_rho = m.number("gain_rho", c.gain_rho, detail::nonNegative());
   c.approach_speed_m_s = m.number("approach_speed_m_s", c.approach_speed_m_s, detail::positive());
   c.plan_rate_hz = m.number("plan_rate_hz", c.plan_rate_hz, detail::positive());
+  c.replan_ee_error_m = m.number("replan_ee_error_m", c.replan_ee_error_m, detail::positive());
+  c.replan_target_error_m = m.number("replan_target_error_m", c.replan_target_error_m, detail::positive());
   m.finish();
   return c;
 }

@@ -141,6 +141,19 @@ TEST_F(ScenarioFiles, GoodScenarioLoadsWithRelativeUrdfAndDefaults) {
   EXPECT_EQ(s.robot.model->nj(), 3);
 }
 
+TEST_F(ScenarioFiles, ReplanBoundsLoadAndMustBePositive) {
+  const Scenario d = loadScenario(write(kGood));
+  EXPECT_DOUBLE_EQ(d.capture.replan_ee_error_m, 0.02);  // documented defaults
+  EXPECT_DOUBLE_EQ(d.capture.replan_target_error_m, 0.02);
+  const Scenario s = loadScenario(write(edit("  approach_speed_m_s: 0.2\n",
+                                             "  approach_speed_m_s: 0.2\n  replan_ee_error_m: 0.005\n"
+                                             "  replan_target_error_m: 0.01\n")));
+  EXPECT_DOUBLE_EQ(s.capture.replan_ee_error_m, 0.005);
+  EXPECT_DOUBLE_EQ(s.capture.replan_target_error_m, 0.01);
+  const std::string t = edit("  approach_speed_m_s: 0.2\n", "  approach_speed_m_s: 0.2\n  replan_ee_error_m: -1\n");
+  expectError(t, "capture.replan_ee_error_m", lineOf(t, "replan_ee_error_m"), {"> 0", "-1"});
+}
+
 TEST_F(ScenarioFiles, UnknownKey) {
   const std::string t = edit("  exponent: 1.5\n", "  exponent: 1.5\n  exponnent: 2\n");
   expectError(t, "contact.exponnent", lineOf(t, "exponnent"), {"unknown key", "restitution"});

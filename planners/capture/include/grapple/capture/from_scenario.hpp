@@ -11,7 +11,8 @@ namespace grapple::capture {
 
 Problem problemFromScenario(const scenario::Scenario& scenario);
 
-// Planner options from a scenario: the defaults, with replan_min_interval_s = 1 / plan_rate_hz.
+// Planner options from a scenario: the defaults, with replan_min_interval_s = 1 / plan_rate_hz
+// and the re-plan bounds capture.replan_ee_error_m / replan_target_error_m.
 PlannerOptions optionsFromScenario(const scenario::Scenario& scenario);
 
 }  // namespace grapple::capture

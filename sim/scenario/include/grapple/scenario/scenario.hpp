@@ -92,6 +92,8 @@ struct Capture {
   double gain_rho = 0.03;        // [kg^-1 rad^2 / s]
   double approach_speed_m_s = 0.2;  // end-effector speed along u_n at first touch
   double plan_rate_hz = 1.0;
+  double replan_ee_error_m = 0.02;      // ee off its planned path beyond this: re-plan
+  double replan_target_error_m = 0.02;  // grasp point off its prediction beyond this: re-plan
 };
 
 struct PsoSettings {
