@@ -156,6 +156,9 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
                             -sg * w_s_.y() + cg * cb * w_s_.x());
   const Eigen::Vector3d h_B = I_ * w_B;
   T_hint_ = std::max(T_min_, (h_B.cwiseAbs().cwiseQuotient(limit_)).maxCoeff());
+  w1_ = problem.weight_time;
+  w2_ = problem.weight_effort;
+  h0_sq_ = h_B.squaredNorm();
 }
 
 void Evaluator::setDesign(const double* x) {
@@ -393,7 +396,17 @@ bool Evaluator::admissibleAt(double duration_s) {
   return true;
 }
 
-bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
+double Evaluator::costLowerBound(double T) const {
+  // w1 T' + c / T' (c = 0.98 w2 h0^2) is smallest at T' = sqrt(c / w1); over T' >= T:
+  const double c = 0.98 * w2_ * h0_sq_;
+  if (w1_ > 0.0 && T * T * w1_ < c) return 2.0 * std::sqrt(w1_ * c);
+  return w1_ * T + c / T;
+}
+
+bool Evaluator::search(double& duration_s, double& effort, int& iterations, double cost_cutoff,
+                       bool* abandoned) {
+  if (abandoned) *abandoned = false;
+  const bool may_abandon = !trig_depends_on_T_ && cost_cutoff < std::numeric_limits<double>::infinity();
   constexpr int kMaxFixedPoint = 12;
   const double x_cap = 1.0 / T_min_, x_floor = 1.0 / T_max_;
   double T = T_hint_;
@@ -426,6 +439,11 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations) {
             x = xn;
             settled = false;
             binding_ = j;
+            // x only decreases: 1/x bounds the final T from below, so the cost too.
+            if (may_abandon && x > 0.0 && costLowerBound(1.0 / x) >= cost_cutoff) {
+              *abandoned = true;
+              return false;
+            }
           }
         }
     }

@@ -3,6 +3,7 @@
 // that evaluating a design (setDesign + search) allocates nothing.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <vector>
 
 #include "grapple/detumble/bezier_path.hpp"
@@ -20,7 +21,16 @@ class Evaluator {
   // Control points A_j + T B_j of the current design.
   void controlPoints(double duration_s, ControlPoints& out) const;
   // Shortest admissible T of the current design (see detumble.hpp); effort at that T.
-  bool search(double& duration_s, double& effort, int& iterations);
+  // cost_cutoff: when the trig terms do not depend on T, the sweep stops as soon as a lower
+  // bound of Gamma (costLowerBound at the sweep's current T, which only grows) reaches it, and
+  // search returns false with *abandoned set: the design cannot beat the cutoff.
+  bool search(double& duration_s, double& effort, int& iterations,
+              double cost_cutoff = std::numeric_limits<double>::infinity(),
+              bool* abandoned = nullptr);
+  // Lower bound of Gamma = w1 T' + w2 E(T') over every T' >= T: E >= |h_0|^2 / T' by
+  // Cauchy-Schwarz, since int |tau| dt >= |h_0| (the inertial momentum h_0 is removed and
+  // |tau_I| = |tau_B|); times 0.98 for the sampled (Simpson) effort the search reports.
+  double costLowerBound(double duration_s) const;
   // Effort int_0^T tau^T tau dt of the current design at a given T (Simpson on the samples).
   double effortAt(double duration_s);
 
@@ -43,6 +53,7 @@ class Evaluator {
   Eigen::Matrix3d I_;
   Eigen::Vector3d limit_;
   double T_min_, T_max_, T_hint_;
+  double w1_, w2_, h0_sq_;  // weights of eq. 23 and |I w_B(0)|^2
   Eigen::Vector3d phi_s_, w_s_;                       // start Euler angles and Euler rates
   double shrink_;                                     // 1 / (1 + duration_margin)
   Eigen::Matrix<double, kMaxDegree + 1, 5> elevate_;  // quartic -> degree m (e_ji)

@@ -132,20 +132,28 @@ DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& o
   candidate.degree = problem.degree;
   const bool check_workspace = static_cast<bool>(problem.workspace_ok);
 
-  // Gamma of eq. 23 for column p of X, or +inf when no admissible path exists.
-  const auto evaluate = [&](int p, double& T) {
+  // Gamma of eq. 23 for column p of X, or +inf when no admissible path exists. cutoff: the
+  // particle's best so far. Eq. 28 only compares the value with it, so a design that provably
+  // cannot beat it (Evaluator::search's bound) may return +inf, and the workspace hook (the
+  // expensive part with inverse kinematics) runs only for a value below it: same swarm, same
+  // result, fewer evaluations.
+  const auto evaluate = [&](int p, double& T, double cutoff) {
     ev.setDesign(X.col(p).data());
     double effort = 0.0;
     int fp_iters = 0;
-    const bool ok = ev.search(T, effort, fp_iters);
+    bool abandoned = false;
+    if (!options.prune) cutoff = kInf;
+    const bool ok = ev.search(T, effort, fp_iters, cutoff, &abandoned);
+    if (abandoned) return kInf;
     if (fp_iters > 12) ++result.duration_search_failures;  // no fixed point (see search)
     if (!ok) return kInf;
-    if (check_workspace) {
+    const double J = problem.weight_time * T + problem.weight_effort * effort;
+    if (check_workspace && J < cutoff) {
       candidate.duration_s = T;
       ev.controlPoints(T, candidate.control_points);
       if (!problem.workspace_ok(candidate)) return kInf;
     }
-    return problem.weight_time * T + problem.weight_effort * effort;
+    return J;
   };
 
   Uniform uniform(options.seed);
@@ -162,7 +170,7 @@ DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& o
   xg = X.col(0);
   for (int p = 0; p < P; ++p) {
     double T = 0.0;
-    const double J = evaluate(p, T);
+    const double J = evaluate(p, T, kInf);
     Xp.col(p) = X.col(p);
     Jp(p) = J;
     Tp(p) = T;
@@ -189,7 +197,7 @@ DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& o
       }
       clampToBox(X.col(p), V.col(p), lower, upper, options.boundary_velocity);
       double T = 0.0;
-      const double J = evaluate(p, T);
+      const double J = evaluate(p, T, Jp(p));
       if (J < Jp(p)) {
         Jp(p) = J;
         Tp(p) = T;

@@ -31,6 +31,7 @@ TEST(Allocation, NoneInsideThePsoLoop) {
       p.degree = m;
       p.weight_effort = 1.0;
       gd::PsoOptions o;
+      o.prune = false;  // the hook then marks every evaluation (pruning only skips work)
       const long loop_calls = long(o.particles) * (o.iterations + 1);
       long calls = 0, at_first = -1, at_last = -1;
       p.workspace_ok = [&](const gd::BezierPath&) {

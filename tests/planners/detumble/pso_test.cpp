@@ -56,22 +56,23 @@ TEST(Pso, EveryEvaluatedParticleStaysInTheBox) {
     p.phi_f_upper_rad = Eigen::Vector3d(0.16, 0.02, 0.02);
     p.inner_offset_max_rad = Eigen::Vector3d::Constant(0.01);
     int calls = 0, outside = 0;
+    // The hook runs only for values that would become a particle's best, so a hook that
+    // rejects everything sees every evaluated particle (no particle ever has a best).
     p.workspace_ok = [&](const gd::BezierPath& path) {
       ++calls;
       const Eigen::Vector3d f = path.control_points.col(path.degree);
       if ((f.array() < p.phi_f_lower_rad.array()).any() ||
           (f.array() > p.phi_f_upper_rad.array()).any())
         ++outside;
-      // Inner offsets from the quartic are bounded too: P_2 within 0.01 of the quartic's.
-      return true;
+      return false;
     };
     gd::PsoOptions o;
     o.boundary_velocity = mode;
-    const gd::DetumbleResult r = gd::solveDetumble(p, o);
-    // Every particle of every iteration, plus the certified final path when T was widened.
-    EXPECT_GE(calls, o.particles * (o.iterations + 1));
-    EXPECT_LE(calls, o.particles * (o.iterations + 1) + 1);
+    EXPECT_EQ(gd::solveDetumble(p, o).status, gd::DetumbleStatus::kNoAdmissiblePath);
+    EXPECT_EQ(calls, o.particles * (o.iterations + 1));
     EXPECT_EQ(outside, 0);
+    p.workspace_ok = nullptr;
+    const gd::DetumbleResult r = gd::solveDetumble(p, o);
     EXPECT_EQ(r.status, gd::DetumbleStatus::kSolved);
     EXPECT_NEAR(r.phi_f_rad.x(), 0.13, 1e-9);  // pinned to the face nearest the optimum
   }
@@ -108,6 +109,35 @@ TEST(Pso, WorkspaceViolationsAreRejected) {
   // Nothing reachable: a status, not a crash or an exception.
   p.workspace_ok = [](const gd::BezierPath&) { return false; };
   EXPECT_EQ(gd::solveDetumble(p, {}).status, gd::DetumbleStatus::kNoAdmissiblePath);
+}
+
+TEST(Pso, PruningChangesNothing) {
+  // Early exits by the cost bound and hook calls only for would-be bests: the same swarm.
+  for (const char* name : {"20", "50", "heavy"})
+    for (const int degree : {4, 6})
+      for (const double w2 : {0.0, 1.0}) {
+        gd::DetumbleProblem p = gd::paperCase(name);
+        p.degree = degree;
+        p.weight_effort = w2;
+        int calls = 0;
+        p.workspace_ok = [&](const gd::BezierPath& path) {
+          ++calls;
+          return path.control_points(1, path.degree) < 0.3;  // some designs rejected
+        };
+        gd::PsoOptions o;
+        o.seed = 7;
+        const gd::DetumbleResult a = gd::solveDetumble(p, o);
+        const int pruned_calls = calls;
+        calls = 0;
+        o.prune = false;
+        const gd::DetumbleResult b = gd::solveDetumble(p, o);
+        EXPECT_EQ(a.status, b.status);
+        EXPECT_EQ(a.path.duration_s, b.path.duration_s) << name << " m=" << degree;
+        EXPECT_EQ(a.path.control_points, b.path.control_points);
+        EXPECT_EQ(a.cost, b.cost);
+        EXPECT_EQ(a.best_cost_history, b.best_cost_history);
+        EXPECT_LT(pruned_calls, calls);
+      }
 }
 
 TEST(Pso, SameSeedSameResult) {

@@ -52,6 +52,11 @@ struct PsoOptions {
   // Certification of the final plan: coarse intervals and maximum bisection depth.
   int certify_intervals = 64;
   int certify_max_depth = 18;
+  // Skip work that cannot change the swarm (eq. 28 only compares a value with the particle's
+  // best): stop the duration search of a design whose cost bound already reaches that best, and
+  // call the workspace hook only for values below it. Same result either way (tests compare);
+  // off: every design fully evaluated and checked.
+  bool prune = true;
   // Admissible durations [s].
   double duration_min_s = 1e-3;
   double duration_max_s = 1e4;
