@@ -2,6 +2,7 @@
 // the three capture-instant cases of detumble.md §5.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <vector>
 
@@ -255,6 +256,33 @@ TEST(Pso, PaperSettingsConvergence) {
       // limit. What holds and is asserted: within 1e-3 by iteration 60 (worst seed: 57).
       EXPECT_LE(it3, 60) << "seed " << seed << " w2 " << w2;
     }
+}
+
+TEST(Pso, RecommendedBoxConvergesWithin40Iterations) {
+  // docs/detumble.md: the box bounds the iterations, not the weights. With the box we recommend
+  // for wang7dof-20/-50 (alpha_s + [-0.1, 0], beta/gamma +-0.05; the optimum turns alpha by
+  // -0.052 rad) and w = (1, 1), 1e-6 convergence is measured at 30-49 over 20 seeds, median 36.
+  // Asserted: the median of seeds 1-10 within 40 and every seed within 50, on the 20 % and the
+  // 50 % case; and the optimum is the wide box's one (the recommended box does not cut it).
+  for (const char* name : {"20", "50"}) {
+    gd::DetumbleProblem p = gd::paperCase(name);
+    p.weight_effort = 1.0;
+    const gd::DetumbleResult wide = gd::solveDetumble(p, {});
+    p.phi_f_lower_rad = p.phi_start_rad + Eigen::Vector3d(-0.1, -0.05, -0.05);
+    p.phi_f_upper_rad = p.phi_start_rad + Eigen::Vector3d(0.0, 0.05, 0.05);
+    std::vector<int> its;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      gd::PsoOptions o;
+      o.seed = seed;
+      const gd::DetumbleResult r = gd::solveDetumble(p, o);
+      ASSERT_EQ(r.status, gd::DetumbleStatus::kSolved);
+      EXPECT_NEAR(r.cost, wide.cost, 1e-7 * wide.cost) << name << " seed " << seed;
+      EXPECT_LE(r.converged_iteration, 50) << name << " seed " << seed;
+      its.push_back(r.converged_iteration);
+    }
+    std::sort(its.begin(), its.end());
+    EXPECT_LE(its[4], 40) << name;  // lower median of 10
+  }
 }
 
 TEST(Pso, InvalidInputThrowsNamingTheField) {
