@@ -244,3 +244,28 @@ INSTANTIATE_TEST_SUITE_P(Vendors, DetumblerNode,
                          });
 
 }  // namespace
+
+namespace {
+
+TEST(DetumblerFlags, BadFlagsExit2AndNoEventExits1) {
+  const std::string bin = GRAPPLE_BIN_DIR "/grapple-detumbler";
+  {
+    Child c(bin, {"--scenario", kScenario, "--dds", "nodds"}, "/tmp/grapple-detumbler-flags-" + tag() + ".log");
+    EXPECT_EQ(c.wait(30s), 2) << c.output();
+    EXPECT_NE(c.output().find("nodds"), std::string::npos) << c.output();
+  }
+  {
+    Child c(bin, {"--dds", "cyclonedds"}, "/tmp/grapple-detumbler-flags2-" + tag() + ".log");
+    EXPECT_EQ(c.wait(30s), 2) << c.output();  // --scenario is required
+  }
+  {
+    const int domain = 40 + static_cast<int>((::getpid() + 13) % 150);
+    Child c(bin, {"--scenario", kScenario, "--domain", std::to_string(domain), "--run-id",
+                  "detumble-noevent-" + tag(), "--wait-s", "1"},
+            "/tmp/grapple-detumbler-noevent-" + tag() + ".log");
+    EXPECT_EQ(c.wait(60s), 1) << c.output();
+    EXPECT_NE(c.output().find("no capture event within --wait-s 1"), std::string::npos) << c.output();
+  }
+}
+
+}  // namespace
