@@ -59,9 +59,11 @@ detumble:
   bezier_degree: 4
   w1: 1.0                             # the paper gives no weights
   w2: 1.0
-  search_box:                         # ours: capture attitude +- 0.5 rad
-    final_euler_min_rad: [-0.3446, -0.5, -0.5]
-    final_euler_max_rad: [0.6554, 0.5, 0.5]
+  search_box:                         # ours (the paper gives none): alpha_s + [-0.1, 0.01], beta/gamma +-0.05. The target
+    # spins towards negative alpha, so it stops there; a +-0.5 rad box finds the same optimum
+    # but the paper's PSO then needs 15-40 % more iterations to converge (docs/detumble.md).
+    final_euler_min_rad: [0.0554, -0.05, -0.05]
+    final_euler_max_rad: [0.1654, 0.05, 0.05]
     duration_min_s: 0.1
     duration_max_s: 60
   pso: {particles: 10, iterations: 100, c1: 1.496, c2: 1.496, w_max: 0.7298, w_min: 0.4, seed: 1}
