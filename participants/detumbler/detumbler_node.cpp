@@ -138,15 +138,9 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
         r.max_abs_torque_Nm.z(), r.converged_iteration, r.iterations, r.solve_time_s);
     std::fflush(stdout);
   }
-  // Best effort on shutdown: the plans are transient-local and were delivered long ago. (Fast DDS
-  // reports an error here, not a time-out, when a matched reader left without acknowledging,
-  // seen with a Cyclone late joiner that closed; that must not turn a clean stop into a failure.)
-  try {
-    if (!plan_w->waitForAcknowledgments(std::chrono::seconds(2)))
-      std::fprintf(stderr, "grapple-detumbler: not every reader acknowledged the last plan\n");
-  } catch (const bus::BusError& e) {
-    std::fprintf(stderr, "grapple-detumbler: on shutdown: %s\n", e.what());
-  }
+  // Best effort on shutdown: the plans are transient-local and were delivered long ago.
+  if (!plan_w->waitForAcknowledgments(std::chrono::seconds(2)))
+    std::fprintf(stderr, "grapple-detumbler: not every reader acknowledged the last plan\n");
   return summary;
 }
 

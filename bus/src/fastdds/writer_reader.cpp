@@ -90,6 +90,9 @@ class FastDdsWriter final : public Writer<T> {
   bool waitForAcknowledgments(std::chrono::milliseconds timeout) override {
     const ReturnCode_t rc = writer_->wait_for_acknowledgments(toDuration(timeout));
     if (rc == ReturnCode_t::RETCODE_TIMEOUT) return false;
+    // Fast DDS 2.9 answers RETCODE_ERROR when a matched reader went away before acknowledging
+    // (seen with a Cyclone late joiner that left): not every sample is acknowledged, no fault.
+    if (rc == ReturnCode_t::RETCODE_ERROR) return false;
     check(rc, description_ + ": wait for acknowledgments");
     return true;
   }

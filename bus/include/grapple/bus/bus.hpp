@@ -108,7 +108,7 @@ class Writer {
   virtual int matchedReaders() const = 0;
   // Waits until every matched reliable reader acknowledged every sample written so far
   // (before closing a writer whose last samples matter). [blocks up to timeout] [no alloc]
-  // Returns false on time-out.
+  // Returns false on time-out, or when a matched reader left before acknowledging.
   virtual bool waitForAcknowledgments(std::chrono::milliseconds timeout) = 0;
   // "writer grapple/robot_state (cyclonedds, domain 3, partition 'run-7')". [allocates]
   virtual std::string describe() const = 0;
