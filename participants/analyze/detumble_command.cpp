@@ -17,6 +17,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "impact_flags.hpp"
 #include "grapple/detumble/detumble.hpp"
 #include "grapple/detumble/from_scenario.hpp"
 #include "grapple/detumble/paper_cases.hpp"
@@ -34,16 +35,6 @@ struct DetumbleOptions {
   bool json = false;
   CLI::Option *degree_opt = nullptr, *seed_opt = nullptr;
 };
-
-double parseNumber(const std::string& field, const std::string& text, const char* flag) {
-  char* end = nullptr;
-  const double v = std::strtod(field.c_str(), &end);
-  const bool blank_tail = end && std::string(end).find_first_not_of(" \t") == std::string::npos;
-  if (field.find_first_not_of(" \t") == std::string::npos || !blank_tail || !std::isfinite(v))
-    throw std::invalid_argument(
-        fmt::format("{}: '{}' is not a number (in '{}')", flag, field, text));
-  return v;
-}
 
 std::string statusText(detumble::DetumbleStatus s) { return detumble::toString(s); }
 
@@ -69,11 +60,10 @@ void run(const DetumbleOptions& o) {
     problem.inertia_B_kgm2 = c.inertia_B_kgm2;
   }
   if (!o.weights.empty()) {
-    const std::size_t comma = o.weights.find(',');
-    if (comma == std::string::npos || o.weights.find(',', comma + 1) != std::string::npos)
-      throw std::invalid_argument(fmt::format("--weights: expected w1,w2, got '{}'", o.weights));
-    problem.weight_time = parseNumber(o.weights.substr(0, comma), o.weights, "--weights");
-    problem.weight_effort = parseNumber(o.weights.substr(comma + 1), o.weights, "--weights");
+    const std::vector<double> w = parseNumberList(o.weights, "--weights");
+    if (w.size() != 2) throw std::invalid_argument(fmt::format("--weights: expected w1,w2, got '{}'", o.weights));
+    problem.weight_time = w[0];
+    problem.weight_effort = w[1];
   }
   if (o.degree_opt->count() > 0) problem.degree = o.degree;
   if (o.seed_opt->count() > 0) options.seed = o.seed;
