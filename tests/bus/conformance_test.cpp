@@ -11,17 +11,19 @@
 
 #include <fmt/format.h>
 
-#include "child.hpp"
 #include "grapple/bus/bus.hpp"
+#include "grapple/test_support/child_process.hpp"
+#include "grapple/test_support/test_ids.hpp"
 #include "samples.hpp"
 
 namespace grapple::bus {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::Child;
+using Child = test_support::ChildProcess;
 using testing::makeSample;
-using testing::probePath;
+// The other process of most tests.
+std::string probePath() { return test_support::binPath("grapple-bus-probe"); }
 using Clock = std::chrono::steady_clock;
 
 struct Pair {
@@ -55,8 +57,8 @@ class Conformance : public ::testing::TestWithParam<Pair> {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     name_ = std::string(info->test_suite_name()) + "." + info->name();
-    domain_ = testing::testDomain(name_);
-    run_ = testing::testRunId(name_);
+    domain_ = test_support::testDomain(name_);
+    run_ = test_support::testRunId(name_);
   }
 
   std::unique_ptr<Participant> open(Vendor v, const std::string& run_id) const {
@@ -263,8 +265,8 @@ TEST_P(Conformance, DiscoveryReportsRemoteEndpoints) {
 // 10 participant indices), started interleaved: every observer discovers every writer.
 TEST(Crowd, TwelveMixedParticipantsAllDiscovered) {
   const std::string name = "Crowd.TwelveMixedParticipantsAllDiscovered";
-  const int domain = testing::testDomain(name);
-  const std::string run = testing::testRunId(name);
+  const int domain = test_support::testDomain(name);
+  const std::string run = test_support::testRunId(name);
   std::vector<std::unique_ptr<Child>> probes;
   for (int i = 0; i < 12; ++i) {
     const Vendor v = i % 2 == 0 ? Vendor::kCycloneDds : Vendor::kFastDds;
@@ -310,8 +312,8 @@ class Overrides : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     name_ = std::string(info->test_suite_name()) + "." + info->name();
-    domain_ = testing::testDomain(name_);
-    run_ = testing::testRunId(name_);
+    domain_ = test_support::testDomain(name_);
+    run_ = test_support::testRunId(name_);
     file_ = "/tmp/grapple-" + run_ + ".xml";
   }
   void TearDown() override { std::remove(file_.c_str()); }
@@ -332,8 +334,8 @@ class Overrides : public ::testing::Test {
     read_args.insert(read_args.end(), common.begin(), common.end());
     std::vector<std::string> write_args{"write", "--go"};
     write_args.insert(write_args.end(), common.begin(), common.end());
-    Child reader(probePath(), read_args, {env});
-    Child writer(probePath(), write_args, {env});
+    Child reader(probePath(), read_args, test_support::withEnv({env}));
+    Child writer(probePath(), write_args, test_support::withEnv({env}));
     ParticipantOptions o;
     o.vendor = v;
     o.domain = domain_;
@@ -433,8 +435,8 @@ TEST(Demo, PublishesSinusoidalRobotStateClockAndStatus) {
     const std::string name = std::string("Demo.Publishes.") + std::string(vendorName(v));
     ParticipantOptions o;
     o.vendor = v == Vendor::kFastDds ? Vendor::kCycloneDds : Vendor::kFastDds;  // mixed pair
-    o.domain = testing::testDomain(name);
-    o.run_id = testing::testRunId(name);
+    o.domain = test_support::testDomain(name);
+    o.run_id = test_support::testRunId(name);
     auto p = Participant::open(o);
     auto robot = p->createReader(kRobotState);
     auto clock = p->createReader(kClock);

@@ -1,10 +1,5 @@
 #include "samples.hpp"
 
-#include <unistd.h>
-
-#include <cctype>
-#include <functional>
-
 namespace grapple::bus::testing {
 namespace {
 
@@ -188,17 +183,6 @@ msg::MissionStatus makeSample<msg::MissionStatus>(std::uint64_t i, std::size_t n
   s.target_rate_rad_s = g.d();
   s.base_rate_rad_s = g.d();
   return s;
-}
-
-int testDomain(const std::string& test_name) {
-  const std::size_t h = std::hash<std::string>{}(test_name + "/" + std::to_string(getpid()));
-  return 100 + static_cast<int>(h % 100);
-}
-
-std::string testRunId(const std::string& test_name) {
-  std::string id = "t" + std::to_string(getpid()) + "-";
-  for (char c : test_name) id += (std::isalnum(static_cast<unsigned char>(c)) != 0) ? c : '-';
-  return id;
 }
 
 }  // namespace grapple::bus::testing

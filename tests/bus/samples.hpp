@@ -19,8 +19,4 @@ T makeSample(std::uint64_t i, std::size_t n);
 template <class T>
 std::uint64_t sampleIndex(const T& s) { return s.header.seq; }
 
-// Unique-ish per test process and name: a DDS domain in 100..199 and a run id.
-int testDomain(const std::string& test_name);
-std::string testRunId(const std::string& test_name);
-
 }  // namespace grapple::bus::testing

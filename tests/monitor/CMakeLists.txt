@@ -11,7 +11,7 @@ grapple_test(test_monitor_cli
 if(TARGET grapple-monitor AND TARGET grapple-bus-demo)
   grapple_test(test_monitor_processes
     SOURCES test_processes.cpp
-    DEPS grapple_bus nlohmann_json::nlohmann_json
+    DEPS grapple_bus grapple_test_support nlohmann_json::nlohmann_json
     TIMEOUT 60
     LABELS dds)
   add_dependencies(test_monitor_processes grapple-monitor grapple-bus-demo)

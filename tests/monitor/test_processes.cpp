@@ -3,15 +3,11 @@
 // every child dies with the test (RAII kill + PR_SET_PDEATHSIG), every wait is bounded.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <sstream>
 #include <string>
@@ -21,93 +17,23 @@
 #include <nlohmann/json.hpp>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/test_support/child_process.hpp"
+#include "grapple/test_support/test_ids.hpp"
 
 namespace {
 
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
+using Child = grapple::test_support::ChildProcess;
+
+// stdout/stderr in fresh temp files; the child does not inherit GRAPPLE_DDS.
+grapple::test_support::ChildOptions logs() {
+  static int counter = 0;
+  const std::string base = ::testing::TempDir() + "grapple-monitor-" + std::to_string(getpid()) + "-" +
+                           std::to_string(counter++);
+  return {.stdout_path = base + ".out", .stderr_path = base + ".err", .env = {}, .unset_env = {"GRAPPLE_DDS"}};
 }
-
-// A child process with stdout/stderr in files; killed (SIGKILL) if still running at scope end.
-class Child {
- public:
-  Child(const std::string& program, const std::vector<std::string>& args) {
-    static int counter = 0;
-    const std::string base = ::testing::TempDir() + "grapple-monitor-" + std::to_string(getpid()) +
-                             "-" + std::to_string(counter++);
-    out_path_ = base + ".out";
-    err_path_ = base + ".err";
-    command_ = program;
-    for (const std::string& a : args) command_ += " " + a;
-    const std::string path = std::string(GRAPPLE_BIN_DIR) + "/" + program;
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(path.c_str()));
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    const pid_t parent = getpid();
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);  // no orphans even if the test itself crashes
-      if (getppid() != parent) _exit(127);
-      const int o = open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(o, 1);
-      dup2(e, 2);
-      unsetenv("GRAPPLE_DDS");
-      execv(path.c_str(), argv.data());
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (running()) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    std::remove(out_path_.c_str());
-    std::remove(err_path_.c_str());
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  bool running() const { return pid_ > 0 && !status_; }
-  // Exit code, or -1 (and the child killed) after `limit`; a signal death gives 128 + signal.
-  int wait(std::chrono::milliseconds limit) {
-    const auto deadline = Clock::now() + limit;
-    while (running()) {
-      int st = 0;
-      const pid_t r = waitpid(pid_, &st, WNOHANG);
-      if (r == pid_) {
-        status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-        break;
-      }
-      if (Clock::now() > deadline) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, nullptr, 0);
-        status_ = -1;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return *status_;
-  }
-  void signal(int sig) const {
-    if (running()) kill(pid_, sig);
-  }
-  std::string out() const { return slurp(out_path_); }
-  std::string err() const { return slurp(err_path_); }
-  const std::string& command() const { return command_; }
-
- private:
-  pid_t pid_ = -1;
-  std::optional<int> status_;
-  std::string out_path_, err_path_, command_;
-};
 
 // Domain and run id of this test: distinct per process and per test.
 struct Ids {
@@ -116,8 +42,7 @@ struct Ids {
 };
 Ids ids() {
   const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const std::size_t h = std::hash<std::string>{}(name) + static_cast<std::size_t>(getpid()) * 7919;
-  return {static_cast<int>(20 + h % 180), "mon-" + std::to_string(getpid()) + "-" + name};
+  return {grapple::test_support::testDomain(name, 20, 180), grapple::test_support::testRunId(name, "mon-")};
 }
 
 std::vector<std::string> common(const Ids& id, const std::string& vendor) {
@@ -129,9 +54,9 @@ struct Result {
   std::string out, err;
 };
 Result monitor(std::vector<std::string> args, std::chrono::seconds limit = std::chrono::seconds(20)) {
-  Child c("grapple-monitor", args);
+  Child c(grapple::test_support::binPath("grapple-monitor"), args, logs());
   Result r;
-  r.code = c.wait(limit);
+  r.code = c.waitOrKill(limit);
   r.out = c.out();
   r.err = c.err();
   return r;
@@ -156,7 +81,8 @@ std::vector<std::string> plus(std::vector<std::string> a, const std::vector<std:
 void crossVendor(const std::string& writer_vendor, const std::string& reader_vendor) {
   const Ids id = ids();
   constexpr double kRateHz = 20.0;
-  Child demo("grapple-bus-demo", plus(common(id, writer_vendor), {"--rate", "20", "--duration", "60"}));
+  Child demo(grapple::test_support::binPath("grapple-bus-demo"),
+             plus(common(id, writer_vendor), {"--rate", "20", "--duration", "60"}), logs());
   const auto mon = [&](std::vector<std::string> extra) {
     return monitor(plus(common(id, reader_vendor), extra));
   };
@@ -298,11 +224,12 @@ TEST(MonitorProcess, BadInputGivesOneLineAndNonZeroExit) {
 
 TEST(MonitorProcess, CtrlCExitsCleanly) {
   const Ids id = ids();
-  Child echo("grapple-monitor", plus(common(id, "cyclonedds"), {"echo", "robot_state"}));
+  Child echo(grapple::test_support::binPath("grapple-monitor"), plus(common(id, "cyclonedds"), {"echo", "robot_state"}),
+             logs());
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   ASSERT_TRUE(echo.running()) << echo.err();
   echo.signal(SIGINT);
-  EXPECT_EQ(echo.wait(std::chrono::seconds(5)), 0) << echo.err();
+  EXPECT_EQ(echo.waitOrKill(std::chrono::seconds(5)), 0) << echo.err();
   EXPECT_TRUE(echo.err().empty()) << echo.err();
 }
 

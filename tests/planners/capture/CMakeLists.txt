@@ -9,7 +9,7 @@ grapple_test(grapple_capture_test
 # Its own binary: it interposes malloc.
 grapple_test(grapple_capture_alloc_test
   SOURCES alloc_test.cpp
-  DEPS grapple_capture grapple_scenario)
+  DEPS grapple_capture grapple_scenario grapple_test_alloc_counter)
 
 # Runs the grapple-analyze binary (participants/analyze).
 if(TARGET grapple-analyze)
@@ -27,7 +27,7 @@ if(TARGET grapple-capture-planner)
     DEPS grapple_capture grapple_scenario grapple_bus CLI11::CLI11)
   grapple_test(grapple_capture_node_test
     SOURCES node_test.cpp
-    DEPS grapple_capture grapple_scenario grapple_bus
+    DEPS grapple_capture grapple_scenario grapple_bus grapple_test_support
     TIMEOUT 180
     LABELS bus)
   add_dependencies(grapple_capture_node_test grapple-capture-planner grapple-capture-fake-states)

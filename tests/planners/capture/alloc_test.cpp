@@ -4,42 +4,19 @@
 // number of steps; an allocation inside the loop would scale with it.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
+#include <grapple/test_support/alloc_counter.hpp>
 
 #include "grapple/capture/from_scenario.hpp"
 #include "grapple/capture/planner.hpp"
 #include "grapple/scenario/scenario.hpp"
 
-namespace {
-std::atomic<long> g_allocs{0};
-}
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t k) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, k);
-}
-void* realloc(void* p, std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-}
-
 namespace grapple::capture {
 namespace {
 
 long allocationsOfRun(Planner& planner, const Problem& p, double rho) {
-  const long before = g_allocs.load();
+  const long before = test_support::allocationCount();
   const RunResult r = planner.run(p, rho);
-  const long after = g_allocs.load();
+  const long after = test_support::allocationCount();
   EXPECT_EQ(r.status, Status::kOk) << r.message;
   return after - before;
 }

@@ -4,8 +4,6 @@
 // still gets it (transient local), and a displaced target triggers a re-plan with a new id.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -17,6 +15,8 @@
 #include <vector>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/test_support/child_process.hpp"
+#include "grapple/test_support/test_ids.hpp"
 #include "grapple/capture/from_scenario.hpp"
 #include "grapple/scenario/scenario.hpp"
 
@@ -25,60 +25,7 @@ namespace {
 using namespace grapple;
 using namespace std::chrono_literals;
 
-// A child process with stdout+stderr in a file; SIGKILLed and reaped on destruction, and by the
-// kernel if the test process dies first (PR_SET_PDEATHSIG).
-class Child {
- public:
-  Child(const std::string& program, const std::vector<std::string>& args, const std::string& log) : log_(log) {
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      std::FILE* f = std::fopen(log.c_str(), "w");
-      if (f) {
-        ::dup2(fileno(f), 1);
-        ::dup2(fileno(f), 2);
-      }
-      std::vector<char*> argv;
-      argv.push_back(const_cast<char*>(program.c_str()));
-      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execv(program.c_str(), argv.data());
-      std::_Exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-    std::remove(log_.c_str());
-  }
-  // Exit code, or -1 if still running after the timeout.
-  int wait(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        reaped_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(20ms);
-    }
-    return -1;
-  }
-  void terminate() { ::kill(pid_, SIGTERM); }
-  std::string output() const {
-    std::ifstream in(log_);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  std::string log_;
-};
+using Child = test_support::ChildProcess;
 
 struct Vendors {
   const char* planner;
@@ -89,13 +36,14 @@ class CapturePlannerNode : public ::testing::TestWithParam<Vendors> {};
 
 const std::string kScenario = GRAPPLE_SOURCE_DIR "/scenarios/zhang3dof.yaml";
 
-std::string tag() { return std::to_string(::getpid()) + "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
+// pid + "-" + test name, for run ids and log names.
+std::string tag() { return test_support::testRunId(test_support::currentTestName(), ""); }
+int domainId() { return test_support::testDomain(test_support::currentTestName(), 40, 150); }
 
 TEST_P(CapturePlannerNode, PublishesLatchesAndReplans) {
   const Vendors v = GetParam();
-  const int domain = 40 + static_cast<int>(::getpid() % 150);
-  std::string run_id = "capture-test-" + tag();
-  for (char& c : run_id) if (c == '/') c = '-';
+  const int domain = domainId();
+  const std::string run_id = "capture-test-" + tag();
   const std::string bin = GRAPPLE_BIN_DIR;
 
   bus::ParticipantOptions po;
@@ -109,12 +57,12 @@ TEST_P(CapturePlannerNode, PublishesLatchesAndReplans) {
   Child planner(bin + "/grapple-capture-planner",
                 {"--scenario", kScenario, "--dds", v.planner, "--domain", std::to_string(domain), "--run-id", run_id,
                  "--wait-s", "60", "--realtime", "1"},
-                "/tmp/grapple-capture-planner-" + run_id + ".log");
+                test_support::logFile("/tmp/grapple-capture-planner-" + run_id + ".log"));
   // 4 s of sim time, target displaced by 0.1 m from 2 s on (the planner checks at 1 Hz sim).
   Child fake(bin + "/grapple-capture-fake-states",
              {"--scenario", kScenario, "--dds", v.others, "--domain", std::to_string(domain), "--run-id", run_id,
               "--dt-s", "0.05", "--rate", "40", "--duration-s", "4", "--target-jump-at-s", "2", "--target-jump-m", "0.1"},
-             "/tmp/grapple-capture-fake-" + run_id + ".log");
+             test_support::logFile("/tmp/grapple-capture-fake-" + run_id + ".log"));
 
   msg::CapturePlan plan;
   ASSERT_TRUE(reader->take(plan, 60s)) << "no plan; planner:\n" << planner.output() << "\nfake:\n" << fake.output();
@@ -182,8 +130,8 @@ TEST_P(CapturePlannerNode, PublishesLatchesAndReplans) {
 // more than replan_ee_error_m (2 cm, about 19.5 s into zhang3dof's quintic line) the planner
 // re-plans from where the robot is, for the same capture time.
 TEST(CapturePlannerNodeTracking, EndEffectorOffThePathReplans) {
-  const int domain = 40 + static_cast<int>((::getpid() + 77) % 150);
-  const std::string run_id = "capture-test-ee-" + std::to_string(::getpid());
+  const int domain = domainId();
+  const std::string run_id = "capture-test-ee-" + tag();
   const std::string bin = GRAPPLE_BIN_DIR;
   bus::ParticipantOptions po;
   po.vendor = bus::Vendor::kCycloneDds;
@@ -194,11 +142,11 @@ TEST(CapturePlannerNodeTracking, EndEffectorOffThePathReplans) {
   auto reader = participant->createReader(bus::kCapturePlan);
   Child planner(bin + "/grapple-capture-planner",
                 {"--scenario", kScenario, "--dds", "cyclonedds", "--domain", std::to_string(domain), "--run-id", run_id},
-                "/tmp/grapple-capture-planner-" + run_id + ".log");
+                test_support::logFile("/tmp/grapple-capture-planner-" + run_id + ".log"));
   Child fake(bin + "/grapple-capture-fake-states",
              {"--scenario", kScenario, "--dds", "cyclonedds", "--domain", std::to_string(domain), "--run-id", run_id,
               "--dt-s", "0.1", "--rate", "50", "--duration-s", "25"},
-             "/tmp/grapple-capture-fake-" + run_id + ".log");
+             test_support::logFile("/tmp/grapple-capture-fake-" + run_id + ".log"));
   msg::CapturePlan first, second;
   ASSERT_TRUE(reader->take(first, 60s)) << planner.output() << fake.output();
   ASSERT_TRUE(reader->take(second, 60s)) << "no re-plan:\n" << planner.output();

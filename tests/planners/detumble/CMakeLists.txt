@@ -17,7 +17,7 @@ grapple_test(grapple_detumble_alloc_test
 if(TARGET grapple-detumbler)
   grapple_test(grapple_detumbler_node_test
     SOURCES node_test.cpp
-    DEPS grapple_detumble grapple_scenario grapple_model grapple_bus
+    DEPS grapple_detumble grapple_scenario grapple_model grapple_bus grapple_test_support
     TIMEOUT 300
     LABELS bus)
   add_dependencies(grapple_detumbler_node_test grapple-detumbler)

@@ -5,8 +5,6 @@
 // reader still gets it (transient local); a new capture gets a new plan id.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +16,8 @@
 #include <vector>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/test_support/child_process.hpp"
+#include "grapple/test_support/test_ids.hpp"
 #include "grapple/detumble/bezier_path.hpp"
 #include "grapple/detumble/euler.hpp"
 #include "grapple/model/model.hpp"
@@ -28,70 +28,13 @@ namespace {
 using namespace grapple;
 using namespace std::chrono_literals;
 
-// A child process with stdout+stderr in a file; SIGKILLed and reaped on destruction, and by the
-// kernel if the test process dies first (PR_SET_PDEATHSIG).
-class Child {
- public:
-  Child(const std::string& program, const std::vector<std::string>& args, const std::string& log)
-      : log_(log) {
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-      std::FILE* f = std::fopen(log.c_str(), "w");
-      if (f) {
-        ::dup2(fileno(f), 1);
-        ::dup2(fileno(f), 2);
-      }
-      std::vector<char*> argv;
-      argv.push_back(const_cast<char*>(program.c_str()));
-      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execv(program.c_str(), argv.data());
-      std::_Exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-    std::remove(log_.c_str());
-  }
-  int wait(std::chrono::milliseconds timeout) {  // exit code, -1 if still running
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        reaped_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(20ms);
-    }
-    return -1;
-  }
-  void terminate() { ::kill(pid_, SIGTERM); }
-  std::string output() const {
-    std::ifstream in(log_);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  std::string log_;
-};
+using Child = test_support::ChildProcess;
 
 const std::string kScenario = GRAPPLE_SOURCE_DIR "/scenarios/wang7dof-20.yaml";
 
-std::string tag() {
-  std::string t = std::to_string(::getpid()) + "-" +
-                  ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  for (char& c : t)
-    if (c == '/') c = '-';
-  return t;
-}
+// pid + "-" + test name, for run ids and log names.
+std::string tag() { return test_support::testRunId(test_support::currentTestName(), ""); }
+int domainId() { return test_support::testDomain(test_support::currentTestName(), 40, 150); }
 
 msg::Vec3 arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -150,7 +93,7 @@ class DetumblerNode : public ::testing::TestWithParam<Vendors> {};
 
 TEST_P(DetumblerNode, PlansOnCaptureRepeatsAndLatches) {
   const Vendors v = GetParam();
-  const int domain = 40 + static_cast<int>((::getpid() + 77) % 150);
+  const int domain = domainId();
   const std::string run_id = "detumble-test-" + tag();
   const scenario::Scenario sc = scenario::loadScenario(kScenario);
 
@@ -171,7 +114,7 @@ TEST_P(DetumblerNode, PlansOnCaptureRepeatsAndLatches) {
   Child node(GRAPPLE_BIN_DIR "/grapple-detumbler",
              {"--scenario", kScenario, "--dds", v.detumbler, "--domain", std::to_string(domain),
               "--run-id", run_id, "--wait-s", "120", "--realtime", "1"},
-             "/tmp/grapple-detumbler-" + run_id + ".log");
+             test_support::logFile("/tmp/grapple-detumbler-" + run_id + ".log"));
 
   msg::DetumblePlan plan;
   ASSERT_TRUE(plan_r->take(plan, 90s)) << "no plan; detumbler:\n" << node.output();
@@ -250,19 +193,21 @@ namespace {
 TEST(DetumblerFlags, BadFlagsExit2AndNoEventExits1) {
   const std::string bin = GRAPPLE_BIN_DIR "/grapple-detumbler";
   {
-    Child c(bin, {"--scenario", kScenario, "--dds", "nodds"}, "/tmp/grapple-detumbler-flags-" + tag() + ".log");
+    Child c(bin, {"--scenario", kScenario, "--dds", "nodds"},
+            test_support::logFile("/tmp/grapple-detumbler-flags-" + tag() + ".log"));
     EXPECT_EQ(c.wait(30s), 2) << c.output();
     EXPECT_NE(c.output().find("nodds"), std::string::npos) << c.output();
   }
   {
-    Child c(bin, {"--dds", "cyclonedds"}, "/tmp/grapple-detumbler-flags2-" + tag() + ".log");
+    Child c(bin, {"--dds", "cyclonedds"},
+            test_support::logFile("/tmp/grapple-detumbler-flags2-" + tag() + ".log"));
     EXPECT_EQ(c.wait(30s), 2) << c.output();  // --scenario is required
   }
   {
-    const int domain = 40 + static_cast<int>((::getpid() + 13) % 150);
+    const int domain = domainId();
     Child c(bin, {"--scenario", kScenario, "--domain", std::to_string(domain), "--run-id",
                   "detumble-noevent-" + tag(), "--wait-s", "1"},
-            "/tmp/grapple-detumbler-noevent-" + tag() + ".log");
+            test_support::logFile("/tmp/grapple-detumbler-noevent-" + tag() + ".log"));
     EXPECT_EQ(c.wait(60s), 1) << c.output();
     EXPECT_NE(c.output().find("no capture event within --wait-s 1"), std::string::npos) << c.output();
   }

@@ -3,32 +3,9 @@
 // algorithm runs.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
+#include <grapple/test_support/alloc_counter.hpp>
 
 #include "test_models.hpp"
-
-namespace {
-std::atomic<long> g_allocs{0};
-}
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t k) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, k);
-}
-void* realloc(void* p, std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-}
 
 namespace grapple::model {
 namespace {
@@ -50,7 +27,7 @@ TEST(Allocation, AlgorithmsDoNotAllocateAfterDataIsBuilt) {
       X_target = pointPose(m, d, ee);
     }
     State s_ik = s;
-    const long before = g_allocs.load();
+    const long before = test_support::allocationCount();
     double sink = 0.0;
     for (int rep = 0; rep < 3; ++rep) {
       forwardKinematics(m, d, s);
@@ -73,13 +50,13 @@ TEST(Allocation, AlgorithmsDoNotAllocateAfterDataIsBuilt) {
       sink += inverseKinematicsPose(m, d, s_ik, ee, X_target).error;
       sink += inverseKinematicsPosition(m, d, s_ik, ee, X_target.translation()).error;
     }
-    const long after = g_allocs.load();
+    const long after = test_support::allocationCount();
     EXPECT_EQ(after - before, 0) << name << " allocated " << (after - before) << " times (sink " << sink << ")";
   }
 }
 
 TEST(Allocation, CounterWorks) {
-  const long before = g_allocs.load();
+  const long before = test_support::allocationCount();
   {
     Eigen::MatrixXd big(7, 9);  // Eigen's heap path
     big.setOnes();
@@ -87,7 +64,7 @@ TEST(Allocation, CounterWorks) {
     v[3] = big.sum();
     EXPECT_GT(v[3], 0.0);
   }
-  EXPECT_GE(g_allocs.load() - before, 2);
+  EXPECT_GE(test_support::allocationCount() - before, 2);
 }
 
 }  // namespace

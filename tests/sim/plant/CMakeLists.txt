@@ -7,7 +7,7 @@ grapple_test(grapple_plant_test
 grapple_executable(grapple-test-zero-commander SOURCES zero_commander.cpp DEPS grapple_bus CLI11::CLI11)
 grapple_test(grapple_plant_node_test
   SOURCES plant_node_test.cpp
-  DEPS grapple_plant_node nlohmann_json::nlohmann_json
+  DEPS grapple_plant_node grapple_test_support nlohmann_json::nlohmann_json
   TIMEOUT 120
   LABELS dds)
 add_dependencies(grapple_plant_node_test grapple-plant grapple-test-zero-commander)
@@ -20,4 +20,4 @@ endif()
 # Own binary: it interposes malloc.
 grapple_test(grapple_plant_alloc_test
   SOURCES alloc_test.cpp
-  DEPS grapple_plant grapple_scenario)
+  DEPS grapple_plant grapple_scenario grapple_test_alloc_counter)

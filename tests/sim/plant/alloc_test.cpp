@@ -3,33 +3,11 @@
 // while the plant steps, takes commands and is measured, out of contact and through an impact.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
+#include <grapple/test_support/alloc_counter.hpp>
+
 #include <grapple/plant/impact_experiment.hpp>
 #include <grapple/plant/plant.hpp>
 #include <grapple/scenario/scenario.hpp>
-
-namespace {
-std::atomic<long> g_allocs{0};
-}
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t k) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, k);
-}
-void* realloc(void* p, std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-}
 
 namespace grapple::plant {
 namespace {
@@ -53,19 +31,19 @@ TEST(PlantAllocation, StepLoopDoesNotAllocateAfterWarmUp) {
   p.setTargetState(Eigen::Vector3d(100, 100, 100), Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),
                    Eigen::Vector3d::Zero());
   loop(50);
-  long before = g_allocs.load();
+  long before = test_support::allocationCount();
   loop(500);
-  EXPECT_EQ(g_allocs.load() - before, 0) << "out of contact";
+  EXPECT_EQ(test_support::allocationCount() - before, 0) << "out of contact";
   // Through impacts (one to warm up; episodes_ has capacity for 16).
   setUpImpact(p, s.robot.theta0_rad, 0.05, 1e-7);
   loop(20);
   ASSERT_GE(p.episodes().size(), 1u);
-  const long before_setup = g_allocs.load();
+  const long before_setup = test_support::allocationCount();
   setUpImpact(p, s.robot.theta0_rad, 0.05, 1e-7);
-  EXPECT_GT(g_allocs.load() - before_setup, 0) << "the counter must see setUpImpact's model::Data";
-  before = g_allocs.load();
+  EXPECT_GT(test_support::allocationCount() - before_setup, 0) << "the counter must see setUpImpact's model::Data";
+  before = test_support::allocationCount();
   loop(20);
-  EXPECT_EQ(g_allocs.load() - before, 0) << "through an impact";
+  EXPECT_EQ(test_support::allocationCount() - before, 0) << "through an impact";
   ASSERT_GE(p.episodes().size(), 2u);
   EXPECT_GT(p.contactSubsteps(), 0u);
 }

@@ -3,10 +3,7 @@
 // and rejected commands (NaN, wrong joint count, unknown mode). Each test uses its own domain and
 // run id (pid + test name); children are killed if a test fails or times out.
 #include <gtest/gtest.h>
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -23,9 +20,9 @@
 
 #include "grapple/model/model.hpp"
 #include "grapple/scenario/scenario.hpp"
+#include "grapple/test_support/child_process.hpp"
+#include "grapple/test_support/test_ids.hpp"
 #include "plant_node.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -39,63 +36,22 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-// A child process with stdout/stderr in files; killed on destruction if still running.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const std::string& tag) {
-    out_ = "/tmp/grapple_plant_node_test_" + std::to_string(getpid()) + "_" + tag + ".out";
-    err_ = "/tmp/grapple_plant_node_test_" + std::to_string(getpid()) + "_" + tag + ".err";
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    if (posix_spawn(&pid_, args[0], &fa, nullptr, args.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
-  }
-  ~Child() {
-    if (pid_ > 0 && !done_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    std::remove(out_.c_str());
-    std::remove(err_.c_str());
-  }
-  bool started() const { return pid_ > 0; }
-  // Exit code, or -1 on time-out (the child is then killed).
-  int wait(double timeout_s) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < deadline) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        done_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, nullptr, 0);
-    done_ = true;
-    return -1;
-  }
-  std::string out() const { return slurp(out_); }
-  std::string err() const { return slurp(err_); }
+using Child = grapple::test_support::ChildProcess;
+using namespace std::chrono_literals;
 
- private:
-  pid_t pid_ = -1;
-  bool done_ = false;
-  std::string out_, err_;
-};
+// stdout/stderr in /tmp files named after this process and `tag`.
+grapple::test_support::ChildOptions logs(const std::string& tag) {
+  const std::string base = "/tmp/grapple_plant_node_test_" + std::to_string(getpid()) + "_" + tag;
+  return {.stdout_path = base + ".out", .stderr_path = base + ".err", .env = {}, .unset_env = {}};
+}
 
 struct Ids {
   std::string domain, run_id;
 };
 Ids idsFor() {
   const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const std::size_t h = std::hash<std::string>{}(name) + static_cast<std::size_t>(getpid());
-  return {std::to_string(10 + h % 200), "plant-test-" + std::to_string(getpid()) + "-" + name};
+  return {std::to_string(grapple::test_support::testDomain(name, 10, 200)),
+          grapple::test_support::testRunId(name, "plant-test-")};
 }
 
 struct RunResult {
@@ -115,14 +71,14 @@ RunResult runPair(const std::string& vendor, const std::vector<std::string>& pla
   std::vector<std::string> pl = {kBin + "/grapple-plant", "--scenario", kScenario, "--dds", vendor, "--domain",
                                  ids.domain, "--run-id", ids.run_id + tag, "--wait-s", "10"};
   pl.insert(pl.end(), plant_extra.begin(), plant_extra.end());
-  Child c(cmd, tag + "_cmd");
+  Child c(cmd, logs(tag + "_cmd"));
   const auto t0 = std::chrono::steady_clock::now();
-  Child p(pl, tag + "_plant");
+  Child p(pl, logs(tag + "_plant"));
   EXPECT_TRUE(c.started() && p.started());
   RunResult r;
-  r.plant_rc = p.wait(timeout_s);
+  r.plant_rc = p.waitOrKill(std::chrono::duration<double>(timeout_s));
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.cmd_rc = c.wait(timeout_s);
+  r.cmd_rc = c.waitOrKill(std::chrono::duration<double>(timeout_s));
   r.plant_out = p.out();
   r.plant_err = p.err();
   r.cmd_out = c.out();
@@ -174,14 +130,12 @@ TEST_P(PlantNode, RealTimeWatchdogPutsThePlantInSafe) {
 TEST_P(PlantNode, LockstepWithoutACommandExitsNonZeroNamingTheStep) {
   const Ids ids = idsFor();
   Child c({kBin + "/grapple-test-zero-commander", "--dds", GetParam(), "--domain", ids.domain, "--run-id",
-           ids.run_id, "--idle-s", "3", "--answer", "5"},
-          "to_cmd");
+           ids.run_id, "--idle-s", "3", "--answer", "5"}, logs("to_cmd"));
   Child p({kBin + "/grapple-plant", "--scenario", kScenario, "--dds", GetParam(), "--domain", ids.domain, "--run-id",
-           ids.run_id, "--wait-s", "1.5", "--end-time", "2"},
-          "to_plant");
-  EXPECT_EQ(p.wait(30), 1);
+           ids.run_id, "--wait-s", "1.5", "--end-time", "2"}, logs("to_plant"));
+  EXPECT_EQ(p.waitOrKill(30s), 1);
   EXPECT_NE(p.err().find("no actuator command for step 5"), std::string::npos) << p.err();
-  c.wait(30);
+  c.waitOrKill(30s);
 }
 
 TEST_P(PlantNode, BadCommandsAreRejectedAndNotApplied) {
@@ -204,15 +158,12 @@ TEST_P(PlantNode, MonitorHzShowsTheControlRateInRealTime) {
   if (access(monitor.c_str(), X_OK) != 0) GTEST_SKIP() << "grapple-monitor not built";
   const Ids ids = idsFor();
   Child c({kBin + "/grapple-test-zero-commander", "--dds", GetParam(), "--domain", ids.domain, "--run-id",
-           ids.run_id, "--idle-s", "1.5"},
-          "hz_cmd");
+           ids.run_id, "--idle-s", "1.5"}, logs("hz_cmd"));
   Child p({kBin + "/grapple-plant", "--scenario", kScenario, "--dds", GetParam(), "--domain", ids.domain, "--run-id",
-           ids.run_id, "--end-time", "6", "--realtime", "1"},
-          "hz_plant");
+           ids.run_id, "--end-time", "6", "--realtime", "1"}, logs("hz_plant"));
   Child m({monitor, "--dds", GetParam(), "--domain", ids.domain, "--run-id", ids.run_id, "--json", "--timeout", "10",
-           "hz", "grapple/robot_state", "--count", "4", "--window", "150"},
-          "hz_mon");
-  ASSERT_EQ(m.wait(30), 0) << m.err();
+           "hz", "grapple/robot_state", "--count", "4", "--window", "150"}, logs("hz_mon"));
+  ASSERT_EQ(m.waitOrKill(30s), 0) << m.err();
   const std::string out = m.out();
   std::string last;
   const std::regex rate_re("\"rate_hz\":([0-9.eE+-]+)");
@@ -223,8 +174,8 @@ TEST_P(PlantNode, MonitorHzShowsTheControlRateInRealTime) {
   ASSERT_FALSE(last.empty()) << out;
   std::printf("%s: grapple-monitor hz grapple/robot_state -> %s Hz\n", GetParam().c_str(), last.c_str());
   EXPECT_NEAR(std::stod(last), 100.0, 5.0) << out;
-  EXPECT_EQ(p.wait(30), 0) << p.err();
-  c.wait(30);
+  EXPECT_EQ(p.waitOrKill(30s), 0) << p.err();
+  c.waitOrKill(30s);
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, PlantNode, ::testing::Values("cyclonedds", "fastdds"));
@@ -283,12 +234,11 @@ TEST(PlantNodeContact, ContactAndCaptureEventsArePublished) {
   }
   const Ids ids = idsFor();
   Child c({kBin + "/grapple-test-zero-commander", "--domain", ids.domain, "--run-id", ids.run_id, "--idle-s", "1.5"},
-          "ct_cmd");
+          logs("ct_cmd"));
   Child p({kBin + "/grapple-plant", "--scenario", path, "--domain", ids.domain, "--run-id", ids.run_id, "--end-time",
-           "0.5", "--wait-s", "10"},
-          "ct_plant");
-  EXPECT_EQ(p.wait(60), 0) << p.err();
-  EXPECT_EQ(c.wait(60), 0);
+           "0.5", "--wait-s", "10"}, logs("ct_plant"));
+  EXPECT_EQ(p.waitOrKill(60s), 0) << p.err();
+  EXPECT_EQ(c.waitOrKill(60s), 0);
   std::remove(path.c_str());
   const std::string out = c.out();
   std::smatch mt;
@@ -311,8 +261,8 @@ TEST(AnalyzeImpact, JsonReproducesTable3) {
     double fmax_n;
   };
   for (const Row& row : {Row{"36,30,-4", 844}, Row{"0,90,-90", 1861}, Row{"46,-45,0", 3119}}) {
-    Child a({analyze, "impact", "--scenario", scen, "--joints-deg", row.deg, "--json"}, "an");
-    ASSERT_EQ(a.wait(60), 0) << a.err();
+    Child a({analyze, "impact", "--scenario", scen, "--joints-deg", row.deg, "--json"}, logs("an"));
+    ASSERT_EQ(a.waitOrKill(60s), 0) << a.err();
     const nlohmann::json j = nlohmann::json::parse(a.out());
     std::vector<std::string> keys;
     for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
@@ -323,8 +273,8 @@ TEST(AnalyzeImpact, JsonReproducesTable3) {
     EXPECT_NEAR(f, j.at("fmax_model_exact_n").get<double>(), 0.02 * f) << row.deg;
     EXPECT_GT(j.at("substeps").get<long>(), 0);
   }
-  Child bad({analyze, "impact", "--scenario", scen, "--joints-deg", "1,2"}, "an_bad");
-  EXPECT_NE(bad.wait(30), 0);
+  Child bad({analyze, "impact", "--scenario", scen, "--joints-deg", "1,2"}, logs("an_bad"));
+  EXPECT_NE(bad.waitOrKill(30s), 0);
   EXPECT_NE(bad.err().find("has 3 joints, got 2 values"), std::string::npos) << bad.err();
 }
 
