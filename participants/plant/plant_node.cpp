@@ -223,8 +223,13 @@ RunSummary run(const NodeOptions& o) {
   auto cmd_r = participant->createReader(bus::kActuatorCommand);
   const auto wait = std::chrono::milliseconds(static_cast<long long>(o.wait_s * 1000));
   if (!cmd_r->waitForMatch(1, wait)) {
-    throw std::runtime_error(fmt::format("no writer of grapple/actuator_command appeared within --wait-s {} s ({})",
-                                         o.wait_s, cmd_r->describe()));
+    // Lockstep cannot step without a controller; real time runs on and its watchdog goes SAFE.
+    if (!realtime) {
+      throw std::runtime_error(fmt::format("no writer of grapple/actuator_command appeared within --wait-s {} s ({})",
+                                           o.wait_s, cmd_r->describe()));
+    }
+    log->warn("no writer of grapple/actuator_command within {} s; running in real time, the watchdog will put the "
+              "plant in SAFE", o.wait_s);
   }
   if (!robot_w->waitForMatch(1, wait)) {
     log->warn("no reader of grapple/robot_state within {} s; running anyway", o.wait_s);

@@ -127,6 +127,15 @@ TEST_P(PlantNode, RealTimeWatchdogPutsThePlantInSafe) {
   EXPECT_NE(r.cmd_out.find("[plant: watchdog"), std::string::npos) << r.cmd_out;
 }
 
+TEST_P(PlantNode, RealTimeWithoutAControllerRunsAndGoesSafe) {
+  const Ids ids = idsFor();
+  Child p({kBin + "/grapple-plant", "--scenario", kScenario, "--dds", GetParam(), "--domain", ids.domain, "--run-id",
+           ids.run_id, "--wait-s", "0.5", "--end-time", "1.5", "--realtime", "1"}, logs("rt_alone"));
+  EXPECT_EQ(p.waitOrKill(30s), 0) << p.err();
+  EXPECT_NE(p.out().find("SAFE"), std::string::npos) << p.out();
+  EXPECT_NE(p.err().find("no writer of grapple/actuator_command"), std::string::npos) << p.err();
+}
+
 TEST_P(PlantNode, LockstepWithoutACommandExitsNonZeroNamingTheStep) {
   const Ids ids = idsFor();
   Child c({kBin + "/grapple-test-zero-commander", "--dds", GetParam(), "--domain", ids.domain, "--run-id",
