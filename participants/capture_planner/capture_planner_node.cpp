@@ -112,12 +112,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const capture::PlannerOptions popt = capture::optionsFromScenario(sc);
   capture::Planner planner(base_problem.model, popt);
 
-  bus::ParticipantOptions po;
-  po.vendor = o.vendor;
-  po.domain = o.domain;
-  po.run_id = o.run_id;
-  po.name = "capture-planner";
-  auto participant = bus::Participant::open(po);
+  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "capture-planner"});
   auto robot_r = participant->createReader(bus::kRobotState);
   auto target_r = participant->createReader(bus::kTargetState);
   auto plan_w = participant->createWriter(bus::kCapturePlan);

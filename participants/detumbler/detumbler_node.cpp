@@ -75,12 +75,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const scenario::Scenario sc = scenario::loadScenario(o.scenario);
   const detumble::PsoOptions options = detumble::optionsFromScenario(sc);
 
-  bus::ParticipantOptions po;
-  po.vendor = o.vendor;
-  po.domain = o.domain;
-  po.run_id = o.run_id;
-  po.name = "detumbler";
-  auto participant = bus::Participant::open(po);
+  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "detumbler"});
   auto event_r = participant->createReader(bus::kCaptureEvent);
   auto plan_w = participant->createWriter(bus::kDetumblePlan);
 

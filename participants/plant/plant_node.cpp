@@ -208,12 +208,7 @@ RunSummary run(const NodeOptions& o) {
   if (!(std::isfinite(o.wait_s) && o.wait_s > 0)) throw std::invalid_argument(fmt::format("--wait-s must be > 0, got {}", o.wait_s));
   if (!(std::isfinite(end_time) && end_time >= 0)) throw std::invalid_argument(fmt::format("--end-time must be >= 0, got {}", end_time));
 
-  bus::ParticipantOptions po;
-  po.vendor = o.vendor;
-  po.domain = o.domain;
-  po.run_id = o.run_id;
-  po.name = "plant";
-  auto participant = bus::Participant::open(po);
+  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "plant"});
   auto clock_w = participant->createWriter(bus::kClock);
   auto robot_w = participant->createWriter(bus::kRobotState);
   auto target_w = participant->createWriter(bus::kTargetState);

@@ -15,7 +15,7 @@ grapple_test(grapple_capture_alloc_test
 if(TARGET grapple-analyze)
   grapple_test(grapple_analyze_capture_test
     SOURCES analyze_capture_test.cpp
-    DEPS nlohmann_json::nlohmann_json
+    DEPS nlohmann_json::nlohmann_json grapple_test_support
     TIMEOUT 120)
   add_dependencies(grapple_analyze_capture_test grapple-analyze)
 endif()

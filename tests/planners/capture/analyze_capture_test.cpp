@@ -2,6 +2,8 @@
 // zhang3dof acceptance numbers (capture.md §5), and flag errors.
 #include <gtest/gtest.h>
 
+#include "grapple/test_support/run_command.hpp"
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -13,29 +15,10 @@
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using CliRun = grapple::test_support::CommandResult;
 
 CliRun analyze(const std::string& args) {
-  const std::string tag = "/tmp/grapple_analyze_capture_test_" + std::to_string(::getpid());
-  const std::string cmd = std::string(GRAPPLE_BIN_DIR) + "/grapple-analyze " + args + " >" + tag + ".out 2>" + tag + ".err";
-  CliRun r;
-  const int status = std::system(cmd.c_str());
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(tag + ".out");
-  r.err = slurp(tag + ".err");
-  std::remove((tag + ".out").c_str());
-  std::remove((tag + ".err").c_str());
-  return r;
+  return grapple::test_support::runCommand(std::string(GRAPPLE_BIN_DIR) + "/grapple-analyze " + args);
 }
 
 const std::string kScenarios = GRAPPLE_SOURCE_DIR "/scenarios/";

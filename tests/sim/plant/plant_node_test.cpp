@@ -21,6 +21,7 @@
 #include "grapple/model/model.hpp"
 #include "grapple/scenario/scenario.hpp"
 #include "grapple/test_support/child_process.hpp"
+#include "grapple/test_support/run_command.hpp"
 #include "grapple/test_support/test_ids.hpp"
 #include "plant_node.hpp"
 
@@ -28,13 +29,6 @@ namespace {
 
 const std::string kBin = GRAPPLE_BIN_DIR;
 const std::string kScenario = std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/wang7dof-20.yaml";
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 using Child = grapple::test_support::ChildProcess;
 using namespace std::chrono_literals;
@@ -223,7 +217,7 @@ TEST(PlantNodeContact, ContactAndCaptureEventsArePublished) {
   const Eigen::Vector3d p_ee = grapple::model::pointPose(m, d, s.robot.endEffector()).translation();
   const Eigen::Vector3d u = s.target.q_IT * s.target.u_n_T;
   const Eigen::Vector3d p_T = p_ee + (0.03 + 0.005) * u - s.target.q_IT * s.target.p_TG_T_m;
-  std::string y = slurp(src);
+  std::string y = grapple::test_support::readFile(src);
   auto replace = [&](const std::string& from, const std::string& to) {
     const std::size_t at = y.find(from);
     ASSERT_NE(at, std::string::npos) << from;

@@ -9,7 +9,7 @@ grapple_test(grapple_scenario_test
 if(TARGET grapple-analyze)
   grapple_test(grapple_analyze_iem_test
     SOURCES analyze_iem_test.cpp
-    DEPS nlohmann_json::nlohmann_json
+    DEPS nlohmann_json::nlohmann_json grapple_test_support
   )
   add_dependencies(grapple_analyze_iem_test grapple-analyze)
 endif()
