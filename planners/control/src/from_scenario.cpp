@@ -1,0 +1,33 @@
+#include "grapple/control/from_scenario.hpp"
+
+namespace grapple::control {
+
+namespace {
+Gains gains(const scenario::Gains& g) { return Gains{g.kd_per_s, g.kp_per_s2}; }
+}  // namespace
+
+CoordinationSettings coordinationSettingsFromScenario(const scenario::Scenario& s) {
+  CoordinationSettings c;
+  c.base_attitude = gains(s.control.base);
+  c.ee_position = gains(s.control.ee);
+  c.ee_attitude = gains(s.control.ee);
+  return c;
+}
+
+JointTrackingSettings jointTrackingSettingsFromScenario(const scenario::Scenario& s) {
+  JointTrackingSettings j;
+  j.joints = gains(s.control.ee);
+  j.base_attitude = gains(s.control.base);
+  j.base = BaseMode::kFree;
+  return j;
+}
+
+TargetMassProperties targetEstimate(const scenario::Scenario& s) {
+  return TargetMassProperties{s.estimate.mass.mass_kg, s.estimate.mass.I_kgm2};
+}
+
+TargetMassProperties targetTruth(const scenario::Scenario& s) {
+  return TargetMassProperties{s.target.truth.mass_kg, s.target.truth.I_kgm2};
+}
+
+}  // namespace grapple::control

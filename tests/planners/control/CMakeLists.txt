@@ -1,0 +1,7 @@
+grapple_test(grapple_control_test
+  SOURCES
+    combined_model_test.cpp
+    coordination_test.cpp
+    closed_loop_test.cpp
+  DEPS grapple_control grapple_detumble grapple_scenario grapple_model
+  TIMEOUT 300)

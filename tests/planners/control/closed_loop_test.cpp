@@ -1,0 +1,119 @@
+// Closed loop after capture (detumble.md §4-5): the controller with the ESTIMATED target (scenario
+// estimate offset) drives the TRUE combined system (robot + true target merged rigidly, RK4 of
+// model::forwardDynamics at sim.dt_s = 1 kHz) with a zero-order hold at control.rate_hz
+// (100 Hz), along the detumbling path that grapple_detumble plans for the capture instant (with
+// the IK workspace hook). Checked against the paper's reported performance (detumble.md §5):
+// base rate, end-effector tracking, target brought to rest. Numbers are printed for
+// docs/control.md.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "capture_case.hpp"
+#include "grapple/control/coordination.hpp"
+#include "grapple/detumble/detumble.hpp"
+
+namespace gc = grapple::control;
+namespace gd = grapple::detumble;
+namespace gm = grapple::model;
+namespace gt = grapple::control::testing;
+
+namespace {
+
+struct Metrics {
+  double T_s = 0.0;
+  double base_rate_at_capture = 0.0;
+  double max_base_rate = 0.0;            // over the whole run
+  double max_base_rate_after_1s = 0.0;   // after the capture transient
+  double max_base_angle_rad = 0.0;       // 2 |d_eps_b|
+  double max_ee_pos_err_m = 0.0;
+  double max_ee_eps_err = 0.0;
+  double target_rate_at_T_plus_2 = 0.0;
+  double max_abs_tau_b = 0.0, max_abs_tau_m = 0.0;
+  double max_target_com_drift_m = 0.0;   // |p_T - r_t^s| of the true target
+  double momentum_P = 0.0;               // |P| at the end (no base force: stays 0)
+};
+
+Metrics run(const std::string& file, bool truth_estimate = false) {
+  const gt::CaptureCase c = gt::makeCaptureCase(file);
+  EXPECT_LT(c.ik_error, 1e-9);
+  gd::DetumbleProblem p = gd::problemFromScenario(c.sc, c.phi_s_rad, c.phi_dot_s_rad_s);
+  p.workspace_ok = gd::makeWorkspaceCheck(c.robot, c.ee, c.state, c.grasp);
+  const gd::DetumbleResult plan = gd::solveDetumble(p, gd::optionsFromScenario(c.sc));
+  EXPECT_EQ(plan.status, gd::DetumbleStatus::kSolved) << gd::toString(plan.status);
+
+  const gc::TargetMassProperties truth = gc::targetTruth(c.sc);
+  const gc::CoordinationModel cm(*c.robot, c.ee, truth_estimate ? truth : gc::targetEstimate(c.sc),
+                                 c.grasp);
+  const gm::Model plant = gc::combinedModel(*c.robot, c.ee, truth, c.grasp);
+  gc::CoordinationData data(cm);
+  const gc::CoordinationSettings settings = gc::coordinationSettingsFromScenario(c.sc);
+  gc::CoordinationReference ref;
+  ref.path = plan.path;
+  ref.q_IB_d = c.state.q_IB;
+
+  Metrics out;
+  out.T_s = plan.path.duration_s;
+  out.base_rate_at_capture = c.state.w_B_I.norm();
+  const double dt = c.sc.sim.dt_s;
+  const int per_control = static_cast<int>(std::lround(1.0 / (c.sc.control.rate_hz * dt)));
+  const int steps = static_cast<int>(std::lround((out.T_s + 2.0) / dt));
+  gt::Rk4 rk4(plant);
+  gm::Data dp(plant);
+  const Eigen::Isometry3d X_BT = gc::targetPoseInBody(c.ee, c.grasp);
+  const gm::PointRef target_com{c.ee.body, X_BT.translation(), X_BT.linear()};
+  gm::State s = c.state;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(plant.nv());
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k * dt;
+    // Errors of the true system against the reference, every sim step.
+    gm::forwardKinematics(plant, dp, s);
+    const gc::EndEffectorReference r = gc::endEffectorReference(plan.path, c.grasp, t);
+    const Eigen::Isometry3d X = gm::pointPose(plant, dp, c.ee);
+    out.max_ee_pos_err_m = std::max(out.max_ee_pos_err_m, (r.p_E_I_m - X.translation()).norm());
+    out.max_ee_eps_err = std::max(out.max_ee_eps_err,
+                                  gc::quaternionErrorVector(r.q_IE, Eigen::Quaterniond(X.linear())).norm());
+    out.max_base_rate = std::max(out.max_base_rate, s.w_B_I.norm());
+    if (t >= 1.0) out.max_base_rate_after_1s = std::max(out.max_base_rate_after_1s, s.w_B_I.norm());
+    out.max_base_angle_rad =
+        std::max(out.max_base_angle_rad, 2.0 * gc::quaternionErrorVector(ref.q_IB_d, s.q_IB).norm());
+    out.max_target_com_drift_m = std::max(
+        out.max_target_com_drift_m, (gm::pointPose(plant, dp, target_com).translation() - c.grasp.p_T_I_m).norm());
+    if (k == steps) {
+      out.target_rate_at_T_plus_2 = gm::pointVelocity(plant, dp, c.ee).tail<3>().norm();
+      out.momentum_P = gm::momentum(plant, dp, s).P_I.norm();
+      break;
+    }
+    if (k % per_control == 0) {
+      const gc::CoordinationResult res = gc::coordinationControl(cm, settings, ref, data, s, t);
+      EXPECT_EQ(res.status, gc::ControlStatus::kOk) << t;
+      u = data.u;
+      out.max_abs_tau_b = std::max(out.max_abs_tau_b, u.segment<3>(3).cwiseAbs().maxCoeff());
+      out.max_abs_tau_m = std::max(out.max_abs_tau_m, u.tail(plant.nj()).cwiseAbs().maxCoeff());
+    }
+    if (!rk4.step(s, u, dt)) {
+      ADD_FAILURE() << "forward dynamics failed at t = " << t;
+      break;
+    }
+  }
+  std::printf(
+      "[closed loop %s%s] T %.3f s | base rate: at capture %.3g, max %.3g, max after 1 s %.3g rad/s,"
+      " max base angle %.3g rad | ee: max |dr| %.3g m, max |d eps| %.3g | target rate at T+2 %.3g"
+      " rad/s | target CoM drift %.3g m | max |tau_b| %.3g, |tau_m| %.3g N m | |P| %.2g\n",
+      file.c_str(), truth_estimate ? " (estimate = truth)" : "", out.T_s, out.base_rate_at_capture,
+      out.max_base_rate, out.max_base_rate_after_1s, out.max_base_angle_rad, out.max_ee_pos_err_m,
+      out.max_ee_eps_err, out.target_rate_at_T_plus_2, out.max_target_com_drift_m, out.max_abs_tau_b,
+      out.max_abs_tau_m, out.momentum_P);
+  return out;
+}
+
+}  // namespace
+
+TEST(ClosedLoop, PaperCase20PercentOffset) {
+  const Metrics m = run("wang7dof-20.yaml");
+  EXPECT_LT(m.max_base_rate_after_1s, 1e-3);
+  EXPECT_LT(m.max_ee_pos_err_m, 2e-3);
+  EXPECT_LT(m.max_ee_eps_err, 1e-3);
+  EXPECT_LT(m.target_rate_at_T_plus_2, 1e-3);
+}
