@@ -7,6 +7,7 @@ grapple_library(grapple_detumble
     src/torque_check.cpp
     src/duration_search.cpp
     src/pso.cpp
+    src/warm_start.cpp
     src/paper_cases.cpp
     src/from_scenario.cpp
     src/workspace.cpp

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   // Optional knobs that are ours, not the paper's (eq. 31 mode, initial velocity).
   if (const char* v = std::getenv("PSO_REVERSE")) o.boundary_velocity = gd::BoundaryVelocity::kReverse, (void)v;
   if (const char* v = std::getenv("PSO_V0")) o.initial_velocity_fraction = std::atof(v);
+  if (const char* a = std::getenv("PSO_WARM"); a && *a == '0') o.warm_start = false;
   std::vector<double> costs;
   std::vector<int> conv;
   for (int s = 1; s <= seeds; ++s) {

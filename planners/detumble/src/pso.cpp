@@ -2,6 +2,7 @@
 // certification of the best plan.
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -16,6 +17,7 @@ namespace grapple::detumble {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kWarmStartSlack = 0.01;
 
 std::string num(double v) {
   char buf[64];
@@ -85,6 +87,8 @@ void validate(const DetumbleProblem& p, const PsoOptions& o) {
     fail("options.w_max/w_min = " + num(o.w_max) + "/" + num(o.w_min));
   if (!(o.initial_velocity_fraction >= 0.0))
     fail("options.initial_velocity_fraction = " + num(o.initial_velocity_fraction));
+  if (!(o.warm_start_velocity_fraction >= 0.0))
+    fail("options.warm_start_velocity_fraction = " + num(o.warm_start_velocity_fraction));
   if (!(o.constraint_samples == 0 || (o.constraint_samples >= 8 && o.constraint_samples % 2 == 0)))
     fail("options.constraint_samples = " + std::to_string(o.constraint_samples) +
          " (0 for automatic, or even and >= 8)");
@@ -167,6 +171,27 @@ DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& o
   // degree-m space contains them), so the search does not start worse than the quartic's.
   if (options.start_on_quartic)
     for (int p = 0; p < P; p += 2) X.block(3, p, D - 3, 1).setZero();
+  if (options.warm_start) {
+    // For limits a little below the search's own ((1 - margin) x limit): the design's inner
+    // offsets are fixed in radians while P_1 moves with T, so a path exactly at the limit at
+    // one T need not be admissible near it; 1 % of slack keeps it inside the search's window.
+    DetumbleProblem tighter = problem;
+    tighter.torque_limit_Nm *= (1.0 - options.constraint_margin) * (1.0 - kWarmStartSlack);
+    X.col(0) = decoupledWarmStart(tighter).design;
+    int warm = 1;
+    // With an effort weight the optimum is a slower path: the decoupled trade-off quartic.
+    if (P >= 2 && problem.weight_effort > 0.0 && problem.weight_time > 0.0)
+      X.col(warm++) = decoupledQuarticTradeoff(tighter).design;
+    // Warm particles explore locally: their initial velocities are a small fraction of the
+    // box (a velocity of zero would leave them where they are, since p_best = g_best = x).
+    Eigen::VectorXd v(D);
+    for (int p = 0; p < warm; ++p) {
+      for (int d = 0; d < D; ++d)
+        V(d, p) = (2.0 * uniform() - 1.0) * options.warm_start_velocity_fraction * width(d);
+      v = V.col(p);
+      clampToBox(X.col(p), v, lower, upper, BoundaryVelocity::kZero);
+    }
+  }
   xg = X.col(0);
   for (int p = 0; p < P; ++p) {
     double T = 0.0;

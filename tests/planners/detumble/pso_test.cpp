@@ -207,24 +207,94 @@ TEST(Pso, TimeOptimalQuarticReachesTheQuarticBound) {
   }
 }
 
-TEST(Pso, HigherDegreeApproachesBangBang) {
+TEST(Pso, HigherDegreeApproachesBangBangWithThePapersSettings) {
+  // Issue 6: degree >= 8, time-optimal weights, 20 % case: T within 10 % of I w0 / tau. The
+  // paper's swarm (10 x 100) in its default box (phi_s +- 0.5, inner offsets +- 0.1), several
+  // seeds; the warm start (decoupledWarmStart) is what makes 15-45 dimensions searchable.
   gd::DetumbleProblem p = gd::paperCase("20");
   const double T_bb = bangBang(p);  // 1.5408 s
   EXPECT_NEAR(T_bb, 1.54, 0.005);
-  for (int m : {8}) {  // degree 10 (21 dimensions) needs more search than this test affords
+  for (int m : {8, 12, 16}) {
     p.degree = m;
-    p.phi_f_lower_rad = p.phi_start_rad - Eigen::Vector3d(0.15, 0.05, 0.05);
-    p.phi_f_upper_rad = p.phi_start_rad + Eigen::Vector3d(0.0, 0.05, 0.05);
-    p.inner_offset_max_rad = Eigen::Vector3d(0.03, 0.005, 0.005);
-    gd::PsoOptions o;
-    o.particles = 40;
-    o.iterations = 400;
-    const gd::DetumbleResult r = gd::solveDetumble(p, o);
-    ASSERT_EQ(r.status, gd::DetumbleStatus::kSolved);
-    EXPECT_GE(r.path.duration_s, T_bb);
-    EXPECT_LE(r.path.duration_s, 1.10 * T_bb) << "m=" << m;
-    std::printf("degree %d 20%%: T = %.5f s (bang-bang %.5f s)\n", m, r.path.duration_s, T_bb);
+    for (std::uint64_t seed : {1, 2, 3}) {
+      gd::PsoOptions o;
+      o.seed = seed;
+      const gd::DetumbleResult r = gd::solveDetumble(p, o);
+      ASSERT_EQ(r.status, gd::DetumbleStatus::kSolved);
+      EXPECT_GE(r.path.duration_s, T_bb);
+      EXPECT_LE(r.path.duration_s, 1.10 * T_bb) << "m=" << m << " seed " << seed;
+      // The dense check of the returned control points (independent of the solver's own).
+      EXPECT_LE(denseMax(r.path, p.inertia_B_kgm2).maxCoeff(), 0.6 * (1 + 1e-9));
+      std::printf("degree %d 20%% seed %d: T = %.5f s (bang-bang %.5f s, +%.1f %%)\n", m,
+                  int(seed), r.path.duration_s, T_bb, 100.0 * (r.path.duration_s / T_bb - 1));
+    }
   }
+}
+
+TEST(WarmStart, DecoupledPathSitsOnTheTorqueLimitForAPureSpin) {
+  // The 20 % case spins about the principal z axis only, where the decoupled model is exact:
+  // the warm design, built into a path by makePath at its own T, must peak at the limit on an
+  // independent dense check (BezierPath::torqueB), about z only. Its T approaches T_bb from
+  // above as the degree grows, and the quartic's is (4/3) T_bb exactly.
+  gd::DetumbleProblem p = gd::paperCase("20");
+  const double T_bb = bangBang(p);
+  double previous = 1e300;
+  for (int m = 4; m <= 16; ++m) {
+    p.degree = m;
+    const gd::WarmStart w = gd::decoupledWarmStart(p);
+    ASSERT_EQ(w.design.size(), gd::designSize(m));
+    EXPECT_NEAR(w.bang_bang_s, T_bb, 1e-12);
+    if (m == 4) EXPECT_NEAR(w.duration_s, 4.0 / 3.0 * T_bb, 1e-12);
+    EXPECT_GT(w.duration_s, T_bb);
+    EXPECT_LT(w.duration_s, previous * (1 + 1e-9)) << "m=" << m;
+    previous = w.duration_s;
+    const gd::BezierPath path = gd::makePath(p, w.design, w.duration_s);
+    const Eigen::Vector3d peak = denseMax(path, p.inertia_B_kgm2);
+    EXPECT_NEAR(peak.z(), 0.6, 2e-3 * 0.6) << "m=" << m;  // Lawson on 400 points
+    EXPECT_LT(peak.head<2>().maxCoeff(), 1e-12) << "m=" << m;
+    // The path starts with the capture rate and ends at rest (the design's own constraints).
+    EXPECT_NEAR(path.phiDot(0.0).x(), p.phi_dot_start_rad_s.x(), 1e-12);
+    EXPECT_LT(path.phiDot(w.duration_s).norm(), 1e-12);
+  }
+  EXPECT_LT(previous, 1.02 * T_bb);  // degree 16
+}
+
+TEST(WarmStart, TradeoffQuarticMatchesABruteForceOfTheDecoupledCost) {
+  // Independent: brute force over kappa and T of the decoupled quartic cost
+  // Gamma = w1 T + w2 int tau_z^2 dt with tau_z = I alpha_ddot sampled on a grid.
+  gd::DetumbleProblem p = gd::paperCase("20");
+  p.weight_effort = 1.0;
+  const gd::WarmStart w = gd::decoupledQuarticTradeoff(p);
+  const double Izz = p.inertia_B_kgm2(2, 2), w0 = p.phi_dot_start_rad_s.x();
+  // Peak torque and effort of the decoupled quartic (kappa, T) on a 400-interval grid.
+  const auto evaluate = [&](double k, double T, double& peak) {
+    const double d = T * w0 / 4.0;
+    double effort = 0.0;
+    peak = 0.0;
+    const int n = 400;
+    for (int i = 0; i <= n; ++i) {
+      const double s = double(i) / n;
+      const double tau = Izz * 12.0 * d * (1 - s) * ((k - 2) + (4 - 3 * k) * s) / (T * T);
+      peak = std::max(peak, std::abs(tau));
+      effort += (i == 0 || i == n ? 0.5 : 1.0) * tau * tau * T / n;
+    }
+    return T + effort;
+  };
+  double best = 1e300, best_T = 0.0, best_k = 0.0;
+  for (double k = 1.0; k <= 3.0; k += 0.004)
+    for (double T = 1.8; T <= 3.0; T += 0.002) {
+      double peak = 0.0;
+      const double cost = evaluate(k, T, peak);
+      if (peak <= 0.6 && cost < best) best = cost, best_T = T, best_k = k;
+    }
+  const double k_w = (w.design(0) - p.phi_start_rad.x()) / (w.duration_s * w0 / 4.0);
+  double peak_w = 0.0;
+  const double cost_w = evaluate(k_w, w.duration_s, peak_w);
+  EXPECT_LE(peak_w, 0.6 * (1 + 1e-6));         // admissible
+  EXPECT_LE(cost_w, best * (1 + 1e-5));        // at least as good as the grid's best
+  EXPECT_NEAR(w.duration_s, best_T, 5e-3);
+  std::printf("trade-off quartic: T %.4f (brute force %.4f), kappa %.4f (%.4f), cost %.7f (%.7f)\n",
+              w.duration_s, best_T, k_w, best_k, cost_w, best);
 }
 
 namespace {
@@ -237,33 +307,58 @@ int firstWithin(const std::vector<double>& history, double rel) {
 }  // namespace
 
 TEST(Pso, PaperSettingsConvergence) {
+  // Issue 6: the paper's settings converge (best cost within 1e-6 relative of the final) in at
+  // most 40 iterations on the 20 % case. Default box (phi_s +- 0.5 rad), weights (1, 1) as in
+  // the scenarios, seeds 1-8: every seed within 40 (measured over 40 seeds: median 19, max 51;
+  // docs/detumble.md). Without the warm start (the paper's random swarm) the same seeds need
+  // more: compared, not assumed.
   gd::DetumbleProblem p = gd::paperCase("20");
-  for (double w2 : {0.0, 1.0})
-    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-      p.weight_effort = w2;
-      gd::PsoOptions o;
-      o.seed = seed;
-      const gd::DetumbleResult r = gd::solveDetumble(p, o);
-      ASSERT_EQ(r.converged_iteration, firstWithin(r.best_cost_history, 1e-6));
-      const int it3 = firstWithin(r.best_cost_history, 1e-3);
-      const int it4 = firstWithin(r.best_cost_history, 1e-4);
-      std::printf(
-          "20%% weights (1,%g) seed %d: within 1e-3 at %d, 1e-4 at %d, 1e-6 "
-          "(converged_iteration) at %d, cost %.9f\n",
-          w2, int(seed), it3, it4, r.converged_iteration, r.cost);
-      // Issue 6 asks for 1e-6 within 40 iterations; measured (printed): 1e-6 at 44-64 for
-      // w = (1, 1) and 79-94 for (1, 0), whose optimum is a kink with all three axes at the
-      // limit. What holds and is asserted: within 1e-3 by iteration 60 (worst seed: 57).
-      EXPECT_LE(it3, 60) << "seed " << seed << " w2 " << w2;
-    }
+  p.weight_effort = 1.0;
+  std::vector<int> warm, cold;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    gd::PsoOptions o;
+    o.seed = seed;
+    const gd::DetumbleResult r = gd::solveDetumble(p, o);
+    ASSERT_EQ(r.converged_iteration, firstWithin(r.best_cost_history, 1e-6));
+    EXPECT_LE(r.converged_iteration, 40) << "seed " << seed;
+    warm.push_back(r.converged_iteration);
+    o.warm_start = false;
+    const gd::DetumbleResult c = gd::solveDetumble(p, o);
+    cold.push_back(c.converged_iteration);
+    // Same optimum either way.
+    EXPECT_NEAR(r.cost, c.cost, 1e-6 * c.cost) << "seed " << seed;
+    std::printf("20%% weights (1,1) seed %d: converged_iteration %d (random swarm: %d)\n",
+                int(seed), r.converged_iteration, c.converged_iteration);
+  }
+  std::sort(warm.begin(), warm.end());
+  std::sort(cold.begin(), cold.end());
+  EXPECT_LT(warm[4], cold[4]);  // medians
+}
+
+TEST(Pso, TimeOptimalWeightsFindTheTiltedOptimum) {
+  // Weights (1, 0): the optimum is a kink with all three axes at the limit (the swarm creeps
+  // to it, 1e-6 convergence takes 80-100 iterations). What holds: every seed within 3 % of the
+  // quartic bound, and most find the tilted optimum below the pure-spin bound (the warm start
+  // sits on the untilted one and can hold a swarm there: 1 of 20 seeds, docs/detumble.md).
+  gd::DetumbleProblem p = gd::paperCase("20");
+  const double T_q = 4.0 / 3.0 * bangBang(p);
+  int below = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    gd::PsoOptions o;
+    o.seed = seed;
+    const gd::DetumbleResult r = gd::solveDetumble(p, o);
+    ASSERT_EQ(r.status, gd::DetumbleStatus::kSolved);
+    EXPECT_LE(r.path.duration_s, 1.03 * T_q) << "seed " << seed;
+    if (r.path.duration_s < T_q * (1 - 1e-4)) ++below;
+  }
+  EXPECT_GE(below, 6);
 }
 
 TEST(Pso, RecommendedBoxConvergesWithin40Iterations) {
-  // docs/detumble.md: the box bounds the iterations, not the weights. With the box we recommend
-  // for wang7dof-20/-50 (alpha_s + [-0.1, 0], beta/gamma +-0.05; the optimum turns alpha by
-  // -0.052 rad) and w = (1, 1), 1e-6 convergence is measured at 30-49 over 20 seeds, median 36.
-  // Asserted: the median of seeds 1-10 within 40 and every seed within 50, on the 20 % and the
-  // 50 % case; and the optimum is the wide box's one (the recommended box does not cut it).
+  // docs/detumble.md: with the box we recommend for wang7dof-20/-50 (alpha_s + [-0.1, 0],
+  // beta/gamma +-0.05; the optimum turns alpha by -0.052 rad) and w = (1, 1), 1e-6 convergence
+  // is measured at 1-17 (20 %) and 1-30 (50 %) over 40 seeds. Asserted: every seed of 1-10
+  // within 40 on both cases, and the optimum is the wide box's one (the box does not cut it).
   for (const char* name : {"20", "50"}) {
     gd::DetumbleProblem p = gd::paperCase(name);
     p.weight_effort = 1.0;
@@ -277,7 +372,7 @@ TEST(Pso, RecommendedBoxConvergesWithin40Iterations) {
       const gd::DetumbleResult r = gd::solveDetumble(p, o);
       ASSERT_EQ(r.status, gd::DetumbleStatus::kSolved);
       EXPECT_NEAR(r.cost, wide.cost, 1e-7 * wide.cost) << name << " seed " << seed;
-      EXPECT_LE(r.converged_iteration, 50) << name << " seed " << seed;
+      EXPECT_LE(r.converged_iteration, 40) << name << " seed " << seed;
       its.push_back(r.converged_iteration);
     }
     std::sort(its.begin(), its.end());

@@ -29,6 +29,7 @@
 // samples; O(h^4)). Cost reported in DetumbleResult is recomputed at the certified T on the
 // fine samples.
 #include <Eigen/Core>
+#include <vector>
 
 #include "grapple/detumble/bezier_path.hpp"
 #include "grapple/detumble/problem.hpp"
@@ -63,6 +64,38 @@ struct DurationSearch {
 // Shortest admissible T for one design (allocates its tables; the PSO reuses its own).
 DurationSearch shortestDuration(const DetumbleProblem& problem, const PsoOptions& options,
                                 const Eigen::Ref<const Eigen::VectorXd>& design);
+
+// Warm start of the PSO: the time-optimal path when each Euler angle is treated as a decoupled
+// double integrator (torque_i = I_i phi_ddot_i), the gyroscopic and tilt couplings ignored.
+// Per angle, with d = (T/m) phi_dot_s and P_j = phi_s + u_j d (u_0 = 0, u_1 = 1 fixed by the
+// start rate, u_(m-2) = u_(m-1) = u_m = kappa by the rest conditions), the second derivative in
+// s is d g(s), g = m (m-1) sum_j Delta^2 u_j B_j^(m-2)(s), linear in the free u. The shape that
+// minimizes peak = max_s |g| (a Chebyshev problem, solved once per degree) needs T = T_bb peak
+// / m, T_bb = I |w| / tau_max the bang-bang time. Quartic in closed form: the peak of
+// 12 (1-s) ((k-2) + (4-3k) s) is least, 12 * 4/9, at k = 5/3, so T = (4/3) T_bb
+// (docs/detumble.md). It is the optimum for a pure spin about a principal axis with the
+// time-optimal weights and no tilt (the swarm then finds the tilt that shares torque across
+// axes, and the trade-off of w2); otherwise only a starting point.
+struct DecoupledShape {
+  int degree = 4;
+  std::vector<double> u;  // u_0 .. u_m
+  double peak = 0.0;      // max_s |g(s)|
+};
+// Computed once per degree and cached (thread-safe). Throws DetumbleError outside [4, 16].
+const DecoupledShape& decoupledShape(int degree);
+
+struct WarmStart {
+  Eigen::VectorXd design;    // [phi_f; inner offsets], designSize(degree) entries
+  double duration_s = 0.0;   // T the decoupled path needs, T_bb peak / m
+  double bang_bang_s = 0.0;  // T_bb = max_i |h_B,i| / limit_i of the start body momentum
+};
+// The decoupled time-optimal design for the problem's start state, degree and limits, the same
+// duration T for every angle (the slowest axis's): phi_f = phi_s + kappa (T/m) phi_dot_s.
+WarmStart decoupledWarmStart(const DetumbleProblem& problem);
+// The decoupled quartic that minimizes the problem's own Gamma = w1 T + w2 int tau^T tau dt
+// (the same approximation, one kappa for all angles, inner offsets zero for m > 4): for w2 > 0
+// the swarm's second starting point.
+WarmStart decoupledQuarticTradeoff(const DetumbleProblem& problem);
 
 // Eq. 31: clamps x into [lower, upper]; each velocity component that pushed its coordinate out
 // is zeroed or reversed.

@@ -32,6 +32,13 @@ struct PsoOptions {
   BoundaryVelocity boundary_velocity = BoundaryVelocity::kZero;
   // Initial velocities uniform in +-fraction * (box width); not given by the paper.
   double initial_velocity_fraction = 0.1;
+  // Particle 0 starts at decoupledWarmStart (detumble.hpp), clamped into the box, instead of
+  // a random point; the rest of the swarm is random as in the paper. Not the paper's (it
+  // does not say how it initializes).
+  bool warm_start = true;
+  // ... and its initial velocity uniform in +-fraction * (box width), small so that it refines
+  // around the warm start while the random particles explore.
+  double warm_start_velocity_fraction = 1e-3;
   // Degree m > 4: every other particle starts with zero inner offsets (a quartic path).
   bool start_on_quartic = true;
   // Samples of s in [0, 1] (even, >= 8) on which the torque limit is imposed during the search;
