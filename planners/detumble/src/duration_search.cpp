@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "evaluator.hpp"
+#include "simd_clones.hpp"
 #include "grapple/detumble/detumble.hpp"
 
 namespace grapple::detumble {
@@ -71,6 +72,25 @@ inline double largestAdmissibleBelow(double c0, double c1, double c2, double L, 
   return -1.0;
 }
 
+// ok[k] = 1 when constraint k passes largestAdmissibleBelow's first test (admissible at x and
+// at shrink x, and no extremum of the quadratic between them): then that function returns x.
+// The same expressions as there, so the same answers.
+// Returns true when every flag is set.
+GRAPPLE_SIMD_CLONES bool fastAdmissible(const double* __restrict c0, const double* __restrict c1,
+                           const double* __restrict c2, int n, double slack, double x, double lo,
+                           std::int64_t* __restrict ok) {
+  std::int64_t all = 1;
+  for (int k = 0; k < n; ++k) {
+    const double qx = c0[k] + x * (c1[k] + x * c2[k]);
+    const double ql = c0[k] + lo * (c1[k] + lo * c2[k]);
+    const double d_lo = c1[k] + 2.0 * c2[k] * lo, d_x = c1[k] + 2.0 * c2[k] * x;
+    ok[k] = std::int64_t((std::abs(qx) <= slack) & (std::abs(ql) <= slack) &
+                                       ((d_lo < 0.0) == (d_x < 0.0)));
+    all &= ok[k];
+  }
+  return all != 0;
+}
+
 }  // namespace
 
 Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
@@ -118,6 +138,10 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
   }
   for (std::vector<double>* v : {&G0_, &G1_, &G2_, &F0_, &F1_, &F2_, &c0_, &c1_, &c2_})
     v->assign(3 * ns, 0.0);
+  ok_.assign(ns, 0);
+  simpson_.assign(ns, 0.0);
+  scratch_.assign(ns, 0.0);
+  for (int k = 0; k < ns; ++k) simpson_[k] = (k == 0 || k == n_) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
   for (std::vector<double>* v :
        {&sb_, &cb_, &sg_, &cg_, &sb_ref_, &cb_ref_, &sg_ref_, &cg_ref_, &angle_b_, &angle_g_})
     v->assign(ns, 0.0);
@@ -152,6 +176,10 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
   // Start of the trig fixed point: per-axis bang-bang time of the initial body momentum.
   const double sb = std::sin(phi_s_.y()), cb = std::cos(phi_s_.y());
   const double sg = std::sin(phi_s_.z()), cg = std::cos(phi_s_.z());
+  sb0_ = sb;
+  cb0_ = cb;
+  sg0_ = sg;
+  cg0_ = cg;
   const Eigen::Vector3d w_B(w_s_.z() - sb * w_s_.x(), cg * w_s_.y() + sg * cb * w_s_.x(),
                             -sg * w_s_.y() + cg * cb * w_s_.x());
   const Eigen::Vector3d h_B = I_ * w_B;
@@ -160,6 +188,18 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
   w2_ = problem.weight_effort;
   h0_sq_ = h_B.squaredNorm();
 }
+
+namespace {
+// f = a + b v and f += b v over n entries (setDesign's table updates).
+GRAPPLE_SIMD_CLONES void affine(int n, const double* __restrict a, const double* __restrict b,
+                                double v, double* __restrict f) {
+  for (int k = 0; k < n; ++k) f[k] = a[k] + b[k] * v;
+}
+GRAPPLE_SIMD_CLONES void addScaled(int n, const double* __restrict b, double v,
+                                   double* __restrict f) {
+  for (int k = 0; k < n; ++k) f[k] += b[k] * v;
+}
+}  // namespace
 
 void Evaluator::setDesign(const double* x) {
   const int m = m_, ns = ns_;
@@ -185,12 +225,8 @@ void Evaluator::setDesign(const double* x) {
       double* __restrict f = outs[d] + c * ns;
       const double* __restrict sc = S + c * ns;
       const double pf = phi_f(c);
-      for (int k = 0; k < ns; ++k) f[k] = sc[k] + H[k] * pf;
-      for (int j = 2; j <= m - 3; ++j) {
-        const double off = x[3 * (j - 1) + c];
-        const double* __restrict b = basis + j * ns;
-        for (int k = 0; k < ns; ++k) f[k] += b[k] * off;
-      }
+      affine(ns, sc, H, pf, f);
+      for (int j = 2; j <= m - 3; ++j) addScaled(ns, basis + j * ns, x[3 * (j - 1) + c], f);
     }
   }
 }
@@ -234,19 +270,65 @@ inline void sincosAlong(const double* angle, int n, double* s_out, double* c_out
 }
 }  // namespace
 
+// sin and cos of a0 + d[k] from s0 = sin a0, c0 = cos a0 for |d| <= kAnchoredTrigRange: Taylor
+// series of sin d to d^17 and cos d to d^18 (the first omitted terms are below 2e-19 there), no
+// branches, so the loop vectorizes.
+constexpr double kAnchoredTrigRange = 0.8;
+GRAPPLE_SIMD_CLONES void sincosAnchored(const double* __restrict d, int n, double s0, double c0,
+                           double* __restrict s_out, double* __restrict c_out) {
+  // Horner form with the coefficients (-1)^k / (2k+1)! and (-1)^k / (2k)!.
+  constexpr double a1 = -1.0 / 6.0, a2 = 1.0 / 120.0, a3 = -1.0 / 5040.0, a4 = 1.0 / 362880.0,
+                   a5 = -1.0 / 39916800.0, a6 = 1.0 / 6227020800.0, a7 = -1.0 / 1307674368000.0,
+                   a8 = 1.0 / 355687428096000.0;
+  constexpr double b1 = -0.5, b2 = 1.0 / 24.0, b3 = -1.0 / 720.0, b4 = 1.0 / 40320.0,
+                   b5 = -1.0 / 3628800.0, b6 = 1.0 / 479001600.0, b7 = -1.0 / 87178291200.0,
+                   b8 = 1.0 / 20922789888000.0, b9 = -1.0 / 6402373705728000.0;
+  for (int k = 0; k < n; ++k) {
+    const double x = d[k], x2 = x * x;
+    const double sd =
+        x + x * x2 * (a1 + x2 * (a2 + x2 * (a3 + x2 * (a4 + x2 * (a5 + x2 * (a6 + x2 * (a7 + x2 * a8)))))));
+    const double cd =
+        1.0 + x2 * (b1 + x2 * (b2 + x2 * (b3 + x2 * (b4 + x2 * (b5 + x2 * (b6 + x2 * (b7 + x2 * (b8 + x2 * b9))))))));
+    s_out[k] = s0 * cd + c0 * sd;
+    c_out[k] = c0 * cd - s0 * sd;
+  }
+}
+
+// True when every |d[k]| <= r (an integer OR reduction, which vectorizes).
+GRAPPLE_SIMD_CLONES bool allWithin(const double* __restrict d, int n, double r) {
+  int far = 0;
+  for (int k = 0; k < n; ++k) far |= int(std::abs(d[k]) > r);
+  return far == 0;
+}
+
 void Evaluator::trigAt(double duration_s) {
   const int ns = ns_;
-  const double* Fb = &F0_[ns];
-  const double* Fg = &F0_[2 * ns];
-  const double* Gb = &G0_[ns];
-  const double* Gg = &G0_[2 * ns];
-  // Angles first (into the cos arrays as scratch), then their sines and cosines.
+  const double* __restrict Fb = &F0_[ns];
+  const double* __restrict Fg = &F0_[2 * ns];
+  const double* __restrict Gb = &G0_[ns];
+  const double* __restrict Gg = &G0_[2 * ns];
+  double* __restrict db = angle_b_.data();
+  double* __restrict dg = angle_g_.data();
+  // Offsets of beta and gamma from their start values (the anchors, whose sin and cos the
+  // constructor computed): the path angles stay near them, so one branch-free series covers
+  // every sample; libm with moving anchors otherwise.
+  const double b0 = phi_s_.y(), g0 = phi_s_.z();
   for (int k = 0; k < ns; ++k) {
-    angle_b_[k] = Fb[k] + duration_s * Gb[k];
-    angle_g_[k] = Fg[k] + duration_s * Gg[k];
+    db[k] = Fb[k] + duration_s * Gb[k] - b0;
+    dg[k] = Fg[k] + duration_s * Gg[k] - g0;
   }
-  sincosAlong(angle_b_.data(), ns, sb_.data(), cb_.data());
-  sincosAlong(angle_g_.data(), ns, sg_.data(), cg_.data());
+  // (A NaN fails no comparison: allWithin would pass it, and libm gives NaN just the same.)
+  if (allWithin(db, ns, kAnchoredTrigRange) && allWithin(dg, ns, kAnchoredTrigRange)) {
+    sincosAnchored(db, ns, sb0_, cb0_, sb_.data(), cb_.data());
+    sincosAnchored(dg, ns, sg0_, cg0_, sg_.data(), cg_.data());
+    return;
+  }
+  for (int k = 0; k < ns; ++k) {
+    db[k] += b0;
+    dg[k] += g0;
+  }
+  sincosAlong(db, ns, sb_.data(), cb_.data());
+  sincosAlong(dg, ns, sg_.data(), cg_.data());
 }
 
 void Evaluator::trigShift(double duration_s) {
@@ -279,35 +361,43 @@ void Evaluator::trigFor(double duration_s) {
   cg_ref_ = cg_;
 }
 
-void Evaluator::coefficients() {
-  const int ns = ns_;
-  const double I00 = I_(0, 0), I01 = I_(0, 1), I02 = I_(0, 2), I10 = I_(1, 0), I11 = I_(1, 1),
-               I12 = I_(1, 2), I20 = I_(2, 0), I21 = I_(2, 1), I22 = I_(2, 2);
-  const double* __restrict G1a = &G1_[0];
-  const double* __restrict G1b = &G1_[ns];
-  const double* __restrict G1g = &G1_[2 * ns];
-  const double* __restrict G2a = &G2_[0];
-  const double* __restrict G2b = &G2_[ns];
-  const double* __restrict G2g = &G2_[2 * ns];
-  const double* __restrict F1a = &F1_[0];
-  const double* __restrict F1b = &F1_[ns];
-  const double* __restrict F1g = &F1_[2 * ns];
-  const double* __restrict F2a = &F2_[0];
-  const double* __restrict F2b = &F2_[ns];
-  const double* __restrict F2g = &F2_[2 * ns];
-  double* __restrict c0x = &c0_[0];
-  double* __restrict c0y = &c0_[ns];
-  double* __restrict c0z = &c0_[2 * ns];
-  double* __restrict c1x = &c1_[0];
-  double* __restrict c1y = &c1_[ns];
-  double* __restrict c1z = &c1_[2 * ns];
-  double* __restrict c2x = &c2_[0];
-  double* __restrict c2y = &c2_[ns];
-  double* __restrict c2z = &c2_[2 * ns];
-  const double* __restrict SB = sb_.data();
-  const double* __restrict CB = cb_.data();
-  const double* __restrict SG = sg_.data();
-  const double* __restrict CG = cg_.data();
+namespace {
+// The torque coefficients of every sample (Evaluator::coefficients): a free function so that
+// it can be compiled twice, for AVX2 and for the x86-64 baseline, and chosen at load time
+// (GRAPPLE_SIMD_CLONES). Both do the same IEEE operations in the same order (no FMA), so
+// results are bit-identical whichever runs.
+GRAPPLE_SIMD_CLONES void coefficientsKernel(int ns, const Eigen::Matrix3d& I, const double* G1,
+                                            const double* G2, const double* F1, const double* F2,
+                                            const double* sb_in, const double* cb_in,
+                                            const double* sg_in, const double* cg_in, double* c0,
+                                            double* c1, double* c2) {
+  const double I00 = I(0, 0), I01 = I(0, 1), I02 = I(0, 2), I10 = I(1, 0), I11 = I(1, 1),
+               I12 = I(1, 2), I20 = I(2, 0), I21 = I(2, 1), I22 = I(2, 2);
+  const double* __restrict G1a = &G1[0];
+  const double* __restrict G1b = &G1[ns];
+  const double* __restrict G1g = &G1[2 * ns];
+  const double* __restrict G2a = &G2[0];
+  const double* __restrict G2b = &G2[ns];
+  const double* __restrict G2g = &G2[2 * ns];
+  const double* __restrict F1a = &F1[0];
+  const double* __restrict F1b = &F1[ns];
+  const double* __restrict F1g = &F1[2 * ns];
+  const double* __restrict F2a = &F2[0];
+  const double* __restrict F2b = &F2[ns];
+  const double* __restrict F2g = &F2[2 * ns];
+  double* __restrict c0x = &c0[0];
+  double* __restrict c0y = &c0[ns];
+  double* __restrict c0z = &c0[2 * ns];
+  double* __restrict c1x = &c1[0];
+  double* __restrict c1y = &c1[ns];
+  double* __restrict c1z = &c1[2 * ns];
+  double* __restrict c2x = &c2[0];
+  double* __restrict c2y = &c2[ns];
+  double* __restrict c2z = &c2[2 * ns];
+  const double* __restrict SB = sb_in;
+  const double* __restrict CB = cb_in;
+  const double* __restrict SG = sg_in;
+  const double* __restrict CG = cg_in;
 #pragma GCC ivdep
   for (int k = 0; k < ns; ++k) {
     const double sb = SB[k], cb = CB[k], sg = SG[k], cg = CG[k];
@@ -361,20 +451,36 @@ void Evaluator::coefficients() {
     c2z[k] = I20 * bx + I21 * by + I22 * bz + (vx * Ivy - vy * Ivx);
   }
 }
+}  // namespace
+
+void Evaluator::coefficients() {
+  coefficientsKernel(ns_, I_, G1_.data(), G2_.data(), F1_.data(), F2_.data(), sb_.data(),
+                     cb_.data(), sg_.data(), cg_.data(), c0_.data(), c1_.data(), c2_.data());
+}
+
+namespace {
+// w[k] (tau_x^2 + tau_y^2 + tau_z^2) at sample k into out (vectorizes; the caller sums in order).
+GRAPPLE_SIMD_CLONES void weightedSquares(int ns, const double* __restrict c0,
+                                         const double* __restrict c1,
+                                         const double* __restrict c2, const double* __restrict w,
+                                         double x, double* __restrict out) {
+  for (int k = 0; k < ns; ++k) {
+    double sq = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double tau = c0[i * ns + k] + x * (c1[i * ns + k] + x * c2[i * ns + k]);
+      sq += tau * tau;
+    }
+    out[k] = w[k] * sq;
+  }
+}
+}  // namespace
 
 double Evaluator::effortFromCoefficients(double x) const {
   // Composite Simpson on s in [0, 1] (n even); int_0^T f dt = T int_0^1 f ds.
   const int ns = ns_;
+  weightedSquares(ns, c0_.data(), c1_.data(), c2_.data(), simpson_.data(), x, scratch_.data());
   double sum = 0.0;
-  for (int k = 0; k < ns; ++k) {
-    double sq = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const double tau = c0_[i * ns + k] + x * (c1_[i * ns + k] + x * c2_[i * ns + k]);
-      sq += tau * tau;
-    }
-    const double wgt = (k == 0 || k == n_) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
-    sum += wgt * sq;
-  }
+  for (int k = 0; k < ns; ++k) sum += scratch_[k];
   return (sum / (3.0 * n_)) / x;
 }
 
@@ -431,9 +537,18 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations, doub
     bool settled = false;
     for (int pass = 0; pass < 256 && !settled && x >= x_floor; ++pass) {
       settled = true;
-      for (int i = 0; i < 3; ++i)
+      for (int i = 0; i < 3; ++i) {
+        // The fast test of largestAdmissibleBelow for the rest of this axis at once (it
+        // vectorizes); only the constraints it does not pass go through the full test. After x
+        // moves, the flags of the remaining samples are recomputed at the new x.
+        const int base = i * ns_;
+        const double slack = limit_(i) * (1.0 + 1e-12);
+        if (fastAdmissible(&c0_[base], &c1_[base], &c2_[base], ns_, slack, x, shrink_ * x,
+                           &ok_[0]))
+          continue;
         for (int k = 0; k <= n_ && x >= x_floor; ++k) {
-          const int j = i * ns_ + k;
+          if (ok_[k]) continue;
+          const int j = base + k;
           const double xn = largestAdmissibleBelow(c0_[j], c1_[j], c2_[j], limit_(i), x, shrink_);
           if (xn != x) {
             x = xn;
@@ -444,8 +559,12 @@ bool Evaluator::search(double& duration_s, double& effort, int& iterations, doub
               *abandoned = true;
               return false;
             }
+            if (k < n_)
+              fastAdmissible(&c0_[j + 1], &c1_[j + 1], &c2_[j + 1], n_ - k, slack, x,
+                             shrink_ * x, &ok_[k + 1]);
           }
         }
+      }
     }
     if (!settled || !(x >= x_floor) || x <= 0.0) return false;  // none in [T_min, T_max]
     const double T_new = 1.0 / x;                               // Phi(T)

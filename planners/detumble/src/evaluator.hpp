@@ -3,6 +3,7 @@
 // that evaluating a design (setDesign + search) allocates nothing.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -65,11 +66,15 @@ class Evaluator {
   std::vector<double> S0_, S1_, S2_, H0_, H1_, H2_;  // setDesign's phi_s part and phi_f weights
   std::vector<double> sb_, cb_, sg_, cg_;
   std::vector<double> sb_ref_, cb_ref_, sg_ref_, cg_ref_;  // trig at T_ref_
-  std::vector<double> angle_b_, angle_g_;                  // beta, gamma at the samples
+  std::vector<double> angle_b_, angle_g_;  // beta, gamma at the samples (or minus the start)
+  double sb0_ = 0.0, cb0_ = 1.0, sg0_ = 0.0, cg0_ = 1.0;     // sin, cos of beta_s, gamma_s
   double T_ref_ = -1e300;
-  double G_max_ = 0.0;
-  int binding_ = -1;  // index of the constraint that last lowered x (ordering hint only)                // max |G0| of beta and gamma: angle change per second of T
+  double G_max_ = 0.0;  // max |G0| of beta and gamma: angle change per second of T
+  int binding_ = -1;  // index of the constraint that last lowered x (ordering hint only)
   std::vector<double> c0_, c1_, c2_;  // torque = c0 + c1 x + c2 x^2
+  std::vector<std::int64_t> ok_;       // search's fast-test flags, one axis at a time
+  std::vector<double> simpson_;        // composite Simpson weights 1 4 2 4 ... 4 1
+  mutable std::vector<double> scratch_;  // effortFromCoefficients' per-sample terms
   bool trig_depends_on_T_;
 };
 

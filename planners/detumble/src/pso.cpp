@@ -280,8 +280,11 @@ DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& o
   TorqueCheck tc;
   double T_ok = T_fine;
   bool found = false;
-  for (const double f : {0.0, 1e-5, 1e-4, 0.3, 0.999}) {
-    // f: fraction of the margin window (first two are absolute relative steps).
+  // The ladder starts 1e-4 above the fine search's T: at its T the sampled peak is exactly at
+  // the limit, so the Lipschitz bisection needs thousands of samples near the peak to certify
+  // (or fails) there, hundreds at 1e-4 (0.2 ms on a 2 s plan).
+  for (const double f : {1e-4, 0.3, 0.999}) {
+    // f: 1e-4 is an absolute relative step, the others fractions of the margin window.
     const double delta = f < 1e-3 ? f : f * options.duration_margin;
     T_ok = T_fine * (1.0 + delta);
     tc = check(T_ok);
