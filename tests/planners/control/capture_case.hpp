@@ -20,8 +20,8 @@ namespace grapple::control::testing {
 
 // The capture instant of a scenario's detumble.capture_state: base attitude and rate from the
 // paper, target attitude and Euler rates from the paper, joints from a pose IK (base held) that
-// puts the end-effector frame on the grasp frame (end-effector position kept where the scenario's
-// initial joints put it, the target placed to match), the end-effector moving with the grasp
+// puts the end-effector frame on the grasp frame (end-effector point kept where the scenario's
+// initial joints put it relative to the base, the target placed to match), the end-effector moving with the grasp
 // point, and the base velocity and joint rates chosen so that the true combined system has zero
 // linear momentum (minimum-norm solution of those 9 equations in 3 + nj unknowns).
 struct CaptureCase {
@@ -34,7 +34,11 @@ struct CaptureCase {
   double ik_error = 0.0;
 };
 
-inline CaptureCase makeCaptureCase(const std::string& file) {
+// paper_base_attitude false: the base keeps the scenario's initial attitude (the paper's rate is
+// still used). For the lower mass ratio case the paper's capture quaternion with our grasp
+// orientation (grasp frame turned 180 deg about x, our choice) puts the grasp frame out of reach
+// (the continuation ends with joint 6 near its limit and the elbow stretched, IK error 0.09).
+inline CaptureCase makeCaptureCase(const std::string& file, bool paper_base_attitude = true) {
   CaptureCase c;
   c.sc = scenario::loadScenario(std::string(GRAPPLE_SOURCE_DIR "/scenarios/") + file);
   const scenario::CaptureState& cs = c.sc.detumble.capture_state.value();
@@ -43,20 +47,37 @@ inline CaptureCase makeCaptureCase(const std::string& file) {
   const model::Model& m = *c.robot;
   model::Data d(m);
   c.state = c.sc.robot.initialState();
-  c.state.q_IB = cs.q_IB.normalized();
   c.state.w_B_I = cs.w_B_I_rad_s;
   c.phi_s_rad = cs.euler_zyx_rad;
   c.phi_dot_s_rad_s = cs.euler_rates_rad_s;
-  model::forwardKinematics(m, d, c.state);
   const Eigen::Matrix3d R_IT = detumble::rotationZyx(c.phi_s_rad);
   Eigen::Isometry3d X_IG = Eigen::Isometry3d::Identity();
   X_IG.linear() = R_IT * c.sc.target.q_TG.normalized().toRotationMatrix();
-  X_IG.translation() = model::pointPose(m, d, c.ee).translation();
   model::IkOptions ik;
   ik.tolerance_m = 1e-12;
   ik.tolerance_rad = 1e-12;
   ik.max_iterations = 500;
-  c.ik_error = model::inverseKinematicsPose(m, d, c.state, c.ee, X_IG, ik).error;
+  // Continuation from the scenario's initial configuration (base attitude q_IB0): the base is
+  // turned to the capture attitude in small steps, the end-effector point kept where the initial
+  // joints put it relative to the base and its frame turned from the initial one onto the grasp
+  // frame, each IK warm-started from the previous one (one IK from the initial joints does not
+  // converge for the heavy case's large attitude change).
+  const model::State s0 = c.sc.robot.initialState();
+  model::forwardKinematics(m, d, s0);
+  const Eigen::Isometry3d X_IE0 = model::pointPose(m, d, c.ee);
+  const Eigen::Vector3d p_BE_B = s0.q_IB.conjugate() * (X_IE0.translation() - s0.p_B_I);
+  const Eigen::Quaterniond q_E0(X_IE0.linear()), q_G(X_IG.linear());
+  const int n_steps = 20;
+  const Eigen::Quaterniond q_IB_capture = paper_base_attitude ? cs.q_IB.normalized() : s0.q_IB;
+  for (int k = 1; k <= n_steps; ++k) {
+    const double f = double(k) / n_steps;
+    c.state.q_IB = s0.q_IB.slerp(f, q_IB_capture).normalized();
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = q_E0.slerp(f, q_G).toRotationMatrix();
+    X.translation() = c.state.p_B_I + c.state.q_IB * p_BE_B;
+    c.ik_error = model::inverseKinematicsPose(m, d, c.state, c.ee, X, ik).error;
+    if (k == n_steps) X_IG.translation() = X.translation();
+  }
   const Eigen::Vector3d p_T_I = X_IG.translation() - R_IT * c.sc.target.p_TG_T_m;
   // The grasp as measured on the robot (exact for this state).
   c.grasp = detumble::graspFromRobot(m, c.ee, c.state, p_T_I, c.phi_s_rad);

@@ -35,8 +35,8 @@ struct Metrics {
   double momentum_P = 0.0;               // |P| at the end (no base force: stays 0)
 };
 
-Metrics run(const std::string& file, bool truth_estimate = false) {
-  const gt::CaptureCase c = gt::makeCaptureCase(file);
+Metrics run(const std::string& file, bool truth_estimate = false, bool paper_base_attitude = true) {
+  const gt::CaptureCase c = gt::makeCaptureCase(file, paper_base_attitude);
   EXPECT_LT(c.ik_error, 1e-9);
   gd::DetumbleProblem p = gd::problemFromScenario(c.sc, c.phi_s_rad, c.phi_dot_s_rad_s);
   p.workspace_ok = gd::makeWorkspaceCheck(c.robot, c.ee, c.state, c.grasp);
@@ -116,4 +116,30 @@ TEST(ClosedLoop, PaperCase20PercentOffset) {
   EXPECT_LT(m.max_ee_pos_err_m, 2e-3);
   EXPECT_LT(m.max_ee_eps_err, 1e-3);
   EXPECT_LT(m.target_rate_at_T_plus_2, 1e-3);
+}
+
+TEST(ClosedLoop, PaperCase50PercentOffset) {
+  const Metrics m = run("wang7dof-50.yaml");
+  EXPECT_LT(m.max_base_rate_after_1s, 1e-3);
+  EXPECT_LT(m.max_ee_pos_err_m, 2e-3);
+  EXPECT_LT(m.max_ee_eps_err, 1e-3);
+  EXPECT_LT(m.target_rate_at_T_plus_2, 1e-3);
+}
+
+// The base at the scenario's initial attitude, not the paper's (capture_case.hpp says why).
+TEST(ClosedLoop, LowerMassRatioCase) {
+  const Metrics m = run("wang7dof-heavy.yaml", false, false);
+  EXPECT_LT(m.max_base_rate_after_1s, 1e-3);
+  EXPECT_LT(m.max_ee_pos_err_m, 2e-3);
+  EXPECT_LT(m.max_ee_eps_err, 1e-2);
+  EXPECT_LT(m.target_rate_at_T_plus_2, 1e-3);
+}
+
+// With the estimate equal to the truth only the zero-order hold and the capture transient of
+// the base remain: the tracking errors are far below those of the 20 % case.
+TEST(ClosedLoop, EstimateEqualToTruthTracksCloser) {
+  const Metrics exact = run("wang7dof-20.yaml", true);
+  const Metrics off = run("wang7dof-20.yaml");
+  EXPECT_LT(exact.max_ee_pos_err_m, 0.5 * off.max_ee_pos_err_m);
+  EXPECT_LT(exact.max_ee_eps_err, 0.5 * off.max_ee_eps_err);
 }

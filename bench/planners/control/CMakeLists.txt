@@ -1,0 +1,3 @@
+grapple_benchmark(grapple_control_bench
+  SOURCES control_bench.cpp
+  DEPS grapple_control grapple_detumble grapple_scenario)
