@@ -4,7 +4,9 @@
 // (100 Hz), along the detumbling path that grapple_detumble plans for the capture instant (with
 // the IK workspace hook). Checked against the paper's reported performance (detumble.md §5):
 // base rate, end-effector tracking, target brought to rest. Numbers are printed for
-// docs/control.md.
+// docs/control.md. The paper's "base rate below 1e-3 rad/s throughout" cannot hold from the
+// latch: its own capture-instant base rate is 7.4e-3 rad/s (detumble.md §5); we check that the
+// rate is below 1e-3 from 0.5 s on.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,9 +28,10 @@ struct Metrics {
   double base_rate_at_capture = 0.0;
   double max_base_rate = 0.0;            // over the whole run
   double max_base_rate_after_1s = 0.0;   // after the capture transient
+  double t_base_rate_settled_s = 0.0;    // last time |w_B| >= 1e-3
   double max_base_angle_rad = 0.0;       // 2 |d_eps_b|
-  double max_ee_pos_err_m = 0.0;
-  double max_ee_eps_err = 0.0;
+  double max_ee_pos_err_m = 0.0, t_max_ee_pos_err_s = 0.0;
+  double max_ee_eps_err = 0.0, t_max_ee_eps_err_s = 0.0;
   double target_rate_at_T_plus_2 = 0.0;
   double max_abs_tau_b = 0.0, max_abs_tau_m = 0.0;
   double max_target_com_drift_m = 0.0;   // |p_T - r_t^s| of the true target
@@ -71,10 +74,18 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
     gm::forwardKinematics(plant, dp, s);
     const gc::EndEffectorReference r = gc::endEffectorReference(plan.path, c.grasp, t);
     const Eigen::Isometry3d X = gm::pointPose(plant, dp, c.ee);
-    out.max_ee_pos_err_m = std::max(out.max_ee_pos_err_m, (r.p_E_I_m - X.translation()).norm());
-    out.max_ee_eps_err = std::max(out.max_ee_eps_err,
-                                  gc::quaternionErrorVector(r.q_IE, Eigen::Quaterniond(X.linear())).norm());
+    const double e_p = (r.p_E_I_m - X.translation()).norm();
+    const double e_eps = gc::quaternionErrorVector(r.q_IE, Eigen::Quaterniond(X.linear())).norm();
+    if (e_p > out.max_ee_pos_err_m) {
+      out.max_ee_pos_err_m = e_p;
+      out.t_max_ee_pos_err_s = t;
+    }
+    if (e_eps > out.max_ee_eps_err) {
+      out.max_ee_eps_err = e_eps;
+      out.t_max_ee_eps_err_s = t;
+    }
     out.max_base_rate = std::max(out.max_base_rate, s.w_B_I.norm());
+    if (s.w_B_I.norm() >= 1e-3) out.t_base_rate_settled_s = t;
     if (t >= 1.0) out.max_base_rate_after_1s = std::max(out.max_base_rate_after_1s, s.w_B_I.norm());
     out.max_base_angle_rad =
         std::max(out.max_base_angle_rad, 2.0 * gc::quaternionErrorVector(ref.q_IB_d, s.q_IB).norm());
@@ -99,11 +110,13 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
   }
   std::printf(
       "[closed loop %s%s] T %.3f s | base rate: at capture %.3g, max %.3g, max after 1 s %.3g rad/s,"
-      " max base angle %.3g rad | ee: max |dr| %.3g m, max |d eps| %.3g | target rate at T+2 %.3g"
+      " below 1e-3 from %.2f s,"
+      " max base angle %.3g rad | ee: max |dr| %.3g m (at %.2f s), max |d eps| %.3g (at %.2f s) |"
+      " target rate at T+2 %.3g"
       " rad/s | target CoM drift %.3g m | max |tau_b| %.3g, |tau_m| %.3g N m | |P| %.2g\n",
       file.c_str(), truth_estimate ? " (estimate = truth)" : "", out.T_s, out.base_rate_at_capture,
-      out.max_base_rate, out.max_base_rate_after_1s, out.max_base_angle_rad, out.max_ee_pos_err_m,
-      out.max_ee_eps_err, out.target_rate_at_T_plus_2, out.max_target_com_drift_m, out.max_abs_tau_b,
+      out.max_base_rate, out.max_base_rate_after_1s, out.t_base_rate_settled_s, out.max_base_angle_rad, out.max_ee_pos_err_m,
+      out.t_max_ee_pos_err_s, out.max_ee_eps_err, out.t_max_ee_eps_err_s, out.target_rate_at_T_plus_2, out.max_target_com_drift_m, out.max_abs_tau_b,
       out.max_abs_tau_m, out.momentum_P);
   return out;
 }
@@ -112,6 +125,7 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
 
 TEST(ClosedLoop, PaperCase20PercentOffset) {
   const Metrics m = run("wang7dof-20.yaml");
+  EXPECT_LT(m.t_base_rate_settled_s, 0.5);  // from 7.4e-3 (5.6e-3 heavy) rad/s at the latch
   EXPECT_LT(m.max_base_rate_after_1s, 1e-3);
   EXPECT_LT(m.max_ee_pos_err_m, 2e-3);
   EXPECT_LT(m.max_ee_eps_err, 1e-3);
@@ -120,6 +134,7 @@ TEST(ClosedLoop, PaperCase20PercentOffset) {
 
 TEST(ClosedLoop, PaperCase50PercentOffset) {
   const Metrics m = run("wang7dof-50.yaml");
+  EXPECT_LT(m.t_base_rate_settled_s, 0.5);  // from 7.4e-3 (5.6e-3 heavy) rad/s at the latch
   EXPECT_LT(m.max_base_rate_after_1s, 1e-3);
   EXPECT_LT(m.max_ee_pos_err_m, 2e-3);
   EXPECT_LT(m.max_ee_eps_err, 1e-3);
@@ -129,6 +144,7 @@ TEST(ClosedLoop, PaperCase50PercentOffset) {
 // The base at the scenario's initial attitude, not the paper's (capture_case.hpp says why).
 TEST(ClosedLoop, LowerMassRatioCase) {
   const Metrics m = run("wang7dof-heavy.yaml", false, false);
+  EXPECT_LT(m.t_base_rate_settled_s, 0.5);  // from 7.4e-3 (5.6e-3 heavy) rad/s at the latch
   EXPECT_LT(m.max_base_rate_after_1s, 1e-3);
   EXPECT_LT(m.max_ee_pos_err_m, 2e-3);
   EXPECT_LT(m.max_ee_eps_err, 1e-2);
