@@ -36,6 +36,8 @@ struct Metrics {
   double max_abs_tau_b = 0.0, max_abs_tau_m = 0.0;
   double max_target_com_drift_m = 0.0;   // |p_T - r_t^s| of the true target
   double momentum_P = 0.0;               // |P| at the end (no base force: stays 0)
+  Eigen::Vector3d max_abs_target_torque_T = Eigen::Vector3d::Zero();  // true I w_dot + w x I w, T axes
+  Eigen::Vector3d max_abs_path_torque_true_T = Eigen::Vector3d::Zero();  // the path's, true inertia
 };
 
 Metrics run(const std::string& file, bool truth_estimate = false, bool paper_base_attitude = true) {
@@ -59,11 +61,15 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
   Metrics out;
   out.T_s = plan.path.duration_s;
   out.base_rate_at_capture = c.state.w_B_I.norm();
+  for (int k = 0; k <= 20000; ++k)
+    out.max_abs_path_torque_true_T = out.max_abs_path_torque_true_T.cwiseMax(
+        plan.path.torqueB(out.T_s * k / 20000.0, truth.I_T_kgm2).cwiseAbs());
   const double dt = c.sc.sim.dt_s;
   const int per_control = static_cast<int>(std::lround(1.0 / (c.sc.control.rate_hz * dt)));
   const int steps = static_cast<int>(std::lround((out.T_s + 2.0) / dt));
   gt::Rk4 rk4(plant);
-  gm::Data dp(plant);
+  gm::Data dp(plant), da(plant);
+  Eigen::MatrixXd J_p(6, plant.nv());
   const Eigen::Isometry3d X_BT = gc::targetPoseInBody(c.ee, c.grasp);
   const gm::PointRef target_com{c.ee.body, X_BT.translation(), X_BT.linear()};
   gm::State s = c.state;
@@ -103,6 +109,17 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
       out.max_abs_tau_b = std::max(out.max_abs_tau_b, u.segment<3>(3).cwiseAbs().maxCoeff());
       out.max_abs_tau_m = std::max(out.max_abs_tau_m, u.tail(plant.nj()).cwiseAbs().maxCoeff());
     }
+    // The torque the true target feels (mission summary's max_abs_ee_torque_nm): its Euler
+    // torque from the true accelerations under u, in target axes.
+    if (gm::forwardDynamics(plant, da, s, u)) {
+      gm::pointJacobian(plant, dp, c.ee, J_p);
+      const Eigen::Vector3d w_dot_I =
+          (J_p * da.phi_ddot).tail<3>() + gm::pointJacobianDotTimesV(plant, da, s, c.ee).tail<3>();
+      const Eigen::Matrix3d R_IT = X.linear() * c.grasp.R_TE.transpose();
+      const Eigen::Vector3d w_T = R_IT.transpose() * gm::pointVelocity(plant, dp, c.ee).tail<3>();
+      const Eigen::Vector3d tau_T = truth.I_T_kgm2 * (R_IT.transpose() * w_dot_I) + w_T.cross(truth.I_T_kgm2 * w_T);
+      out.max_abs_target_torque_T = out.max_abs_target_torque_T.cwiseMax(tau_T.cwiseAbs());
+    }
     if (!rk4.step(s, u, dt)) {
       ADD_FAILURE() << "forward dynamics failed at t = " << t;
       break;
@@ -113,11 +130,16 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
       " below 1e-3 from %.2f s,"
       " max base angle %.3g rad | ee: max |dr| %.3g m (at %.2f s), max |d eps| %.3g (at %.2f s) |"
       " target rate at T+2 %.3g"
-      " rad/s | target CoM drift %.3g m | max |tau_b| %.3g, |tau_m| %.3g N m | |P| %.2g\n",
+      " rad/s | target CoM drift %.3g m | max |tau_b| %.3g, |tau_m| %.3g N m | |P| %.2g |"
+      " true target torque max |tau_T| (%.3g, %.3g, %.3g) N m (limit %.2g; the path's with the true"
+      " inertia (%.3g, %.3g, %.3g))\n",
       file.c_str(), truth_estimate ? " (estimate = truth)" : "", out.T_s, out.base_rate_at_capture,
       out.max_base_rate, out.max_base_rate_after_1s, out.t_base_rate_settled_s, out.max_base_angle_rad, out.max_ee_pos_err_m,
       out.t_max_ee_pos_err_s, out.max_ee_eps_err, out.t_max_ee_eps_err_s, out.target_rate_at_T_plus_2, out.max_target_com_drift_m, out.max_abs_tau_b,
-      out.max_abs_tau_m, out.momentum_P);
+      out.max_abs_tau_m, out.momentum_P, out.max_abs_target_torque_T.x(), out.max_abs_target_torque_T.y(),
+      out.max_abs_target_torque_T.z(), c.sc.detumble.torque_limit_nm.maxCoeff(),
+      out.max_abs_path_torque_true_T.x(), out.max_abs_path_torque_true_T.y(),
+      out.max_abs_path_torque_true_T.z());
   return out;
 }
 
@@ -158,4 +180,8 @@ TEST(ClosedLoop, EstimateEqualToTruthTracksCloser) {
   const Metrics off = run("wang7dof-20.yaml");
   EXPECT_LT(exact.max_ee_pos_err_m, 0.5 * off.max_ee_pos_err_m);
   EXPECT_LT(exact.max_ee_eps_err, 0.5 * off.max_ee_eps_err);
+  // The true target then feels the path's Euler torque (BezierPath::torqueB with the true
+  // inertia; independent of the simulation) up to the small feedback: within 2 % on the spin axis.
+  EXPECT_NEAR(exact.max_abs_target_torque_T.z(), exact.max_abs_path_torque_true_T.z(),
+              0.02 * exact.max_abs_path_torque_true_T.z());
 }
