@@ -1,5 +1,5 @@
 // grapple-analyze detumble --scenario FILE | --case 20|50|heavy [--weights w1,w2] [--degree M]
-//   [--seed S] [--repeat N] [--json]
+//   [--seed S] [--particles N] [--iterations N] [--no-warm-start] [--repeat N] [--json]
 // Plans the detumbling path (detumble.md §2-3) from the capture-instant state. With --scenario
 // the file's detumble section and capture_state are used; --case NAME takes the capture-instant
 // state and estimated inertia of detumble.md §5 instead (built in; with --scenario too, the
@@ -33,7 +33,10 @@ struct DetumbleOptions {
   std::uint64_t seed = 0;
   int repeat = 1;
   bool json = false;
-  CLI::Option *degree_opt = nullptr, *seed_opt = nullptr;
+  bool no_warm_start = false;
+  int particles = 0, iterations = 0;
+  CLI::Option *degree_opt = nullptr, *seed_opt = nullptr, *particles_opt = nullptr,
+              *iterations_opt = nullptr;
 };
 
 std::string statusText(detumble::DetumbleStatus s) { return detumble::toString(s); }
@@ -67,6 +70,9 @@ void run(const DetumbleOptions& o) {
   }
   if (o.degree_opt->count() > 0) problem.degree = o.degree;
   if (o.seed_opt->count() > 0) options.seed = o.seed;
+  if (o.particles_opt->count() > 0) options.particles = o.particles;
+  if (o.iterations_opt->count() > 0) options.iterations = o.iterations;
+  if (o.no_warm_start) options.warm_start = false;
 
   detumble::DetumbleResult r;
   double time_sum = 0.0;
@@ -94,6 +100,8 @@ void run(const DetumbleOptions& o) {
     j["cost"] = r.cost;
     j["weights"] = {problem.weight_time, problem.weight_effort};
     j["seed"] = options.seed;
+    j["particles"] = options.particles;
+    j["warm_start"] = options.warm_start;
     j["iterations"] = r.iterations;
     j["converged_iteration"] = r.converged_iteration;
     j["max_abs_torque_nm"] = {r.max_abs_torque_Nm.x(), r.max_abs_torque_Nm.y(),
@@ -137,6 +145,11 @@ void addDetumbleCommand(CLI::App& app) {
   cmd->add_option("--weights", o->weights, "w1,w2 of eq. 23 (default: the scenario's)");
   o->degree_opt = cmd->add_option("--degree", o->degree, "Bezier degree m (4..16)");
   o->seed_opt = cmd->add_option("--seed", o->seed, "PSO seed");
+  o->particles_opt = cmd->add_option("--particles", o->particles, "PSO swarm size (paper: 10)");
+  o->iterations_opt =
+      cmd->add_option("--iterations", o->iterations, "PSO iterations (paper: 100)");
+  cmd->add_flag("--no-warm-start", o->no_warm_start,
+                "The paper's random swarm: no particle starts at the decoupled time-optimal path");
   cmd->add_option("--repeat", o->repeat, "Solve N times; solve_time_s is the mean");
   cmd->add_flag("--json", o->json, "Print one JSON object");
   cmd->callback([o] { run(*o); });

@@ -65,6 +65,7 @@ PsoOptions optionsFromScenario(const scenario::Scenario& s) {
   o.w_max = d.pso.w_max;
   o.w_min = d.pso.w_min;
   o.seed = d.pso.seed;
+  o.warm_start = d.pso.warm_start;
   o.duration_min_s = d.duration_min_s;
   o.duration_max_s = d.duration_max_s;
   return o;

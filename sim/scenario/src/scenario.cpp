@@ -326,6 +326,7 @@ Detumble readDetumble(MapReader m) {
   d.pso.w_min = pso.number("w_min", d.pso.w_min, detail::inRange(0.0, 2.0, false, false));
   if (d.pso.w_min > d.pso.w_max) fail(m.file(), pso.markOf("w_min"), pso.path("w_min"), "must not exceed w_max");
   d.pso.seed = pso.unsignedInteger("seed", d.pso.seed);
+  d.pso.warm_start = pso.boolean("warm_start", d.pso.warm_start);
   pso.finish();
 
   d.stop_rate_rad_s = m.number("stop_rate_rad_s", d.stop_rate_rad_s, detail::positive());

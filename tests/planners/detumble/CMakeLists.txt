@@ -40,3 +40,12 @@ grapple_test(grapple_detumble_repro_test
   SOURCES repro_test.cpp
   DEPS grapple_test_support)
 add_dependencies(grapple_detumble_repro_test grapple-detumble-repro grapple-detumble-repro-baseline)
+
+# Runs the grapple-analyze binary (participants/analyze).
+if(TARGET grapple-analyze)
+  grapple_test(grapple_analyze_detumble_test
+    SOURCES analyze_detumble_test.cpp
+    DEPS grapple_detumble nlohmann_json::nlohmann_json grapple_test_support
+    TIMEOUT 120)
+  add_dependencies(grapple_analyze_detumble_test grapple-analyze)
+endif()

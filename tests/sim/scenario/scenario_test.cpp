@@ -72,6 +72,7 @@ detumble:
   pso:
     particles: 10
     seed: 7
+    warm_start: false
 sim:
   dt_s: 0.001
 )";
@@ -136,6 +137,7 @@ TEST_F(ScenarioFiles, GoodScenarioLoadsWithRelativeUrdfAndDefaults) {
   EXPECT_EQ(s.detumble.torque_limit_nm, Eigen::Vector3d::Constant(0.6));
   EXPECT_EQ(s.detumble.pso.seed, 7u);
   EXPECT_EQ(s.detumble.pso.iterations, 100);  // default
+  EXPECT_FALSE(s.detumble.pso.warm_start);
   EXPECT_DOUBLE_EQ(s.sim.end_time_s, 240.0);  // default: capture duration + 60 s
   EXPECT_TRUE(s.contact.latch);
   EXPECT_EQ(s.robot.model->nj(), 3);
@@ -166,6 +168,8 @@ TEST_F(ScenarioFiles, WrongType) {
   expectError(t, "target.mass_kg", lineOf(t, "heavy"), {"expected a number", "heavy"});
   const std::string b = edit("seed: 7", "seed: [7]");
   expectError(b, "detumble.pso.seed", lineOf(b, "seed"), {"[7]"});
+  const std::string w = edit("warm_start: false", "warm_start: sometimes");
+  expectError(w, "detumble.pso.warm_start", lineOf(w, "sometimes"), {"sometimes"});
   const std::string m = edit("  shape:\n    box_size_m: [0.5, 0.3, 0.5]\n", "  shape: box\n");
   expectError(m, "target.shape", lineOf(m, "shape: box"), {"expected a mapping", "box"});
 }

@@ -100,6 +100,7 @@ TEST(ShippedScenarios, Wang7dofMatchesDetumbleSpec) {
     EXPECT_EQ(s.target.p_TG_T_m, Eigen::Vector3d(-0.35, 0.0, 0.4275));
     EXPECT_EQ(s.detumble.torque_limit_nm, Eigen::Vector3d::Constant(0.6));
     EXPECT_EQ(s.detumble.pso.particles, 10);
+    EXPECT_TRUE(s.detumble.pso.warm_start);  // default
     EXPECT_EQ(s.detumble.pso.iterations, 100);
     EXPECT_DOUBLE_EQ(s.detumble.pso.c1, 1.496);
     EXPECT_DOUBLE_EQ(s.detumble.pso.c2, 1.496);

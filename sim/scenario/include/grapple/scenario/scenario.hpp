@@ -102,6 +102,7 @@ struct PsoSettings {
   double c1 = 1.496, c2 = 1.496;
   double w_max = 0.7298, w_min = 0.4;
   std::uint64_t seed = 1;
+  bool warm_start = true;  // one particle starts at the decoupled time-optimal path (ours)
 };
 
 // States at the capture instant, for the offline detumble cases (detumble.md §5).
