@@ -11,6 +11,9 @@ CoordinationSettings coordinationSettingsFromScenario(const scenario::Scenario& 
   c.base_attitude = gains(s.control.base);
   c.ee_position = gains(s.control.ee);
   c.ee_attitude = gains(s.control.ee);
+  // Ours (the scenario has no key): the paper's law leaves the 7-DOF self-motion undamped and the
+  // joints keep drifting after the path; 1/s stops it without touching the task (docs/control.md).
+  c.nullspace_damping_per_s = 1.0;
   return c;
 }
 

@@ -36,11 +36,13 @@ struct Metrics {
   double max_abs_tau_b = 0.0, max_abs_tau_m = 0.0;
   double max_target_com_drift_m = 0.0;   // |p_T - r_t^s| of the true target
   double momentum_P = 0.0;               // |P| at the end (no base force: stays 0)
+  double final_joint_rate = 0.0;         // max |theta_dot| at the end
   Eigen::Vector3d max_abs_target_torque_T = Eigen::Vector3d::Zero();  // true I w_dot + w x I w, T axes
   Eigen::Vector3d max_abs_path_torque_true_T = Eigen::Vector3d::Zero();  // the path's, true inertia
 };
 
-Metrics run(const std::string& file, bool truth_estimate = false, bool paper_base_attitude = true) {
+Metrics run(const std::string& file, bool truth_estimate = false, bool paper_base_attitude = true,
+            double after_T_s = 2.0, double nullspace_damping_per_s = 0.0) {
   const gt::CaptureCase c = gt::makeCaptureCase(file, paper_base_attitude);
   EXPECT_LT(c.ik_error, 1e-9);
   gd::DetumbleProblem p = gd::problemFromScenario(c.sc, c.phi_s_rad, c.phi_dot_s_rad_s);
@@ -53,7 +55,8 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
                                  c.grasp);
   const gm::Model plant = gc::combinedModel(*c.robot, c.ee, truth, c.grasp);
   gc::CoordinationData data(cm);
-  const gc::CoordinationSettings settings = gc::coordinationSettingsFromScenario(c.sc);
+  gc::CoordinationSettings settings = gc::coordinationSettingsFromScenario(c.sc);
+  settings.nullspace_damping_per_s = nullspace_damping_per_s;
   gc::CoordinationReference ref;
   ref.path = plan.path;
   ref.q_IB_d = c.state.q_IB;
@@ -66,7 +69,7 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
         plan.path.torqueB(out.T_s * k / 20000.0, truth.I_T_kgm2).cwiseAbs());
   const double dt = c.sc.sim.dt_s;
   const int per_control = static_cast<int>(std::lround(1.0 / (c.sc.control.rate_hz * dt)));
-  const int steps = static_cast<int>(std::lround((out.T_s + 2.0) / dt));
+  const int steps = static_cast<int>(std::lround((out.T_s + after_T_s) / dt));
   gt::Rk4 rk4(plant);
   gm::Data dp(plant), da(plant);
   Eigen::MatrixXd J_p(6, plant.nv());
@@ -100,6 +103,7 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
     if (k == steps) {
       out.target_rate_at_T_plus_2 = gm::pointVelocity(plant, dp, c.ee).tail<3>().norm();
       out.momentum_P = gm::momentum(plant, dp, s).P_I.norm();
+      out.final_joint_rate = s.theta_dot_rad_s.cwiseAbs().maxCoeff();
       break;
     }
     if (k % per_control == 0) {
@@ -130,12 +134,12 @@ Metrics run(const std::string& file, bool truth_estimate = false, bool paper_bas
       " below 1e-3 from %.2f s,"
       " max base angle %.3g rad | ee: max |dr| %.3g m (at %.2f s), max |d eps| %.3g (at %.2f s) |"
       " target rate at T+2 %.3g"
-      " rad/s | target CoM drift %.3g m | max |tau_b| %.3g, |tau_m| %.3g N m | |P| %.2g |"
+      " rad/s (max joint rate %.3g rad/s) | target CoM drift %.3g m | max |tau_b| %.3g, |tau_m| %.3g N m | |P| %.2g |"
       " true target torque max |tau_T| (%.3g, %.3g, %.3g) N m (limit %.2g; the path's with the true"
       " inertia (%.3g, %.3g, %.3g))\n",
       file.c_str(), truth_estimate ? " (estimate = truth)" : "", out.T_s, out.base_rate_at_capture,
       out.max_base_rate, out.max_base_rate_after_1s, out.t_base_rate_settled_s, out.max_base_angle_rad, out.max_ee_pos_err_m,
-      out.t_max_ee_pos_err_s, out.max_ee_eps_err, out.t_max_ee_eps_err_s, out.target_rate_at_T_plus_2, out.max_target_com_drift_m, out.max_abs_tau_b,
+      out.t_max_ee_pos_err_s, out.max_ee_eps_err, out.t_max_ee_eps_err_s, out.target_rate_at_T_plus_2, out.final_joint_rate, out.max_target_com_drift_m, out.max_abs_tau_b,
       out.max_abs_tau_m, out.momentum_P, out.max_abs_target_torque_T.x(), out.max_abs_target_torque_T.y(),
       out.max_abs_target_torque_T.z(), c.sc.detumble.torque_limit_nm.maxCoeff(),
       out.max_abs_path_torque_true_T.x(), out.max_abs_path_torque_true_T.y(),
@@ -184,4 +188,21 @@ TEST(ClosedLoop, EstimateEqualToTruthTracksCloser) {
   // inertia; independent of the simulation) up to the small feedback: within 2 % on the spin axis.
   EXPECT_NEAR(exact.max_abs_target_torque_T.z(), exact.max_abs_path_torque_true_T.z(),
               0.02 * exact.max_abs_path_torque_true_T.z());
+}
+
+// Long after the path (T + 20 s). The paper's law (k_null = 0) leaves the 7-DOF arm's self-motion
+// undamped: the target is at rest but the joints keep drifting through the null space at the
+// rate they had when the path ended (~2e-3 rad/s here). The null-space damping of
+// CoordinationSettings removes that drift and changes nothing in the task (same errors).
+TEST(ClosedLoop, NullSpaceDampingStopsTheSelfMotionAfterThePath) {
+  const Metrics paper = run("wang7dof-20.yaml", false, true, 20.0, 0.0);
+  const Metrics damped = run("wang7dof-20.yaml", false, true, 20.0, 1.0);
+  for (const Metrics& m : {paper, damped}) {
+    EXPECT_LT(m.target_rate_at_T_plus_2, 1e-4);  // here at T + 20 s
+    EXPECT_LT(m.max_ee_pos_err_m, 2e-3);
+    EXPECT_LT(m.max_ee_eps_err, 1e-3);
+  }
+  EXPECT_LT(damped.final_joint_rate, 1e-6);
+  EXPECT_LT(damped.final_joint_rate, 1e-3 * paper.final_joint_rate);
+  EXPECT_NEAR(damped.max_ee_pos_err_m, paper.max_ee_pos_err_m, 0.05 * paper.max_ee_pos_err_m);
 }

@@ -107,6 +107,7 @@ TEST(FeedbackLinearization, TrueDynamicsGiveTheCommandedTaskAccelerations) {
 
   gc::CoordinationSettings variants[3];
   variants[0] = gc::coordinationSettingsFromScenario(s.c.sc);
+  variants[0].nullspace_damping_per_s = 0.0;  // the paper's law
   variants[1] = variants[0];
   variants[1].nullspace_damping_per_s = 2.0;
   variants[2] = variants[0];

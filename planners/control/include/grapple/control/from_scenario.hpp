@@ -8,7 +8,8 @@
 
 namespace grapple::control {
 
-// control.base -> base attitude gains; control.ee -> end-effector position and attitude gains.
+// control.base -> base attitude gains; control.ee -> end-effector position and attitude gains;
+// nullspace_damping_per_s = 1 (ours, not the paper's: docs/control.md), pinv_damping = 0.
 CoordinationSettings coordinationSettingsFromScenario(const scenario::Scenario& s);
 // control.ee gains on the joints, free base.
 JointTrackingSettings jointTrackingSettingsFromScenario(const scenario::Scenario& s);
