@@ -28,6 +28,21 @@ void BM_SolveDetumble(benchmark::State& state) {
   }
 }
 
+// The scenario's problem (wang7dof-20: its box and weights, no workspace hook), warm start on
+// (arg 1) or the paper's random swarm (arg 0).
+void BM_SolveScenario(benchmark::State& state) {
+  const grapple::scenario::Scenario s =
+      grapple::scenario::loadScenario(GRAPPLE_SOURCE_DIR "/scenarios/wang7dof-20.yaml");
+  const gd::DetumbleProblem p = gd::problemFromScenarioCaptureState(s);
+  gd::PsoOptions o = gd::optionsFromScenario(s);
+  o.warm_start = state.range(0) != 0;
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    o.seed = seed++;
+    benchmark::DoNotOptimize(gd::solveDetumble(p, o).path.duration_s);
+  }
+}
+
 // One evaluation of the objective: shortest admissible T of one design (incl. its tables).
 void BM_ShortestDuration(benchmark::State& state) {
   gd::DetumbleProblem p = gd::paperCase(state.range(0) == 2 ? "heavy" : "20");
@@ -66,6 +81,7 @@ BENCHMARK(BM_SolveDetumble)
     ->Args({2, 4, 1, 0})
     ->Args({0, 8, 1, 0})
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolveScenario)->ArgName("warm")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShortestDuration)->Arg(0)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

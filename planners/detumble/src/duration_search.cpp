@@ -139,6 +139,8 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
   for (std::vector<double>* v : {&G0_, &G1_, &G2_, &F0_, &F1_, &F2_, &c0_, &c1_, &c2_})
     v->assign(3 * ns, 0.0);
   ok_.assign(ns, 0);
+  diagonal_ = I_(0, 1) == 0.0 && I_(0, 2) == 0.0 && I_(1, 0) == 0.0 && I_(1, 2) == 0.0 &&
+              I_(2, 0) == 0.0 && I_(2, 1) == 0.0;
   simpson_.assign(ns, 0.0);
   scratch_.assign(ns, 0.0);
   for (int k = 0; k < ns; ++k) simpson_[k] = (k == 0 || k == n_) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
@@ -366,13 +368,26 @@ namespace {
 // it can be compiled twice, for AVX2 and for the x86-64 baseline, and chosen at load time
 // (GRAPPLE_SIMD_CLONES). Both do the same IEEE operations in the same order (no FMA), so
 // results are bit-identical whichever runs.
-GRAPPLE_SIMD_CLONES void coefficientsKernel(int ns, const Eigen::Matrix3d& I, const double* G1,
-                                            const double* G2, const double* F1, const double* F2,
-                                            const double* sb_in, const double* cb_in,
-                                            const double* sg_in, const double* cg_in, double* c0,
-                                            double* c1, double* c2) {
+template <bool kDiagonal>
+[[gnu::always_inline]] inline void coefficientsBody(int ns, const Eigen::Matrix3d& I,
+                                                    const double* G1, const double* G2,
+                                                    const double* F1, const double* F2,
+                                                    const double* sb_in, const double* cb_in,
+                                                    const double* sg_in, const double* cg_in,
+                                                    double* c0, double* c1, double* c2) {
   const double I00 = I(0, 0), I01 = I(0, 1), I02 = I(0, 2), I10 = I(1, 0), I11 = I(1, 1),
                I12 = I(1, 2), I20 = I(2, 0), I21 = I(2, 1), I22 = I(2, 2);
+  // Rows of I times a vector; a diagonal inertia (principal axes, every shipped scenario) skips
+  // the zero products (the compiler may not drop 0 * y itself: y could be inf or NaN).
+  const auto row0 = [&](double x, double y, double z) {
+    if constexpr (kDiagonal) return I00 * x; else return I00 * x + I01 * y + I02 * z;
+  };
+  const auto row1 = [&](double x, double y, double z) {
+    if constexpr (kDiagonal) return I11 * y; else return I10 * x + I11 * y + I12 * z;
+  };
+  const auto row2 = [&](double x, double y, double z) {
+    if constexpr (kDiagonal) return I22 * z; else return I20 * x + I21 * y + I22 * z;
+  };
   const double* __restrict G1a = &G1[0];
   const double* __restrict G1b = &G1[ns];
   const double* __restrict G1g = &G1[2 * ns];
@@ -431,30 +446,46 @@ GRAPPLE_SIMD_CLONES void coefficientsKernel(int ns, const Eigen::Matrix3d& I, co
     const double q01z = Qz(gb, gg, fa, fb) + Qz(fb, fg, ga, gb);
     const double q11x = Qx(fb, fa), q11y = Qy(fb, fg, fa, fb), q11z = Qz(fb, fg, fa, fb);
     // I u, I v.
-    const double Iux = I00 * ux + I01 * uy + I02 * uz, Iuy = I10 * ux + I11 * uy + I12 * uz,
-                 Iuz = I20 * ux + I21 * uy + I22 * uz;
-    const double Ivx = I00 * vx + I01 * vy + I02 * vz, Ivy = I10 * vx + I11 * vy + I12 * vz,
-                 Ivz = I20 * vx + I21 * vy + I22 * vz;
+    const double Iux = row0(ux, uy, uz), Iuy = row1(ux, uy, uz),
+                 Iuz = row2(ux, uy, uz);
+    const double Ivx = row0(vx, vy, vz), Ivy = row1(vx, vy, vz),
+                 Ivz = row2(vx, vy, vz);
     // c0 = I Q(G1,G1) + u x Iu
-    c0x[k] = I00 * q00x + I01 * q00y + I02 * q00z + (uy * Iuz - uz * Iuy);
-    c0y[k] = I10 * q00x + I11 * q00y + I12 * q00z + (uz * Iux - ux * Iuz);
-    c0z[k] = I20 * q00x + I21 * q00y + I22 * q00z + (ux * Iuy - uy * Iux);
+    c0x[k] = row0(q00x, q00y, q00z) + (uy * Iuz - uz * Iuy);
+    c0y[k] = row1(q00x, q00y, q00z) + (uz * Iux - ux * Iuz);
+    c0z[k] = row2(q00x, q00y, q00z) + (ux * Iuy - uy * Iux);
     // c1 = I (J_B G2 + Q(G1,F1) + Q(F1,G1)) + u x Iv + v x Iu
     const double ax = jgx + q01x, ay = jgy + q01y, az = jgz + q01z;
-    c1x[k] = I00 * ax + I01 * ay + I02 * az + (uy * Ivz - uz * Ivy) + (vy * Iuz - vz * Iuy);
-    c1y[k] = I10 * ax + I11 * ay + I12 * az + (uz * Ivx - ux * Ivz) + (vz * Iux - vx * Iuz);
-    c1z[k] = I20 * ax + I21 * ay + I22 * az + (ux * Ivy - uy * Ivx) + (vx * Iuy - vy * Iux);
+    c1x[k] = row0(ax, ay, az) + (uy * Ivz - uz * Ivy) + (vy * Iuz - vz * Iuy);
+    c1y[k] = row1(ax, ay, az) + (uz * Ivx - ux * Ivz) + (vz * Iux - vx * Iuz);
+    c1z[k] = row2(ax, ay, az) + (ux * Ivy - uy * Ivx) + (vx * Iuy - vy * Iux);
     // c2 = I (J_B F2 + Q(F1,F1)) + v x Iv
     const double bx = jfx + q11x, by = jfy + q11y, bz = jfz + q11z;
-    c2x[k] = I00 * bx + I01 * by + I02 * bz + (vy * Ivz - vz * Ivy);
-    c2y[k] = I10 * bx + I11 * by + I12 * bz + (vz * Ivx - vx * Ivz);
-    c2z[k] = I20 * bx + I21 * by + I22 * bz + (vx * Ivy - vy * Ivx);
+    c2x[k] = row0(bx, by, bz) + (vy * Ivz - vz * Ivy);
+    c2y[k] = row1(bx, by, bz) + (vz * Ivx - vx * Ivz);
+    c2z[k] = row2(bx, by, bz) + (vx * Ivy - vy * Ivx);
   }
+}
+
+GRAPPLE_SIMD_CLONES void coefficientsKernel(int ns, const Eigen::Matrix3d& I, const double* G1,
+                                            const double* G2, const double* F1, const double* F2,
+                                            const double* sb_in, const double* cb_in,
+                                            const double* sg_in, const double* cg_in, double* c0,
+                                            double* c1, double* c2) {
+  coefficientsBody<false>(ns, I, G1, G2, F1, F2, sb_in, cb_in, sg_in, cg_in, c0, c1, c2);
+}
+GRAPPLE_SIMD_CLONES void coefficientsKernelDiagonal(int ns, const Eigen::Matrix3d& I,
+                                                    const double* G1, const double* G2,
+                                                    const double* F1, const double* F2,
+                                                    const double* sb_in, const double* cb_in,
+                                                    const double* sg_in, const double* cg_in,
+                                                    double* c0, double* c1, double* c2) {
+  coefficientsBody<true>(ns, I, G1, G2, F1, F2, sb_in, cb_in, sg_in, cg_in, c0, c1, c2);
 }
 }  // namespace
 
 void Evaluator::coefficients() {
-  coefficientsKernel(ns_, I_, G1_.data(), G2_.data(), F1_.data(), F2_.data(), sb_.data(),
+  (diagonal_ ? coefficientsKernelDiagonal : coefficientsKernel)(ns_, I_, G1_.data(), G2_.data(), F1_.data(), F2_.data(), sb_.data(),
                      cb_.data(), sg_.data(), cg_.data(), c0_.data(), c1_.data(), c2_.data());
 }
 

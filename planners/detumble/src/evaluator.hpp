@@ -76,6 +76,7 @@ class Evaluator {
   std::vector<double> simpson_;        // composite Simpson weights 1 4 2 4 ... 4 1
   mutable std::vector<double> scratch_;  // effortFromCoefficients' per-sample terms
   bool trig_depends_on_T_;
+  bool diagonal_ = false;  // inertia with zero off-diagonal entries: the shorter kernel
 };
 
 }  // namespace grapple::detumble::detail

@@ -108,38 +108,47 @@ TEST(ShortestDuration, TorqueIsNotMonotoneInTAndTheRayStartIsReturned) {
 }
 
 TEST(ShortestDuration, ClosedFormSitsOnTheConstraintForTheHeavyCase) {
-  gd::DetumbleProblem p = gd::paperCase("heavy");
-  gd::PsoOptions o;
-  o.constraint_margin = 0.0;
-  o.duration_margin = 0.0;
-  for (int m : {4, 7}) {
-    p.degree = m;
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(gd::designSize(m));
-    x.head<3>() = p.phi_start_rad + Eigen::Vector3d(-0.3, -0.1, 0.1);
-    if (m > 4) x.tail(3).setConstant(0.02);
-    const gd::DurationSearch d = gd::shortestDuration(p, o, x);
-    ASSERT_TRUE(d.ok);
-    EXPECT_GT(d.fixed_point_iterations, 1);  // beta, gamma start rates: trig depends on T
-    EXPECT_LT(d.fixed_point_iterations, 30);
-    // On the constraint's samples (through BezierPath::torqueB): the limit is reached at T ...
-    const auto sampledPeak = [&](double T) {
-      const gd::BezierPath path = gd::makePath(p, x, T);
-      double mx = 0.0;
-      const int n = gd::resolvedSamples(o, m);
-      for (int k = 0; k <= n; ++k)
-        mx = std::max(mx, path.torqueB(T * k / n, p.inertia_B_kgm2).cwiseAbs().maxCoeff());
-      return mx;
-    };
-    EXPECT_NEAR(sampledPeak(d.duration_s), 0.6, 1e-9);
-    // ... exceeded just below it and respected above it.
-    EXPECT_GT(sampledPeak(d.duration_s * (1 - 1e-6)), 0.6);
-    for (double f : {1.0001, 1.01, 1.1, 1.5, 3.0}) EXPECT_LE(sampledPeak(d.duration_s * f), 0.6);
+  // Twice: with the principal (diagonal) inertia of the case, which takes the
+  // planner's shorter kernel, and with off-diagonal products of inertia, which
+  // takes the general one.
+  for (const bool full : {false, true}) {
+    gd::DetumbleProblem p = gd::paperCase("heavy");
+    if (full) p.inertia_B_kgm2 << 18.45, 1.2, -0.7, 1.2, 30.18, 2.1, -0.7, 2.1, 32.84;
+    SCOPED_TRACE(full ? "full inertia" : "diagonal inertia");
+    gd::PsoOptions o;
+    o.constraint_margin = 0.0;
+    o.duration_margin = 0.0;
+    for (int m : {4, 7}) {
+      p.degree = m;
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(gd::designSize(m));
+      x.head<3>() = p.phi_start_rad + Eigen::Vector3d(-0.3, -0.1, 0.1);
+      if (m > 4) x.tail(3).setConstant(0.02);
+      const gd::DurationSearch d = gd::shortestDuration(p, o, x);
+      ASSERT_TRUE(d.ok);
+      EXPECT_GT(d.fixed_point_iterations,
+                1);  // beta, gamma start rates: trig depends on T
+      EXPECT_LT(d.fixed_point_iterations, 30);
+      // On the constraint's samples (through BezierPath::torqueB): the limit is
+      // reached at T ...
+      const auto sampledPeak = [&](double T) {
+        const gd::BezierPath path = gd::makePath(p, x, T);
+        double mx = 0.0;
+        const int n = gd::resolvedSamples(o, m);
+        for (int k = 0; k <= n; ++k)
+          mx = std::max(mx, path.torqueB(T * k / n, p.inertia_B_kgm2).cwiseAbs().maxCoeff());
+        return mx;
+      };
+      EXPECT_NEAR(sampledPeak(d.duration_s), 0.6, 1e-9);
+      // ... exceeded just below it and respected above it.
+      EXPECT_GT(sampledPeak(d.duration_s * (1 - 1e-6)), 0.6);
+      for (double f : {1.0001, 1.01, 1.1, 1.5, 3.0}) EXPECT_LE(sampledPeak(d.duration_s * f), 0.6);
+    }
   }
 }
 
 TEST(ShortestDuration, MarginsMakeTheSearchConservative) {
-  // With (1 - margin) x limit on the samples and a window [T, (1 + d) T], the searched T is
-  // admissible for the full limit over the whole window.
+  // With (1 - margin) x limit on the samples and a window [T, (1 + d) T], the
+  // searched T is admissible for the full limit over the whole window.
   gd::DetumbleProblem p = gd::paperCase("heavy");
   const Eigen::Vector3d x = p.phi_start_rad + Eigen::Vector3d(-0.3, -0.1, 0.1);
   gd::PsoOptions o;
