@@ -333,21 +333,27 @@ void Evaluator::trigAt(double duration_s) {
   sincosAlong(dg, ns, sg_.data(), cg_.data());
 }
 
+namespace {
+// sin, cos of a_k + dT G_k from those of a_k (angle addition, |dT G_k| <= 0.05 rad).
+GRAPPLE_SIMD_CLONES void shiftAngles(int n, double dT, const double* __restrict G,
+                                     const double* __restrict s_ref,
+                                     const double* __restrict c_ref, double* __restrict s_out,
+                                     double* __restrict c_out) {
+  for (int k = 0; k < n; ++k) {
+    double sd, cd;
+    sincosSmall(dT * G[k], sd, cd);
+    s_out[k] = s_ref[k] * cd + c_ref[k] * sd;
+    c_out[k] = c_ref[k] * cd - s_ref[k] * sd;
+  }
+}
+}  // namespace
+
 void Evaluator::trigShift(double duration_s) {
   // sin(b + d) = sin b cos d + cos b sin d with d = (T - T_ref) G_b small (|d| <= 0.05 rad).
   const int ns = ns_;
   const double dT = duration_s - T_ref_;
-  const double* Gb = &G0_[ns];
-  const double* Gg = &G0_[2 * ns];
-  for (int k = 0; k < ns; ++k) {
-    double sd, cd;
-    sincosSmall(dT * Gb[k], sd, cd);
-    sb_[k] = sb_ref_[k] * cd + cb_ref_[k] * sd;
-    cb_[k] = cb_ref_[k] * cd - sb_ref_[k] * sd;
-    sincosSmall(dT * Gg[k], sd, cd);
-    sg_[k] = sg_ref_[k] * cd + cg_ref_[k] * sd;
-    cg_[k] = cg_ref_[k] * cd - sg_ref_[k] * sd;
-  }
+  shiftAngles(ns, dT, &G0_[ns], sb_ref_.data(), cb_ref_.data(), sb_.data(), cb_.data());
+  shiftAngles(ns, dT, &G0_[2 * ns], sg_ref_.data(), cg_ref_.data(), sg_.data(), cg_.data());
 }
 
 void Evaluator::trigFor(double duration_s) {
