@@ -40,10 +40,11 @@ E parseName(std::string_view name, const std::array<std::pair<E, std::string_vie
 
 constexpr std::array<std::pair<msg::ClockMode, std::string_view>, 2> kClockModes{{
     {msg::ClockMode::kLockstep, "LOCKSTEP"}, {msg::ClockMode::kRealtime, "REALTIME"}}};
-constexpr std::array<std::pair<msg::CommandMode, std::string_view>, 3> kCommandModes{{
+constexpr std::array<std::pair<msg::CommandMode, std::string_view>, 4> kCommandModes{{
     {msg::CommandMode::kTorque, "TORQUE"},
     {msg::CommandMode::kZero, "ZERO"},
-    {msg::CommandMode::kSafe, "SAFE"}}};
+    {msg::CommandMode::kSafe, "SAFE"},
+    {msg::CommandMode::kEnd, "END"}}};
 constexpr std::array<std::pair<msg::TaskMode, std::string_view>, 2> kTaskModes{{
     {msg::TaskMode::kPosition, "POSITION"}, {msg::TaskMode::kPose, "POSE"}}};
 constexpr std::array<std::pair<msg::Phase, std::string_view>, 9> kPhases{{

@@ -4,4 +4,4 @@ grapple_library(grapple_plant_node
   PUBLIC_DEPS grapple_plant grapple_bus grapple_scenario
   PRIVATE_DEPS spdlog::spdlog fmt::fmt)
 target_include_directories(grapple_plant_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-grapple_executable(grapple-plant SOURCES main.cpp DEPS grapple_plant_node grapple_participant_cli)
+grapple_executable(grapple-plant SOURCES main.cpp DEPS grapple_plant_node grapple_participant_cli nlohmann_json::nlohmann_json)

@@ -148,8 +148,8 @@ void fillCaptureEvent(const plant::CaptureRecord& c, const plant::Plant& p, msg:
 
 std::string toActuation(const msg::ActuatorCommand& cmd, int nj, plant::Actuation& out) {
   const auto mode = static_cast<unsigned>(cmd.mode);
-  if (mode > static_cast<unsigned>(msg::CommandMode::kSafe)) {
-    return fmt::format("unknown mode {} (valid: 0 torque, 1 zero, 2 safe)", mode);
+  if (mode > static_cast<unsigned>(msg::CommandMode::kEnd)) {
+    return fmt::format("unknown mode {} (valid: 0 torque, 1 zero, 2 safe, 3 end)", mode);
   }
   if (static_cast<int>(cmd.joint_torque_Nm.size()) != nj) {
     return fmt::format("joint_torque_Nm has {} values, the robot has {} joints", cmd.joint_torque_Nm.size(), nj);
@@ -161,7 +161,7 @@ std::string toActuation(const msg::ActuatorCommand& cmd, int nj, plant::Actuatio
   // Checked whatever the mode: a NaN is a fault of the sender even in a zero command.
   const std::string why = plant::checkActuation(a, nj);
   if (!why.empty()) return why;
-  if (cmd.mode != msg::CommandMode::kTorque) {
+  if (cmd.mode != msg::CommandMode::kTorque && cmd.mode != msg::CommandMode::kEnd) {
     a.base_force_I_N.setZero();
     a.base_torque_I_Nm.setZero();
     a.joint_torque_Nm.setZero();
@@ -245,6 +245,7 @@ RunSummary run(const NodeOptions& o) {
   const auto start = Clock::now();
   auto last_cmd_wall = start;
   bool safe = false;
+  bool end_requested = false;  // a kEnd command was applied
   std::size_t episodes_seen = 0;  // episodes whose touch event was published
   std::size_t episodes_closed = 0;
   bool capture_sent = false;
@@ -343,6 +344,10 @@ RunSummary run(const NodeOptions& o) {
       enterSafe(k, fmt::format("controller '{}' requested SAFE at step {}", c.header.writer_id, c.header.step));
       return true;
     }
+    if (c.mode == msg::CommandMode::kEnd && !end_requested) {
+      end_requested = true;
+      log->info("controller '{}' ended the run at step {}", c.header.writer_id, c.header.step);
+    }
     if (!safe) {
       act = a;
       plant.setActuation(act);
@@ -350,16 +355,25 @@ RunSummary run(const NodeOptions& o) {
     return true;
   };
 
+  const auto stopRequested = [&] { return o.stop != nullptr && o.stop->load(); };
   std::uint64_t k = 0;
   for (;; ++k) {
     publishState(k);
+    if (end_requested) {
+      sum.ended_by = "controller";
+      break;
+    }
     if (plant.time_s() >= end_time - 1e-9) break;
+    if (stopRequested()) {
+      sum.ended_by = "signal";
+      break;
+    }
     if (!realtime) {
       // Lockstep: the command of step k; stale ones (earlier steps) are discarded.
       const auto deadline = Clock::now() + wait;
       auto resend = Clock::now() + std::chrono::milliseconds(500);
       bool got = false;
-      while (!got) {
+      while (!got && !stopRequested()) {
         const auto now = Clock::now();
         if (now >= deadline) {
           throw std::runtime_error(fmt::format(
@@ -377,6 +391,10 @@ RunSummary run(const NodeOptions& o) {
         }
         applyCommand(cmd, k);
         got = true;
+      }
+      if (!got) {  // stopped while waiting: step k's state is the last one
+        sum.ended_by = "signal";
+        break;
       }
     } else {
       // Real time: newest command wins (zero-order hold); the watchdog puts the plant in SAFE.

@@ -3,6 +3,7 @@
 // docs/plant.md describes the time stepping and what is published when.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -20,6 +21,9 @@ struct NodeOptions {
   double realtime = 0.0;   // 0: lockstep; X > 0: paced at X times wall clock
   double end_time_s = 0.0; // 0: scenario sim end
   double wait_s = 10.0;    // lockstep: longest wait for a command (and for a command writer)
+  // Set (by a SIGINT/SIGTERM handler) to end the run cleanly after the current step: the states
+  // published so far, the digest and the summary are kept. nullptr: not polled.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 // Robot/target state messages from the plant's measurements (header filled by the caller).
@@ -43,6 +47,9 @@ struct RunSummary {
   std::string digest;         // hex FNV-1a of every robot and target state published
   std::uint64_t rejected_commands = 0;
   bool safe = false;          // entered SAFE (watchdog or controller request)
+  // "end_time" (sim.end_time_s or --end-time reached), "controller" (a kEnd command) or
+  // "signal" (NodeOptions::stop was set).
+  std::string ended_by = "end_time";
 };
 
 // Runs the participant. Throws bus::BusError / scenario::ScenarioError / plant::PlantError on

@@ -96,6 +96,46 @@ TEST_P(PlantNode, LockstepRunsEveryStepWithTheCommandSource) {
   EXPECT_EQ(digestOf(r.plant_out).size(), 16u);
 }
 
+TEST_P(PlantNode, EndCommandEndsTheRunAfterItsStep) {
+  // The controller's END command for step 50: the plant applies it, publishes the state of
+  // step 51 and exits 0; --json gives the summary on the last line.
+  const RunResult r = runPair(GetParam(), {"--json"}, {"--end-step", "50"}, "end");
+  ASSERT_EQ(r.plant_rc, 0) << r.plant_err;
+  const std::string last = r.plant_out.substr(r.plant_out.rfind('{'));
+  const nlohmann::json j = nlohmann::json::parse(last);
+  EXPECT_EQ(j["participant"], "plant");
+  EXPECT_EQ(j["steps"], 52);
+  EXPECT_NEAR(j["sim_time_s"].get<double>(), 0.51, 1e-9);
+  EXPECT_EQ(j["ended_by"], "controller");
+  EXPECT_EQ(j["state_digest"].get<std::string>().size(), 16u);
+  EXPECT_EQ(j["rejected_commands"], 0);
+}
+
+TEST_P(PlantNode, SignalEndsTheRunCleanlyWithTheSummary) {
+  // SIGTERM while the plant waits in lockstep for a command that does not come: it stops at
+  // once (not after --wait-s), prints the summary of the steps it ran and exits 130.
+  const Ids ids = idsFor();
+  Child c({kBin + "/grapple-test-zero-commander", "--dds", GetParam(), "--domain", ids.domain,
+           "--run-id", ids.run_id, "--idle-s", "3", "--answer", "30"},
+          logs("sig_cmd"));
+  Child p({kBin + "/grapple-plant", "--scenario", kScenario, "--dds", GetParam(), "--domain", ids.domain,
+           "--run-id", ids.run_id, "--wait-s", "60", "--json"},
+          logs("sig_plant"));
+  ASSERT_TRUE(c.started() && p.started());
+  std::this_thread::sleep_for(3s);  // discovery, 30 answered steps, then the plant waits
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(p.pid(), SIGTERM);
+  const int rc = p.waitOrKill(20s);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_EQ(rc, 130) << p.err();
+  c.waitOrKill(10s);
+  const std::string out = p.out();
+  ASSERT_NE(out.rfind('{'), std::string::npos) << out << p.err();
+  const nlohmann::json j = nlohmann::json::parse(out.substr(out.rfind('{')));
+  EXPECT_EQ(j["ended_by"], "signal");
+  EXPECT_EQ(j["steps"], 31);  // states 0..30 published: 30 commands answered
+}
+
 TEST_P(PlantNode, RealTimeRunsAtTheControlRate) {
   const RunResult r = runPair(GetParam(), {"--end-time", "2", "--realtime", "1"}, {}, "rt");
   ASSERT_EQ(r.plant_rc, 0) << r.plant_err;
@@ -294,6 +334,10 @@ TEST(PlantNodeConvert, CommandChecksNameTheProblem) {
   c.mode = grapple::msg::CommandMode::kZero;
   ASSERT_EQ(pn::toActuation(c, 7, a), "");
   EXPECT_EQ(a.joint_torque_Nm.norm(), 0.0);  // zero mode coasts
+  c.mode = grapple::msg::CommandMode::kEnd;  // the last command: applied like a torque command
+  c.joint_torque_Nm[2] = 2.5;
+  ASSERT_EQ(pn::toActuation(c, 7, a), "");
+  EXPECT_EQ(a.joint_torque_Nm[2], 2.5);
   c.mode = static_cast<grapple::msg::CommandMode>(9);
   EXPECT_NE(pn::toActuation(c, 7, a).find("unknown mode 9"), std::string::npos);
 }

@@ -1,7 +1,7 @@
 // grapple-test-zero-commander: a trivial command source for the grapple-plant tests. For every
 // robot_state it receives it answers an actuator_command of the same step with zero torques
 // (mode torque), optionally a bad one at one step (--bad nan|count|mode --bad-step K), and stops
-// answering after --answer N states. Exits after --idle-s without a robot_state. Prints one line:
+// answering after --answer N states; --end-step K answers step K with mode END. Exits after --idle-s without a robot_state. Prints one line:
 // "states N answered M rate_hz R" (R: receive rate of robot_state by wall clock, first 20 skipped)
 // and the SAFE reasons it saw on mission_status.
 #include <CLI/CLI.hpp>
@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   CLI::App app{"zero-torque command source for grapple-plant tests"};
   std::string dds, run_id, bad;
   int domain = 0;
-  long answer = -1, bad_step = -1;
+  long answer = -1, bad_step = -1, end_step = -1;
   double idle_s = 5.0;
   app.add_option("--dds", dds);
   app.add_option("--domain", domain);
@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--bad", bad, "nan | count | mode")->check(CLI::IsMember({"nan", "count", "mode"}));
   app.add_option("--bad-step", bad_step);
   app.add_option("--idle-s", idle_s);
+  app.add_option("--end-step", end_step, "answer step K with mode END (the plant's last step)");
   CLI11_PARSE(app, argc, argv);
   try {
     bus::ParticipantOptions po;
@@ -81,6 +82,7 @@ int main(int argc, char** argv) {
       cmd.header.seq = seq++;
       cmd.mode = msg::CommandMode::kTorque;
       cmd.joint_torque_Nm.assign(rs.q_rad.size(), 0.0);
+      if (static_cast<long>(rs.header.step) == end_step) cmd.mode = msg::CommandMode::kEnd;
       if (static_cast<long>(rs.header.step) == bad_step) {
         if (bad == "nan") cmd.joint_torque_Nm[0] = std::nan("");
         if (bad == "count") cmd.joint_torque_Nm.resize(rs.q_rad.size() + 1, 0.0);

@@ -86,6 +86,9 @@ enum class CommandMode : std::uint8_t {
   kTorque = 0,  // apply base force/torque and joint torques
   kZero = 1,    // apply nothing (coast)
   kSafe = 2,    // request SAFE: zero torques, report fault
+  kEnd = 3,     // the controller's last command: apply it for this step, then the plant ends the
+                // run (publishes the next state and exits). Deterministic in lockstep: the end
+                // rides on the command of a known step, not on a separate sample.
 };
 
 struct ActuatorCommand {
