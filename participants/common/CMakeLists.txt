@@ -2,3 +2,9 @@
 grapple_library(grapple_participant_cli
   SOURCES src/cli.cpp
   PUBLIC_DEPS grapple_bus CLI11::CLI11)
+
+# Message <-> model conversions shared by the participants (robot state, vectors, quaternions).
+grapple_library(grapple_participant_convert
+  SOURCES src/convert.cpp
+  PUBLIC_DEPS grapple_bus grapple_model Eigen3::Eigen
+  PRIVATE_DEPS fmt::fmt)

@@ -7,6 +7,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -217,7 +218,19 @@ RunSummary run(const NodeOptions& o) {
   auto status_w = participant->createWriter(bus::kMissionStatus);
   auto cmd_r = participant->createReader(bus::kActuatorCommand);
   const auto wait = std::chrono::milliseconds(static_cast<long long>(o.wait_s * 1000));
-  if (!cmd_r->waitForMatch(1, wait)) {
+  // Discovery waits in slices, so that a stop signal is honoured while waiting.
+  const auto waitMatched = [&](auto& endpoint) {
+    const auto deadline = Clock::now() + wait;
+    while (Clock::now() < deadline) {
+      if (o.stop != nullptr && o.stop->load()) return false;
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+      if (endpoint.waitForMatch(1, std::clamp(left, std::chrono::milliseconds(1), std::chrono::milliseconds(100))))
+        return true;
+    }
+    return false;
+  };
+  if (!waitMatched(*cmd_r)) {
+    if (o.stop != nullptr && o.stop->load()) throw std::runtime_error("stopped by a signal before the run started");
     // Lockstep cannot step without a controller; real time runs on and its watchdog goes SAFE.
     if (!realtime) {
       throw std::runtime_error(fmt::format("no writer of grapple/actuator_command appeared within --wait-s {} s ({})",
@@ -226,7 +239,7 @@ RunSummary run(const NodeOptions& o) {
     log->warn("no writer of grapple/actuator_command within {} s; running in real time, the watchdog will put the "
               "plant in SAFE", o.wait_s);
   }
-  if (!robot_w->waitForMatch(1, wait)) {
+  if (!waitMatched(*robot_w)) {
     log->warn("no reader of grapple/robot_state within {} s; running anyway", o.wait_s);
   }
 

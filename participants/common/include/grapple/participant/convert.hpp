@@ -1,0 +1,22 @@
+// Conversions between bus messages and the model's types that more than one participant needs.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "grapple/bus/messages.hpp"
+#include "grapple/model/model.hpp"
+
+namespace grapple::participant {
+
+inline Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
+// {w, x, y, z} -> unit quaternion.
+inline Eigen::Quaterniond quat(const msg::Quat& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+}
+
+// The floating-base state in a robot_state sample. Throws std::invalid_argument naming the
+// writer when the joint counts differ from the model's.
+model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m);
+
+}  // namespace grapple::participant

@@ -1,0 +1,307 @@
+#include "launch.hpp"
+
+#include <fmt/core.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+
+#include "grapple/bus/bus.hpp"
+#include "grapple/participant/cli.hpp"
+#include "grapple/scenario/scenario.hpp"
+#include "observer.hpp"
+#include "process.hpp"
+
+namespace grapple::launch {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+const char* phaseName(msg::Phase p) {
+  switch (p) {
+    case msg::Phase::kInit: return "INIT";
+    case msg::Phase::kApproach: return "APPROACH";
+    case msg::Phase::kContact: return "CONTACT";
+    case msg::Phase::kCaptured: return "CAPTURED";
+    case msg::Phase::kDetumbling: return "DETUMBLING";
+    case msg::Phase::kStabilized: return "STABILIZED";
+    case msg::Phase::kAborted: return "ABORTED";
+    case msg::Phase::kSafe: return "SAFE";
+    case msg::Phase::kTimeout: return "TIMEOUT";
+  }
+  return "UNKNOWN";
+}
+
+std::string programName(const std::string& participant) { return "grapple-" + participant; }
+
+fs::path selfDirectory() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : exe.parent_path();
+}
+
+// The last line of `out` that parses as a JSON object, or null.
+nlohmann::json lastJsonLine(const std::string& out) {
+  std::size_t end = out.size();
+  while (end > 0) {
+    const std::size_t start = out.rfind('\n', end - 1);
+    const std::size_t b = start == std::string::npos ? 0 : start + 1;
+    const std::string line = out.substr(b, end - b);
+    if (!line.empty() && line.front() == '{') {
+      try {
+        return nlohmann::json::parse(line);
+      } catch (const nlohmann::json::exception&) {
+      }
+    }
+    if (start == std::string::npos) break;
+    end = start;
+  }
+  return nullptr;
+}
+
+template <class T>
+nlohmann::json opt(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::map<std::string, std::string> parseDdsOf(const std::string& text) {
+  std::map<std::string, std::string> out;
+  std::size_t pos = 0;
+  while (pos <= text.size() && !text.empty()) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos)
+      throw std::invalid_argument(fmt::format("--dds-of: '{}' is not NAME=VENDOR", item));
+    const std::string name = item.substr(0, eq), vendor = item.substr(eq + 1);
+    if (std::find(kParticipants.begin(), kParticipants.end(), name) == kParticipants.end())
+      throw std::invalid_argument(fmt::format(
+          "--dds-of: unknown participant '{}' (plant, capture-planner, detumbler, controller, logger)", name));
+    bus::parseVendor(vendor);  // throws naming the vendor
+    out[name] = vendor;
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return out;
+}
+
+int run(const LaunchOptions& o) {
+  const auto t0 = Clock::now();
+  const scenario::Scenario sc = scenario::loadScenario(o.scenario);
+  bus::parseVendor(o.dds);
+  for (const std::string& w : o.without)
+    if (std::find(kParticipants.begin(), kParticipants.end(), w) == kParticipants.end())
+      throw std::invalid_argument(fmt::format("--without: unknown participant '{}'", w));
+  const auto started = [&](const std::string& n) {
+    return std::find(o.without.begin(), o.without.end(), n) == o.without.end();
+  };
+  if (!started("plant")) throw std::invalid_argument("--without plant: a mission needs the plant");
+  const std::string run_id =
+      o.run_id.empty() ? fmt::format("launch-{}-{}", getpid(),
+                                     std::chrono::duration_cast<std::chrono::milliseconds>(
+                                         std::chrono::system_clock::now().time_since_epoch())
+                                             .count() %
+                                         100000000)
+                       : o.run_id;
+  const std::string log_path =
+      o.log.empty() ? fmt::format("{}-{}.sqlite", sc.name, run_id) : o.log;
+  const fs::path bin = o.bin_dir.empty() ? selfDirectory() : fs::path(o.bin_dir);
+  const double timeout_s =
+      o.timeout_s > 0 ? o.timeout_s
+                      : (o.realtime > 0 ? 120.0 + 2.0 * sc.sim.end_time_s / o.realtime
+                                        : 120.0 + 30.0 * sc.sim.end_time_s);
+  std::map<std::string, std::string> vendor;
+  for (const std::string& n : kParticipants) vendor[n] = o.dds_of.count(n) ? o.dds_of.at(n) : o.dds;
+
+  std::atomic<bool>& stop = participant::installStopHandlers();
+  // The observer listens before anything is published (plans and events are transient-local
+  // anyway; states are volatile).
+  Observer observer(sc, {.vendor = bus::parseVendor(o.dds), .domain = o.domain, .run_id = run_id,
+                         .name = "launch"});
+  std::vector<std::unique_ptr<Process>> procs;
+  for (const std::string& n : kParticipants) {
+    if (!started(n)) continue;
+    std::vector<std::string> argv = {(bin / programName(n)).string(), "--scenario", o.scenario,
+                                     "--dds", vendor[n], "--domain", std::to_string(o.domain),
+                                     "--run-id", run_id};
+    if (o.realtime > 0) argv.insert(argv.end(), {"--realtime", fmt::format("{}", o.realtime)});
+    if (n == "logger") argv.insert(argv.end(), {"--log", log_path});
+    if (n == "plant") argv.push_back("--json");
+    procs.push_back(std::make_unique<Process>(n, argv));
+  }
+  Process* plant = procs.back().get();
+  fmt::print(stderr, "[launch] {} run {} on domain {}: {}\n", sc.name, run_id, o.domain,
+             [&] {
+               std::string s;
+               for (const auto& p : procs) s += fmt::format("{}{}={}", s.empty() ? "" : " ", p->name(), vendor[p->name()]);
+               return s;
+             }());
+
+  std::string failure;  // why the run was cut short, "" if it ended normally
+  bool interrupted = false;
+  std::optional<Clock::time_point> terminal_seen;
+  auto last_progress = Clock::now();
+  msg::Phase shown = msg::Phase::kInit;
+  while (true) {
+    for (auto& p : procs) p->pump(stderr);
+    observer.poll();
+    const Observations& ob = observer.observations();
+    if (ob.phase != shown) {
+      shown = ob.phase;
+      fmt::print(stderr, "[launch] t = {:.3f} s: {}{}\n", ob.sim_time_s, phaseName(ob.phase),
+                 ob.phase_reason.empty() ? "" : " (" + ob.phase_reason + ")");
+    }
+    if (Clock::now() - last_progress > std::chrono::seconds(5)) {
+      last_progress = Clock::now();
+      fmt::print(stderr, "[launch] t = {:.3f} s, step {}, {}\n", ob.sim_time_s, ob.last_step, phaseName(ob.phase));
+    }
+    if (!plant->running()) break;
+    bool dead = false;
+    for (auto& p : procs) {
+      if (p.get() != plant && !p->running() && p->exitCode() != 0) {
+        failure = fmt::format("{} exited with code {}{}", p->name(), p->exitCode(),
+                              p->lastErrorLine().empty() ? "" : ": " + p->lastErrorLine());
+        dead = true;
+        break;
+      }
+    }
+    if (dead) break;
+    if (stop.load()) {
+      interrupted = true;
+      failure = "interrupted";
+      break;
+    }
+    if (std::chrono::duration<double>(Clock::now() - t0).count() > timeout_s) {
+      failure = fmt::format("wall-clock limit of {:.0f} s reached (--timeout)", timeout_s);
+      break;
+    }
+    if (ob.terminal && !terminal_seen) terminal_seen = Clock::now();
+    if (terminal_seen && Clock::now() - *terminal_seen > std::chrono::seconds(15)) {
+      // The controller reached a terminal phase but the plant runs on (no END command).
+      fmt::print(stderr, "[launch] {} reached 15 s ago and the plant still runs: stopping it\n",
+                 phaseName(ob.phase));
+      plant->signal(SIGINT);
+      terminal_seen = Clock::now() + std::chrono::hours(1);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+
+  // Teardown: the plant first (if it still runs), then the others; the logger last so it drains.
+  const auto stopAll = [&](bool include_logger) {
+    for (auto& p : procs)
+      if ((include_logger || p->name() != "logger") && p->running()) p->signal(SIGINT);
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    while (Clock::now() < deadline) {
+      bool any = false;
+      for (auto& p : procs) {
+        p->pump(stderr);
+        if ((include_logger || p->name() != "logger") && p->running()) any = true;
+      }
+      observer.poll();
+      if (!any) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    for (auto& p : procs)
+      if ((include_logger || p->name() != "logger") && p->running()) {
+        fmt::print(stderr, "[launch] {} did not stop within 10 s: killed\n", p->name());
+        p->signal(SIGKILL);
+      }
+  };
+  if (plant->running()) plant->signal(SIGINT);
+  stopAll(false);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger takes the tail
+  stopAll(true);
+  for (auto& p : procs) {
+    p->running();
+    p->pump(stderr);
+  }
+  const auto drain_end = Clock::now() + std::chrono::milliseconds(200);
+  while (Clock::now() < drain_end) {
+    observer.poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  observer.computeMeasurements();
+  const Observations& ob = observer.observations();
+
+  const nlohmann::json plant_summary = lastJsonLine(plant->out());
+  nlohmann::json logger_summary = nullptr;
+  for (auto& p : procs)
+    if (p->name() == "logger") logger_summary = lastJsonLine(p->out());
+  if (failure.empty() && plant->exitCode() != 0)
+    failure = fmt::format("plant exited with code {}{}", plant->exitCode(),
+                          plant->lastErrorLine().empty() ? "" : ": " + plant->lastErrorLine());
+
+  std::string outcome;
+  std::string reason = failure;
+  if (!failure.empty()) {
+    outcome = "ABORTED";
+  } else if (ob.plant_safe) {
+    outcome = "SAFE";
+    reason = ob.plant_safe_reason;
+  } else if (ob.terminal) {
+    outcome = phaseName(ob.phase);
+    reason = ob.phase_reason;
+  } else {
+    outcome = "TIMEOUT";
+    reason = "the plant reached the end of the run without a terminal phase from the controller";
+  }
+
+  nlohmann::ordered_json j;
+  j["scenario"] = o.scenario;
+  j["outcome"] = outcome;
+  j["reason"] = reason;
+  nlohmann::ordered_json dds;
+  for (auto& p : procs) dds[p->name()] = vendor[p->name()];
+  j["dds"] = dds;
+  j["run_id"] = run_id;
+  j["domain"] = o.domain;
+  j["sim_time_s"] = plant_summary.is_object() ? plant_summary.value("sim_time_s", ob.sim_time_s) : ob.sim_time_s;
+  j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  j["steps"] = plant_summary.is_object() ? plant_summary.value("steps", ob.last_step + 1) : ob.last_step + 1;
+  j["capture_time_s"] = opt(ob.capture_time_s);
+  j["predicted_iem_kg"] = opt(ob.predicted_iem_kg);
+  j["predicted_fmax_n"] = opt(ob.predicted_fmax_n);
+  j["measured_fmax_n"] = opt(ob.measured_fmax_n);
+  j["contact_duration_s"] = opt(ob.contact_duration_s);
+  j["detumble_T_s"] = opt(ob.detumble_T_s);
+  j["detumble_time_s"] = (ob.capture_time_s && ob.stabilized_time_s)
+                             ? nlohmann::json(*ob.stabilized_time_s - *ob.capture_time_s)
+                             : nlohmann::json(nullptr);
+  j["max_abs_ee_torque_nm"] = ob.max_abs_ee_torque_nm;
+  j["max_base_rate_rad_s"] = ob.max_base_rate_rad_s;
+  j["max_ee_pos_err_m"] = ob.max_ee_pos_err_m;
+  j["max_ee_att_err"] = ob.max_ee_att_err;
+  j["final_target_rate_rad_s"] = ob.final_target_rate_rad_s;
+  j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
+  j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")
+                            ? logger_summary["samples_logged"] : nlohmann::json(nullptr);
+  j["samples_lost"] = logger_summary.is_object() && logger_summary.contains("samples_lost")
+                          ? logger_summary["samples_lost"] : nlohmann::json(nullptr);
+  j["state_digest"] = plant_summary.is_object() ? plant_summary.value("state_digest", "") : "";
+  nlohmann::ordered_json codes;
+  for (auto& p : procs) codes[p->name()] = p->exitCode();
+  j["exit_codes"] = codes;
+
+  if (o.json) {
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      std::printf("%-24s %s\n", it.key().c_str(),
+                  it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
+  }
+  std::fflush(stdout);
+  if (interrupted) return 130;
+  return outcome == "STABILIZED" ? 0 : 1;
+}
+
+}  // namespace grapple::launch

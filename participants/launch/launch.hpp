@@ -1,0 +1,38 @@
+// grapple-launch as a library (style.md 3): starts every participant as its own process,
+// supervises them, watches the mission on the bus and prints the summary (mission.md
+// "Command line", "Mission summary JSON"). docs/launch.md has the sequence.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace grapple::launch {
+
+// Participant names, in start order (the plant last: it steps once the others listen).
+inline const std::vector<std::string> kParticipants = {"logger", "detumbler", "capture-planner",
+                                                       "controller", "plant"};
+
+struct LaunchOptions {
+  std::string scenario;
+  std::string dds = "cyclonedds";              // every participant's vendor ...
+  std::map<std::string, std::string> dds_of;   // ... unless named here (--dds-of NAME=V,...)
+  int domain = 0;
+  std::string run_id;      // empty: launch-<pid>-<time>
+  std::string log;         // empty: <scenario name>-<run id>.sqlite in the working directory
+  double realtime = 0.0;   // 0: lockstep
+  bool json = false;
+  std::string bin_dir;     // empty: the directory of the grapple-launch executable
+  double timeout_s = 0.0;  // wall-clock limit; 0: 120 s + 30 x sim.end_time_s (lockstep) or the paced time
+  std::vector<std::string> without;  // participants not started (debugging)
+};
+
+// Parses "plant=fastdds,logger=cyclonedds"; throws std::invalid_argument naming the bad entry.
+std::map<std::string, std::string> parseDdsOf(const std::string& text);
+
+// Runs the mission; prints progress on stderr and the summary on stdout (one JSON object on the
+// last line with json). Returns the exit code: 0 only on STABILIZED, 130 when interrupted,
+// else 1. Throws std::invalid_argument / std::runtime_error on set-up errors.
+int run(const LaunchOptions& options);
+
+}  // namespace grapple::launch

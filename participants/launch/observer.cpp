@@ -1,0 +1,148 @@
+#include "observer.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "grapple/control/coordination.hpp"
+#include "grapple/control/types.hpp"
+#include "grapple/detumble/from_scenario.hpp"
+#include "grapple/participant/convert.hpp"
+
+namespace grapple::launch {
+
+using participant::quat;
+using participant::vec;
+
+Observer::Observer(const scenario::Scenario& scenario, const bus::ParticipantOptions& options)
+    : sc_(scenario) {
+  participant_ = bus::Participant::open(options);
+  robot_r_ = participant_->createReader(bus::kRobotState);
+  target_r_ = participant_->createReader(bus::kTargetState);
+  contact_r_ = participant_->createReader(bus::kContactEvent);
+  capture_r_ = participant_->createReader(bus::kCaptureEvent);
+  capture_plan_r_ = participant_->createReader(bus::kCapturePlan);
+  detumble_plan_r_ = participant_->createReader(bus::kDetumblePlan);
+  status_r_ = participant_->createReader(bus::kMissionStatus);
+}
+
+void Observer::onRobotState(const msg::RobotState& s) {
+  if (!obs_.capture_time_s || s.header.sim_time_s < *obs_.capture_time_s) return;
+  obs_.max_base_rate_rad_s = std::max(obs_.max_base_rate_rad_s, vec(s.base_twist_I.angular_rad_s).norm());
+  if (!path_ || !grasp_ || !obs_.detumble_start_s) return;
+  if (s.header.sim_time_s < *obs_.detumble_start_s) return;
+  if (obs_.stabilized_time_s && s.header.sim_time_s > *obs_.stabilized_time_s) return;
+  const control::EndEffectorReference ref =
+      control::endEffectorReference(*path_, *grasp_, s.header.sim_time_s - *obs_.detumble_start_s);
+  const Eigen::Vector3d p = vec(s.ee_pose_I.position_m);
+  const Eigen::Quaterniond q = quat(s.ee_pose_I.orientation);
+  obs_.max_ee_pos_err_m = std::max(obs_.max_ee_pos_err_m, (ref.p_E_I_m - p).norm());
+  obs_.max_ee_att_err =
+      std::max(obs_.max_ee_att_err, control::quaternionErrorVector(ref.q_IE, q).norm());
+}
+
+void Observer::onTargetState(const msg::TargetState& s) {
+  if (!obs_.capture_time_s || s.header.sim_time_s < *obs_.capture_time_s) return;
+  for (int i = 0; i < 3; ++i)
+    obs_.max_abs_ee_torque_nm[static_cast<std::size_t>(i)] =
+        std::max(obs_.max_abs_ee_torque_nm[static_cast<std::size_t>(i)],
+                 std::abs(s.euler_torque_T_Nm[static_cast<std::size_t>(i)]));
+}
+
+bool Observer::poll() {
+  bool changed = false;
+  const auto now = std::chrono::nanoseconds(0);
+  // Events and plans first: the states after them are judged against them.
+  msg::CapturePlan cp;
+  while (capture_plan_r_->take(cp, now)) {
+    if (!obs_.capture_time_s) {  // the plan the approach flew (the last one before the latch)
+      obs_.predicted_iem_kg = cp.predicted_iem_kg;
+      obs_.predicted_fmax_n = cp.predicted_fmax_N;
+    }
+  }
+  msg::ContactEvent ce;
+  while (contact_r_->take(ce, now)) {
+    if (ce.contact_id != 1) continue;  // the first touch is the capture impact
+    obs_.measured_fmax_n = std::max(obs_.measured_fmax_n.value_or(0.0), ce.peak_force_N);
+    obs_.contact_duration_s = std::max(obs_.contact_duration_s.value_or(0.0), ce.duration_s);
+  }
+  msg::CaptureEvent cap;
+  while (capture_r_->take(cap, now)) {
+    if (obs_.capture_time_s) continue;
+    obs_.capture_time_s = cap.capture_time_s;
+    const std::shared_ptr<const model::Model>& model = sc_.robot.model;
+    const model::State at_latch = participant::robotStateFromMsg(*model, cap.robot);
+    const Eigen::Quaterniond q_IT = quat(cap.target.pose_I.orientation);
+    grasp_ = detumble::graspFromRobot(*model, sc_.robot.endEffector(), at_latch,
+                                      vec(cap.target.pose_I.position_m),
+                                      detumble::eulerZyxFromQuaternion(q_IT));
+    changed = true;
+  }
+  msg::DetumblePlan dp;
+  while (detumble_plan_r_->take(dp, now)) {
+    const int m = static_cast<int>(dp.degree);
+    if (m < detumble::kMinDegree || m > detumble::kMaxDegree ||
+        dp.control_points_rad.size() != static_cast<std::size_t>(3 * (m + 1)))
+      continue;
+    detumble::BezierPath path;
+    path.degree = m;
+    path.duration_s = dp.T_s;
+    path.control_points.resize(3, m + 1);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j <= m; ++j)
+        path.control_points(i, j) = dp.control_points_rad[static_cast<std::size_t>(i * (m + 1) + j)];
+    path_ = path;
+    obs_.detumble_T_s = dp.T_s;
+    obs_.detumble_start_s = dp.start_time_s;
+    changed = true;
+  }
+  msg::MissionStatus st;
+  while (status_r_->take(st, now)) {
+    if (st.header.writer_id.rfind("plant", 0) == 0) {
+      if (st.phase == msg::Phase::kSafe && !obs_.plant_safe) {
+        obs_.plant_safe = true;
+        obs_.plant_safe_reason = st.reason;
+        changed = true;
+      }
+      continue;
+    }
+    if (st.phase != obs_.phase) changed = true;
+    obs_.phase = st.phase;
+    obs_.phase_reason = st.reason;
+    if (st.phase == msg::Phase::kStabilized && !obs_.stabilized_time_s)
+      obs_.stabilized_time_s = st.header.sim_time_s;
+    if ((st.phase == msg::Phase::kStabilized || st.phase == msg::Phase::kAborted ||
+         st.phase == msg::Phase::kTimeout || st.phase == msg::Phase::kSafe) &&
+        !obs_.terminal) {
+      obs_.terminal = true;
+      obs_.terminal_time_s = st.header.sim_time_s;
+    }
+  }
+  msg::TargetState ts;
+  while (target_r_->take(ts, now)) {
+    // Per writer in order; the plant re-sends step 0 until a command arrives: keep it once.
+    if (target_states_.empty() || ts.header.step > target_states_.back().header.step)
+      target_states_.push_back(ts);
+  }
+  msg::RobotState rs;
+  while (robot_r_->take(rs, now)) {
+    if (robot_states_.empty() || rs.header.step > robot_states_.back().header.step) {
+      obs_.last_step = rs.header.step;
+      obs_.sim_time_s = rs.header.sim_time_s;
+      robot_states_.push_back(rs);
+    }
+  }
+  return changed;
+}
+
+void Observer::computeMeasurements() {
+  obs_.max_abs_ee_torque_nm = {};
+  obs_.max_base_rate_rad_s = obs_.max_ee_pos_err_m = obs_.max_ee_att_err = 0.0;
+  for (const msg::RobotState& s : robot_states_) onRobotState(s);
+  for (const msg::TargetState& s : target_states_) onTargetState(s);
+  if (!target_states_.empty())
+    obs_.final_target_rate_rad_s = vec(target_states_.back().twist_I.angular_rad_s).norm();
+}
+
+}  // namespace grapple::launch

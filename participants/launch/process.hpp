@@ -1,0 +1,46 @@
+// A participant process started by grapple-launch: its stdout kept whole (the summary JSON line
+// is read from it), its stderr forwarded line by line with a "[name] " prefix (the last line is
+// kept as the reason when it fails).
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace grapple::launch {
+
+class Process {
+ public:
+  // Starts argv[0] (a path) with argv. Throws std::runtime_error naming the program when it
+  // cannot be started (missing, not executable).
+  Process(std::string name, std::vector<std::string> argv);
+  ~Process();  // a still-running child is killed (SIGKILL) and reaped
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  const std::string& name() const { return name_; }
+  pid_t pid() const { return pid_; }
+  // Reaps the child if it has exited (non-blocking).
+  bool running();
+  // Exit code once !running(): the code, or 128 + signal number.
+  int exitCode() const { return exit_code_; }
+  void signal(int sig);
+  // Reads what the child has written so far (non-blocking); stderr lines go to `forward`.
+  void pump(std::FILE* forward);
+  const std::string& out() const { return out_; }
+  const std::string& lastErrorLine() const { return last_err_; }
+  std::string commandLine() const;
+
+ private:
+  std::string name_;
+  std::vector<std::string> argv_;
+  pid_t pid_ = -1;
+  int out_fd_ = -1, err_fd_ = -1;
+  bool exited_ = false;
+  int exit_code_ = -1;
+  std::string out_, err_partial_, last_err_;
+};
+
+}  // namespace grapple::launch

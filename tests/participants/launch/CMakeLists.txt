@@ -1,0 +1,8 @@
+if(TARGET grapple-launch)
+  grapple_test(grapple_launch_test
+    SOURCES launch_test.cpp
+    DEPS grapple_launch nlohmann_json::nlohmann_json grapple_test_support
+    TIMEOUT 120
+    LABELS bus)
+  add_dependencies(grapple_launch_test grapple-launch grapple-plant grapple-capture-planner grapple-detumbler)
+endif()
