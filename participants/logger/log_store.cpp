@@ -1,0 +1,351 @@
+#include "log_store.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace grapple::logger_node {
+namespace {
+
+// Tables, index and views (docs/logger.md). Views read the JSON payload with json_extract so
+// the frequent fields are columns for sqlite3 and pandas without a copy in every row.
+constexpr const char* kSchema = R"sql(
+CREATE TABLE run (
+  run_id TEXT NOT NULL,
+  vendor TEXT NOT NULL,
+  domain INTEGER NOT NULL,
+  scenario TEXT,
+  topics TEXT NOT NULL,
+  grapple_version TEXT NOT NULL,
+  host TEXT NOT NULL,
+  pid INTEGER NOT NULL,
+  schema_version INTEGER NOT NULL,
+  start_wall_time REAL NOT NULL,
+  end_wall_time REAL,
+  stop_reason TEXT,
+  clean_shutdown INTEGER NOT NULL DEFAULT 0,
+  samples_logged INTEGER,
+  samples_lost INTEGER
+);
+CREATE TABLE samples (
+  id INTEGER PRIMARY KEY,
+  topic TEXT NOT NULL,
+  writer_id TEXT NOT NULL,
+  step INTEGER NOT NULL,
+  sim_time_s REAL NOT NULL,
+  seq INTEGER NOT NULL,
+  receive_wall_time REAL NOT NULL,
+  payload TEXT NOT NULL
+);
+CREATE INDEX samples_topic_step ON samples(topic, step);
+CREATE TABLE seq_gaps (
+  topic TEXT NOT NULL,
+  writer_id TEXT NOT NULL,
+  after_seq INTEGER NOT NULL,
+  next_seq INTEGER NOT NULL,
+  lost INTEGER NOT NULL,
+  receive_wall_time REAL NOT NULL
+);
+CREATE TABLE topic_stats (
+  topic TEXT PRIMARY KEY,
+  logged INTEGER NOT NULL,
+  lost INTEGER NOT NULL,
+  missed_at_start INTEGER NOT NULL,
+  duplicates INTEGER NOT NULL,
+  restarts INTEGER NOT NULL,
+  writers INTEGER NOT NULL
+);
+CREATE VIEW clock AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.dt_s') AS dt_s,
+  json_extract(payload, '$.mode') AS mode,
+  json_extract(payload, '$.wall_time_s') AS wall_time_s
+  FROM samples WHERE topic = 'grapple/clock';
+CREATE VIEW robot_state AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.base_twist_I.angular_rad_s[0]') AS base_wx_rad_s,
+  json_extract(payload, '$.base_twist_I.angular_rad_s[1]') AS base_wy_rad_s,
+  json_extract(payload, '$.base_twist_I.angular_rad_s[2]') AS base_wz_rad_s,
+  json_extract(payload, '$.ee_pose_I.position_m[0]') AS ee_x_m,
+  json_extract(payload, '$.ee_pose_I.position_m[1]') AS ee_y_m,
+  json_extract(payload, '$.ee_pose_I.position_m[2]') AS ee_z_m,
+  json_extract(payload, '$.q_rad') AS q_rad,
+  payload
+  FROM samples WHERE topic = 'grapple/robot_state';
+CREATE VIEW target_state AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.twist_I.angular_rad_s[0]') AS wx_rad_s,
+  json_extract(payload, '$.twist_I.angular_rad_s[1]') AS wy_rad_s,
+  json_extract(payload, '$.twist_I.angular_rad_s[2]') AS wz_rad_s,
+  json_extract(payload, '$.latched') AS latched,
+  payload
+  FROM samples WHERE topic = 'grapple/target_state';
+CREATE VIEW actuator_command AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.mode') AS mode,
+  json_extract(payload, '$.base_torque_I_Nm') AS base_torque_I_Nm,
+  json_extract(payload, '$.joint_torque_Nm') AS joint_torque_Nm,
+  json_extract(payload, '$.capture_plan_id') AS capture_plan_id,
+  json_extract(payload, '$.detumble_plan_id') AS detumble_plan_id
+  FROM samples WHERE topic = 'grapple/actuator_command';
+CREATE VIEW contact_event AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.contact_id') AS contact_id,
+  json_extract(payload, '$.in_contact') AS in_contact,
+  json_extract(payload, '$.force_N') AS force_N,
+  json_extract(payload, '$.peak_force_N') AS peak_force_N,
+  json_extract(payload, '$.duration_s') AS duration_s
+  FROM samples WHERE topic = 'grapple/contact_event';
+CREATE VIEW capture_event AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.capture_id') AS capture_id,
+  json_extract(payload, '$.capture_time_s') AS capture_time_s,
+  payload
+  FROM samples WHERE topic = 'grapple/capture_event';
+CREATE VIEW capture_plan AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.plan_id') AS plan_id,
+  json_extract(payload, '$.capture_time_s') AS capture_time_s,
+  json_extract(payload, '$.predicted_iem_kg') AS predicted_iem_kg,
+  json_extract(payload, '$.predicted_fmax_N') AS predicted_fmax_N,
+  payload
+  FROM samples WHERE topic = 'grapple/capture_plan';
+CREATE VIEW detumble_plan AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.plan_id') AS plan_id,
+  json_extract(payload, '$.capture_id') AS capture_id,
+  json_extract(payload, '$.T_s') AS T_s,
+  json_extract(payload, '$.cost') AS cost,
+  payload
+  FROM samples WHERE topic = 'grapple/detumble_plan';
+CREATE VIEW mission_status AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.phase') AS phase,
+  json_extract(payload, '$.reason') AS reason,
+  json_extract(payload, '$.target_rate_rad_s') AS target_rate_rad_s,
+  json_extract(payload, '$.base_rate_rad_s') AS base_rate_rad_s
+  FROM samples WHERE topic = 'grapple/mission_status';
+)sql";
+
+constexpr const char* kInsert =
+    "INSERT INTO samples (topic, writer_id, step, sim_time_s, seq, receive_wall_time, payload) "
+    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)";
+constexpr const char* kInsertGap =
+    "INSERT INTO seq_gaps (topic, writer_id, after_seq, next_seq, lost, receive_wall_time) "
+    "VALUES (?1, ?2, ?3, ?4, ?5, ?6)";
+
+std::string inQuotes(const std::string& path) { return "'" + path + "'"; }
+
+// The checks that give a clear message before SQLite's generic "unable to open database file".
+void checkPath(const std::string& path, bool overwrite) {
+  namespace fs = std::filesystem;
+  if (path.empty()) throw LogError("log file: empty path");
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) {
+    throw LogError("cannot create log file " + inQuotes(path) + ": directory " + inQuotes(dir.string()) +
+                   " does not exist");
+  }
+  if (!fs::is_directory(dir, ec)) {
+    throw LogError("cannot create log file " + inQuotes(path) + ": " + inQuotes(dir.string()) +
+                   " is not a directory");
+  }
+  if (fs::is_directory(p, ec)) {
+    throw LogError("cannot create log file " + inQuotes(path) + ": it is a directory");
+  }
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    throw LogError("cannot create log file " + inQuotes(path) + ": directory " + inQuotes(dir.string()) +
+                   " is not writable (" + std::strerror(errno) + ")");
+  }
+  if (fs::exists(p, ec)) {
+    if (!overwrite) {
+      throw LogError("log file " + inQuotes(path) + " already exists (pass --overwrite to replace it)");
+    }
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+      const fs::path f(path + suffix);
+      if (fs::exists(f, ec) && !fs::remove(f, ec)) {
+        throw LogError("cannot replace log file " + inQuotes(f.string()) + ": " + ec.message());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+LogStore::LogStore(const std::string& path, const RunInfo& run, const StoreOptions& options)
+    : path_(path), options_(options) {
+  checkPath(path, options.overwrite);
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK) {
+    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw LogError("cannot create log file " + inQuotes(path) + ": " + why);
+  }
+  try {
+    exec("PRAGMA journal_mode=WAL");
+    exec("PRAGMA synchronous=NORMAL");
+    exec("BEGIN");
+    exec(kSchema);
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(db_,
+                           "INSERT INTO run (run_id, vendor, domain, scenario, topics, grapple_version, "
+                           "host, pid, schema_version, start_wall_time) VALUES (?,?,?,?,?,?,?,?,?,?)",
+                           -1, &st, nullptr) != SQLITE_OK) {
+      fail("prepare run row");
+    }
+    sqlite3_bind_text(st, 1, run.run_id.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, run.vendor.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int(st, 3, run.domain);
+    if (run.scenario.empty()) {
+      sqlite3_bind_null(st, 4);
+    } else {
+      sqlite3_bind_text(st, 4, run.scenario.c_str(), -1, SQLITE_TRANSIENT);
+    }
+    sqlite3_bind_text(st, 5, run.topics.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 6, run.grapple_version.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 7, run.host.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int64(st, 8, run.pid);
+    sqlite3_bind_int(st, 9, kSchemaVersion);
+    sqlite3_bind_double(st, 10, run.start_wall_time);
+    const int rc = sqlite3_step(st);
+    sqlite3_finalize(st);
+    if (rc != SQLITE_DONE) fail("write run row");
+    exec("COMMIT");
+    if (sqlite3_prepare_v2(db_, kInsert, -1, &insert_, nullptr) != SQLITE_OK) fail("prepare insert");
+    if (sqlite3_prepare_v2(db_, kInsertGap, -1, &gap_, nullptr) != SQLITE_OK) fail("prepare gap insert");
+  } catch (...) {
+    sqlite3_finalize(insert_);
+    sqlite3_finalize(gap_);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+LogStore::~LogStore() {
+  if (db_ == nullptr) return;
+  if (in_batch_) sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
+  sqlite3_finalize(insert_);
+  sqlite3_finalize(gap_);
+  sqlite3_close(db_);
+}
+
+void LogStore::fail(std::string_view what) const {
+  throw LogError("log file " + inQuotes(path_) + ": " + std::string(what) + ": " +
+                 (db_ ? sqlite3_errmsg(db_) : "closed"));
+}
+
+void LogStore::exec(const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string why = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw LogError("log file " + inQuotes(path_) + ": " + why);
+  }
+}
+
+void LogStore::begin(double now_s) {
+  if (in_batch_) return;
+  exec("BEGIN");
+  in_batch_ = true;
+  batch_start_s_ = now_s;
+}
+
+void LogStore::append(std::string_view topic, const msg::Header& h, double receive_wall_time,
+                      std::string_view payload, double now_s) {
+  begin(now_s);
+  // SQLITE_STATIC: the statement is stepped and reset before the caller's buffers change.
+  sqlite3_bind_text(insert_, 1, topic.data(), static_cast<int>(topic.size()), SQLITE_STATIC);
+  sqlite3_bind_text(insert_, 2, h.writer_id.data(), static_cast<int>(h.writer_id.size()), SQLITE_STATIC);
+  sqlite3_bind_int64(insert_, 3, static_cast<sqlite3_int64>(h.step));
+  sqlite3_bind_double(insert_, 4, h.sim_time_s);
+  sqlite3_bind_int64(insert_, 5, static_cast<sqlite3_int64>(h.seq));
+  sqlite3_bind_double(insert_, 6, receive_wall_time);
+  sqlite3_bind_text(insert_, 7, payload.data(), static_cast<int>(payload.size()), SQLITE_STATIC);
+  const int rc = sqlite3_step(insert_);
+  sqlite3_reset(insert_);
+  if (rc != SQLITE_DONE) fail("insert sample");
+  ++pending_;
+  if (pending_ >= options_.batch_rows) flush();
+}
+
+void LogStore::recordGap(std::string_view topic, std::string_view writer_id, std::uint64_t after_seq,
+                         std::uint64_t next_seq, double receive_wall_time, double now_s) {
+  begin(now_s);
+  sqlite3_bind_text(gap_, 1, topic.data(), static_cast<int>(topic.size()), SQLITE_STATIC);
+  sqlite3_bind_text(gap_, 2, writer_id.data(), static_cast<int>(writer_id.size()), SQLITE_STATIC);
+  sqlite3_bind_int64(gap_, 3, static_cast<sqlite3_int64>(after_seq));
+  sqlite3_bind_int64(gap_, 4, static_cast<sqlite3_int64>(next_seq));
+  sqlite3_bind_int64(gap_, 5, static_cast<sqlite3_int64>(next_seq - after_seq - 1));
+  sqlite3_bind_double(gap_, 6, receive_wall_time);
+  const int rc = sqlite3_step(gap_);
+  sqlite3_reset(gap_);
+  if (rc != SQLITE_DONE) fail("insert seq gap");
+}
+
+bool LogStore::flushIfDue(double now_s) {
+  if (!in_batch_) return false;
+  if (pending_ < options_.batch_rows && now_s - batch_start_s_ < options_.batch_s) return false;
+  flush();
+  return true;
+}
+
+void LogStore::flush() {
+  if (!in_batch_) return;
+  exec("COMMIT");
+  in_batch_ = false;
+  committed_ += pending_;
+  pending_ = 0;
+  ++commits_;
+}
+
+void LogStore::close(const RunEnd& end) {
+  if (db_ == nullptr) return;
+  flush();
+  exec("BEGIN");
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v2(db_,
+                         "INSERT OR REPLACE INTO topic_stats (topic, logged, lost, missed_at_start, "
+                         "duplicates, restarts, writers) VALUES (?,?,?,?,?,?,?)",
+                         -1, &st, nullptr) != SQLITE_OK) {
+    fail("prepare topic_stats");
+  }
+  std::uint64_t logged = 0, lost = 0;
+  for (const TopicStats& t : end.topics) {
+    sqlite3_bind_text(st, 1, t.topic.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int64(st, 2, static_cast<sqlite3_int64>(t.logged));
+    sqlite3_bind_int64(st, 3, static_cast<sqlite3_int64>(t.lost));
+    sqlite3_bind_int64(st, 4, static_cast<sqlite3_int64>(t.missed_at_start));
+    sqlite3_bind_int64(st, 5, static_cast<sqlite3_int64>(t.duplicates));
+    sqlite3_bind_int64(st, 6, static_cast<sqlite3_int64>(t.restarts));
+    sqlite3_bind_int64(st, 7, static_cast<sqlite3_int64>(t.writers));
+    const int rc = sqlite3_step(st);
+    sqlite3_reset(st);
+    if (rc != SQLITE_DONE) {
+      sqlite3_finalize(st);
+      fail("write topic_stats");
+    }
+    logged += t.logged;
+    lost += t.lost;
+  }
+  sqlite3_finalize(st);
+  if (sqlite3_prepare_v2(db_,
+                         "UPDATE run SET end_wall_time = ?, stop_reason = ?, clean_shutdown = 1, "
+                         "samples_logged = ?, samples_lost = ?",
+                         -1, &st, nullptr) != SQLITE_OK) {
+    fail("prepare run end");
+  }
+  sqlite3_bind_double(st, 1, end.end_wall_time);
+  sqlite3_bind_text(st, 2, end.stop_reason.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_int64(st, 3, static_cast<sqlite3_int64>(logged));
+  sqlite3_bind_int64(st, 4, static_cast<sqlite3_int64>(lost));
+  const int rc = sqlite3_step(st);
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) fail("write run end");
+  exec("COMMIT");
+  sqlite3_finalize(insert_);
+  sqlite3_finalize(gap_);
+  insert_ = gap_ = nullptr;
+  // The last connection closing checkpoints the WAL into the file and removes -wal/-shm.
+  if (sqlite3_close(db_) != SQLITE_OK) fail("close");
+  db_ = nullptr;
+}
+
+}  // namespace grapple::logger_node

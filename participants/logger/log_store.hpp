@@ -1,0 +1,114 @@
+// The logger's SQLite file (docs/logger.md has the schema and example queries). No DDS here:
+// rows in, batched transactions out, so it is tested and benchmarked without a bus.
+//
+// Durability: WAL journal, synchronous=NORMAL. Rows are inserted into an open transaction that
+// is committed every `batch_rows` rows or `batch_s` seconds, whichever comes first. A committed
+// batch survives a crash of the logger (SIGKILL, abort); a crash loses at most the open batch,
+// i.e. at most min(batch_rows rows, batch_s seconds of traffic). A power loss may also lose the
+// last committed batches (synchronous=NORMAL does not fsync every commit in WAL mode).
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "grapple/bus/messages.hpp"
+
+namespace grapple::logger_node {
+
+// Bad log path, SQLite failure: the message names the file.
+class LogError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The `run` table's row, written at open and completed at close.
+struct RunInfo {
+  std::string run_id;
+  std::string vendor;
+  int domain = 0;
+  std::string scenario;          // path as given, "" when none
+  std::string topics;            // comma-separated full names the logger subscribed to
+  std::string grapple_version;
+  std::string host;
+  std::int64_t pid = 0;
+  double start_wall_time = 0.0;  // Unix time [s]
+};
+
+struct StoreOptions {
+  std::size_t batch_rows = 1000;  // commit after this many rows ...
+  double batch_s = 0.1;           // ... or when the open batch is this old [s]
+  bool overwrite = false;         // replace an existing file (else it is an error)
+};
+
+// Per-topic counts written to `topic_stats` at close.
+struct TopicStats {
+  std::string topic;
+  std::uint64_t logged = 0;           // rows in `samples`
+  std::uint64_t lost = 0;             // seq gaps between received samples, per writer
+  std::uint64_t missed_at_start = 0;  // first seq seen per writer (samples sent before we joined)
+  std::uint64_t duplicates = 0;       // re-sent samples (seq already seen), not logged again
+  std::uint64_t restarts = 0;         // a writer's seq went back to 0
+  std::uint64_t writers = 0;          // distinct writer ids
+};
+
+struct RunEnd {
+  double end_wall_time = 0.0;  // Unix time [s]
+  std::string stop_reason;     // "signal" | "terminal" | "timeout"
+  std::vector<TopicStats> topics;
+};
+
+class LogStore {
+ public:
+  // Checks the path (parent directory exists and is writable; an existing file needs
+  // `overwrite`), creates the file, the schema and the run row. Throws LogError naming the path.
+  LogStore(const std::string& path, const RunInfo& run, const StoreOptions& options);
+  ~LogStore();  // closes without RunEnd if close() was not called (rows of the open batch kept)
+  LogStore(const LogStore&) = delete;
+  LogStore& operator=(const LogStore&) = delete;
+
+  // Adds one sample to the open batch (opens one if none). `payload` is the sample's JSON.
+  // [no alloc: the prepared statement binds the caller's buffers] Throws LogError.
+  void append(std::string_view topic, const msg::Header& header, double receive_wall_time,
+              std::string_view payload, double now_s);
+  // One row of `seq_gaps`: `lost` samples between after_seq and next_seq.
+  void recordGap(std::string_view topic, std::string_view writer_id, std::uint64_t after_seq,
+                 std::uint64_t next_seq, double receive_wall_time, double now_s);
+  // Commits the open batch if it is full or older than batch_s at monotonic time now_s.
+  // Returns true if it committed.
+  bool flushIfDue(double now_s);
+  // Commits the open batch, if any.
+  void flush();
+  // flush, topic_stats, the run row's end fields, checkpoint, close. Idempotent.
+  void close(const RunEnd& end);
+
+  const std::string& path() const { return path_; }
+  std::uint64_t rowsCommitted() const { return committed_; }
+  std::uint64_t rowsPending() const { return pending_; }
+  std::uint64_t commits() const { return commits_; }
+
+ private:
+  void exec(const char* sql);
+  void begin(double now_s);
+  [[noreturn]] void fail(std::string_view what) const;
+
+  std::string path_;
+  StoreOptions options_;
+  sqlite3* db_ = nullptr;
+  sqlite3_stmt* insert_ = nullptr;
+  sqlite3_stmt* gap_ = nullptr;
+  bool in_batch_ = false;
+  double batch_start_s_ = 0.0;
+  std::uint64_t pending_ = 0;
+  std::uint64_t committed_ = 0;
+  std::uint64_t commits_ = 0;
+};
+
+// The schema version stored in run.schema_version (bump on an incompatible change).
+inline constexpr int kSchemaVersion = 1;
+
+}  // namespace grapple::logger_node

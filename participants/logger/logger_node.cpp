@@ -1,0 +1,250 @@
+#include "logger_node.hpp"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+#include <thread>
+#include <type_traits>
+
+#include "grapple/monitor/topic_table.hpp"
+#include "seq_tracker.hpp"
+
+#ifndef GRAPPLE_VERSION
+#define GRAPPLE_VERSION "unknown"
+#endif
+
+namespace grapple::logger_node {
+namespace {
+
+using Json = monitor::Json;
+
+double monotonicS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+double unixS() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+double cpuS() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Samples taken per topic per pass, so one busy topic cannot starve the others' readers.
+constexpr int kPerPass = 256;
+
+// One topic: its reader, the reused sample and JSON buffer, and its seq accounting.
+class TopicSink {
+ public:
+  virtual ~TopicSink() = default;
+  // Takes up to `max` samples into the store. Returns how many were taken.
+  virtual int drain(LogStore& store, int max) = 0;
+  virtual std::string_view name() const = 0;
+  std::uint64_t logged = 0;
+  SeqTracker seq;
+  // Set by the mission_status sink on a terminal phase.
+  bool terminal = false;
+  msg::Phase terminal_phase = msg::Phase::kInit;
+};
+
+template <class T>
+class TypedSink final : public TopicSink {
+ public:
+  TypedSink(bus::Participant& p, const bus::Topic<T>& topic)
+      : topic_(topic), reader_(p.createReader(topic)) {}
+
+  int drain(LogStore& store, int max) override {
+    int n = 0;
+    while (n < max && reader_->take(sample_, std::chrono::nanoseconds(0))) {
+      ++n;
+      const double wall = unixS();
+      const double now = monotonicS();
+      const SeqResult r = seq.observe(sample_.header.writer_id, sample_.header.seq);
+      if (r.verdict == SeqVerdict::kDuplicate) continue;
+      if (r.verdict == SeqVerdict::kGap) {
+        store.recordGap(topic_.name, sample_.header.writer_id, r.previous, sample_.header.seq, wall, now);
+      }
+      payload_ = monitor::toJson(sample_).dump();
+      store.append(topic_.name, sample_.header, wall, payload_, now);
+      ++logged;
+      if constexpr (std::is_same_v<T, msg::MissionStatus>) {
+        if (!terminal && isTerminal(sample_.phase)) {
+          terminal = true;
+          terminal_phase = sample_.phase;
+        }
+      }
+    }
+    return n;
+  }
+  std::string_view name() const override { return topic_.name; }
+
+ private:
+  bus::Topic<T> topic_;
+  std::unique_ptr<bus::Reader<T>> reader_;
+  T sample_{};
+  std::string payload_;
+};
+
+std::string hostName() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
+}
+
+}  // namespace
+
+std::string defaultLogPath(const std::string& run_id) {
+  if (!run_id.empty()) return "grapple-" + run_id + ".sqlite";
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", &tm);
+  return std::string("grapple-") + buf + ".sqlite";
+}
+
+bool isTerminal(msg::Phase p) {
+  return p == msg::Phase::kStabilized || p == msg::Phase::kAborted || p == msg::Phase::kSafe ||
+         p == msg::Phase::kTimeout;
+}
+
+Json summaryJson(const RunSummary& s) {
+  Json topics = Json::object();
+  for (const TopicStats& t : s.topics) {
+    topics[t.topic] = Json{{"logged", t.logged},         {"lost", t.lost},
+                           {"missed_at_start", t.missed_at_start}, {"duplicates", t.duplicates},
+                           {"restarts", t.restarts},     {"writers", t.writers}};
+  }
+  Json j{{"log", s.log},
+         {"samples_logged", s.samples_logged},
+         {"samples_lost", s.samples_lost},
+         {"stop_reason", s.stop_reason}};
+  if (!s.terminal_phase.empty()) j["terminal_phase"] = s.terminal_phase;
+  j["wall_time_s"] = s.wall_time_s;
+  j["cpu_time_s"] = s.cpu_time_s;
+  j["commits"] = s.commits;
+  j["topics"] = std::move(topics);
+  return j;
+}
+
+RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
+  const double start_mono = monotonicS();
+  const double start_cpu = cpuS();
+
+  // Which topics: all, or the --topics subset (validated before anything is opened).
+  std::vector<const monitor::TopicEntry*> entries;
+  if (o.topics.empty()) {
+    for (const monitor::TopicEntry& e : monitor::topicTable()) entries.push_back(&e);
+  } else {
+    for (const monitor::TopicEntry& e : monitor::topicTable()) {
+      for (const std::string& name : o.topics) {
+        if (&monitor::resolveTopic(name) == &e) {
+          entries.push_back(&e);
+          break;
+        }
+      }
+    }
+  }
+  std::string topic_list;
+  for (const monitor::TopicEntry* e : entries) topic_list += (topic_list.empty() ? "" : ",") + std::string(e->name);
+
+  RunSummary summary;
+  summary.log = o.log.empty() ? defaultLogPath(o.run_id) : o.log;
+  RunInfo info;
+  info.run_id = o.run_id;
+  info.vendor = std::string(bus::vendorName(o.vendor));
+  info.domain = o.domain;
+  info.scenario = o.scenario;
+  info.topics = topic_list;
+  info.grapple_version = GRAPPLE_VERSION;
+  info.host = hostName();
+  info.pid = getpid();
+  info.start_wall_time = unixS();
+  LogStore store(summary.log, info, o.store);  // before DDS: a bad path fails fast
+
+  bus::ParticipantOptions po;
+  po.vendor = o.vendor;
+  po.domain = o.domain;
+  po.run_id = o.run_id;
+  po.name = "logger";
+  const std::unique_ptr<bus::Participant> participant = bus::Participant::open(po);
+  std::vector<std::unique_ptr<TopicSink>> sinks;
+  for (const monitor::TopicEntry* e : entries) {
+    monitor::visitTopic(*e, [&](const auto& topic) {
+      using T = typename std::decay_t<decltype(topic)>::Message;
+      sinks.push_back(std::make_unique<TypedSink<T>>(*participant, topic));
+    });
+  }
+  std::fprintf(stderr, "grapple-logger: logging %zu topics (%s, domain %d, run id '%s') to %s\n",
+               sinks.size(), info.vendor.c_str(), o.domain, o.run_id.c_str(), summary.log.c_str());
+
+  double last_sample = monotonicS();
+  double terminal_at = -1.0;
+  const auto pass = [&] {
+    int n = 0;
+    for (const auto& s : sinks) n += s->drain(store, kPerPass);
+    return n;
+  };
+  while (true) {
+    if (stop.load()) {
+      summary.stop_reason = "signal";
+      break;
+    }
+    const int n = pass();
+    const double now = monotonicS();
+    store.flushIfDue(now);
+    if (n > 0) last_sample = now;
+    if (o.until_terminal && terminal_at < 0) {
+      for (const auto& s : sinks) {
+        if (s->terminal) {
+          terminal_at = now;
+          summary.terminal_phase = std::string(monitor::toName(s->terminal_phase));
+        }
+      }
+    }
+    if (terminal_at >= 0 && now - terminal_at >= o.drain_s) {
+      summary.stop_reason = "terminal";
+      break;
+    }
+    if (o.timeout_s > 0 && now - last_sample >= o.timeout_s) {
+      summary.stop_reason = "timeout";
+      break;
+    }
+    if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  // What the readers already hold is logged too (bounded: writers may still be sending).
+  const double drain_end = monotonicS() + 0.5;
+  while (pass() > 0 && monotonicS() < drain_end) {
+  }
+
+  RunEnd end;
+  end.stop_reason = summary.stop_reason;
+  for (const auto& s : sinks) {
+    TopicStats t;
+    t.topic = std::string(s->name());
+    t.logged = s->logged;
+    t.lost = s->seq.lost();
+    t.missed_at_start = s->seq.missedAtStart();
+    t.duplicates = s->seq.duplicates();
+    t.restarts = s->seq.restarts();
+    t.writers = s->seq.writers();
+    summary.samples_logged += t.logged;
+    summary.samples_lost += t.lost;
+    summary.topics.push_back(t);
+  }
+  end.topics = summary.topics;
+  end.end_wall_time = unixS();
+  store.flush();
+  summary.commits = store.commits();
+  store.close(end);
+  summary.wall_time_s = monotonicS() - start_mono;
+  summary.cpu_time_s = cpuS() - start_cpu;
+  return summary;
+}
+
+}  // namespace grapple::logger_node

@@ -1,0 +1,61 @@
+// grapple-logger as a library (style.md 3): one reader per topic of the run with the topic's own
+// QoS profile (keep-all reliable for states and commands, transient-local for plans and events,
+// so a late logger still gets them), each sample as JSON (grapple_introspect) into the SQLite
+// file of log_store.hpp, samples_lost from header.seq, and the exit summary. docs/logger.md.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "grapple/bus/bus.hpp"
+#include "grapple/monitor/json.hpp"
+#include "log_store.hpp"
+
+namespace grapple::logger_node {
+
+struct NodeOptions {
+  std::string scenario;          // optional: only recorded in the run table
+  bus::Vendor vendor = bus::Vendor::kCycloneDds;
+  int domain = 0;
+  std::string run_id;
+  double realtime = 0.0;         // accepted with the common flags; recorded nowhere, unused
+  double wait_s = 0.0;           // accepted with the common flags; unused
+  std::string log;               // "" = defaultLogPath(run_id)
+  std::vector<std::string> topics;  // names as resolveTopic accepts; empty = all nine
+  bool until_terminal = false;   // stop drain_s after a terminal MissionStatus
+  double drain_s = 1.0;          // [s wall]
+  double timeout_s = 0.0;        // stop after this long without any sample [s wall]; 0 = never
+  StoreOptions store;
+};
+
+struct RunSummary {
+  std::string log;
+  std::uint64_t samples_logged = 0;
+  std::uint64_t samples_lost = 0;
+  std::vector<TopicStats> topics;  // in topic-table order
+  std::string stop_reason;         // "signal" | "terminal" | "timeout"
+  std::string terminal_phase;      // with "terminal": STABILIZED | ABORTED | SAFE | TIMEOUT
+  double wall_time_s = 0.0;        // logger start to close
+  double cpu_time_s = 0.0;         // user + system CPU of this process
+  std::uint64_t commits = 0;       // batches committed
+};
+
+// grapple-<run-id>.sqlite, or grapple-<UTC yyyymmdd-hhmmss>.sqlite without a run id.
+std::string defaultLogPath(const std::string& run_id);
+
+// MissionStatus phases that end a mission.
+bool isTerminal(msg::Phase p);
+
+// The exit line: {"log", "samples_logged", "samples_lost", "stop_reason", ..., "topics": {name:
+// {"logged", "lost", "missed_at_start", "duplicates", "restarts", "writers"}}}.
+monitor::Json summaryJson(const RunSummary& s);
+
+// Opens the log first (a bad path fails before any DDS start-up), then the participant and
+// readers; logs until `stop` (SIGINT/SIGTERM), a terminal status + drain, or the timeout; drains
+// what already arrived, flushes and closes the file. Prints one line to stderr once the readers
+// exist ("grapple-logger: logging N topics ... to FILE"). Throws LogError, BusError, monitor::TopicError (bad --topics).
+RunSummary run(const NodeOptions& options, const std::atomic<bool>& stop);
+
+}  // namespace grapple::logger_node

@@ -1,0 +1,42 @@
+// grapple-logger: every topic of a run into one SQLite file (mission.md "Participants",
+// docs/logger.md). Flags, then logger_node::run, then one JSON line on stdout (the launcher
+// reads it). Bad flags -> one line on stderr, exit 2; a bad --log path or a bus error -> one
+// line on stderr, exit 1. SIGINT/SIGTERM flush and close the file and still print the line.
+#include <cstdio>
+
+#include "grapple/participant/cli.hpp"
+#include "logger_node.hpp"
+
+int main(int argc, char** argv) {
+  namespace ln = grapple::logger_node;
+  namespace gp = grapple::participant;
+  CLI::App app{"grapple-logger: log every topic of a run (partition = run id) to SQLite"};
+  ln::NodeOptions o;
+  std::string dds;
+  gp::addCommonFlags(app, o, dds, "accepted for a uniform command line; the logger does not pace",
+                     "accepted for a uniform command line; unused (see --timeout)");
+  app.get_option("--scenario")->required(false)->description("Scenario YAML file (optional; recorded in the run table)");
+  app.add_option("--log", o.log, "SQLite file to create (default: grapple-<run-id>.sqlite here)");
+  app.add_flag("--overwrite", o.store.overwrite, "replace an existing --log file");
+  app.add_option("--topics", o.topics, "comma-separated subset (robot_state,clock,...; default: all)")
+      ->delimiter(',');
+  app.add_flag("--until-terminal", o.until_terminal,
+               "stop after a terminal mission_status (STABILIZED/ABORTED/SAFE/TIMEOUT) + --drain");
+  app.add_option("--drain", o.drain_s, "with --until-terminal: keep logging this long after it [s]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", o.timeout_s, "stop after this long without any sample [s] (0: never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--batch-rows", o.store.batch_rows, "commit every N rows (crash loses at most one batch)")
+      ->check(CLI::PositiveNumber);
+  double batch_ms = o.store.batch_s * 1e3;
+  app.add_option("--batch-ms", batch_ms, "... or every T ms, whichever first")->check(CLI::PositiveNumber);
+  if (const auto code = gp::parse(app, argc, argv, "grapple-logger", dds, o.vendor)) return *code;
+  o.store.batch_s = batch_ms / 1e3;
+  const std::atomic<bool>& stop = gp::installStopHandlers();
+  return gp::run("grapple-logger", [&] {
+    const ln::RunSummary s = ln::run(o, stop);
+    std::printf("%s\n", ln::summaryJson(s).dump().c_str());
+    std::fflush(stdout);
+    return 0;
+  });
+}

@@ -1,0 +1,229 @@
+// The logger's SQLite store and seq accounting, without DDS: schema and views, batching and the
+// crash bound (a child process that dies without closing), path errors, seq verdicts.
+#include <gtest/gtest.h>
+
+#include <sqlite3.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "grapple/monitor/json.hpp"
+#include "log_store.hpp"
+#include "samples.hpp"
+#include "seq_tracker.hpp"
+
+namespace {
+
+namespace ln = grapple::logger_node;
+namespace lt = grapple::logger_test;
+namespace fs = std::filesystem;
+using grapple::monitor::Json;
+
+std::string tempPath(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("grapple-logger-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / (::testing::UnitTest::GetInstance()->current_test_info()->name() + name);
+  for (const char* s : {"", "-wal", "-shm"}) fs::remove(p.string() + s);
+  return p.string();
+}
+
+ln::RunInfo info() {
+  ln::RunInfo r;
+  r.run_id = "unit";
+  r.vendor = "cyclonedds";
+  r.topics = "grapple/robot_state";
+  r.grapple_version = "test";
+  r.host = "here";
+  r.start_wall_time = 1.0;
+  return r;
+}
+
+// Read side: a plain connection, as a user would open the file.
+class Db {
+ public:
+  explicit Db(const std::string& path) {
+    EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK) << path;
+  }
+  ~Db() { sqlite3_close(db_); }
+  // First column of the first row, as text ("" if no row).
+  std::string scalar(const std::string& sql) {
+    sqlite3_stmt* st = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql << ": " << sqlite3_errmsg(db_);
+    std::string out;
+    if (st && sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0)) {
+      out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+    }
+    sqlite3_finalize(st);
+    return out;
+  }
+  long count(const std::string& sql) { return std::stol(scalar(sql)); }
+  // First column of the first row as a double (the stored 8 bytes, not a printed form).
+  double real(const std::string& sql) {
+    sqlite3_stmt* st = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
+    double out = std::nan("");
+    if (st && sqlite3_step(st) == SQLITE_ROW) out = sqlite3_column_double(st, 0);
+    sqlite3_finalize(st);
+    return out;
+  }
+  // Every column of every row, joined by '|' (EXPLAIN QUERY PLAN has its text in column 3).
+  std::string all(const std::string& sql) {
+    sqlite3_stmt* st = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
+    std::string out;
+    while (st && sqlite3_step(st) == SQLITE_ROW) {
+      for (int c = 0; c < sqlite3_column_count(st); ++c) {
+        const unsigned char* t = sqlite3_column_text(st, c);
+        out += std::string(t ? reinterpret_cast<const char*>(t) : "") + "|";
+      }
+    }
+    sqlite3_finalize(st);
+    return out;
+  }
+
+ private:
+  sqlite3* db_ = nullptr;
+};
+
+void appendRobot(ln::LogStore& store, std::uint64_t k, double now_s) {
+  const auto s = lt::makeSample<grapple::msg::RobotState>(k, k, "w");
+  store.append("grapple/robot_state", s.header, 100.0 + k, grapple::monitor::toJson(s).dump(), now_s);
+}
+
+TEST(LogStore, RowsRoundTripThroughTheFileAndTheViews) {
+  const std::string path = tempPath(".sqlite");
+  {
+    ln::LogStore store(path, info(), {});
+    for (std::uint64_t k = 0; k < 50; ++k) appendRobot(store, k, 0.0);
+    store.close({.end_wall_time = 2.0, .stop_reason = "signal",
+                 .topics = {{.topic = "grapple/robot_state", .logged = 50, .lost = 3, .missed_at_start = 1,
+                             .duplicates = 0, .restarts = 0, .writers = 1}}});
+  }
+  EXPECT_FALSE(fs::exists(path + "-wal")) << "closed file keeps its WAL";
+  Db db(path);
+  EXPECT_EQ(db.scalar("PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(db.scalar("PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(db.count("SELECT count(*) FROM samples"), 50);
+  EXPECT_EQ(db.count("SELECT count(*) FROM robot_state"), 50);
+  EXPECT_EQ(db.scalar("SELECT run_id || ',' || clean_shutdown || ',' || samples_logged || ',' || samples_lost || "
+                      "',' || stop_reason || ',' || schema_version FROM run"),
+            "unit,1,50,3,signal," + std::to_string(ln::kSchemaVersion));
+  EXPECT_EQ(db.scalar("SELECT missed_at_start FROM topic_stats"), "1");
+  for (std::uint64_t k : {0u, 17u, 49u}) {
+    SCOPED_TRACE(k);
+    const auto sent = lt::makeSample<grapple::msg::RobotState>(k, k, "w");
+    const std::string where = " FROM samples WHERE step = " + std::to_string(k);
+    const Json j = Json::parse(db.scalar("SELECT payload" + where));
+    EXPECT_EQ(grapple::monitor::fromJsonAs<grapple::msg::RobotState>(j, "robot_state"), sent);
+    EXPECT_EQ(db.count("SELECT seq" + where), static_cast<long>(k));
+    EXPECT_EQ(db.scalar("SELECT writer_id" + where), "w");
+    EXPECT_EQ(db.real("SELECT receive_wall_time" + where), 100.0 + k);
+    EXPECT_EQ(db.real("SELECT sim_time_s" + where), sent.header.sim_time_s);
+    // The view's column is json_extract of the payload: the same double.
+    EXPECT_EQ(db.real("SELECT base_wy_rad_s FROM robot_state WHERE step = " + std::to_string(k)),
+              sent.base_twist_I.angular_rad_s[1]);
+  }
+  // The (topic, step) index is what a per-topic range query uses.
+  EXPECT_NE(db.all("EXPLAIN QUERY PLAN SELECT * FROM samples WHERE topic = 'grapple/robot_state' AND step > 3")
+                .find("samples_topic_step"),
+            std::string::npos);
+}
+
+TEST(LogStore, CommitsEveryBatchRowsAndOnAge) {
+  const std::string path = tempPath(".sqlite");
+  ln::LogStore store(path, info(), {.batch_rows = 10, .batch_s = 0.5, .overwrite = false});
+  for (std::uint64_t k = 0; k < 25; ++k) appendRobot(store, k, 0.0);
+  EXPECT_EQ(store.rowsCommitted(), 20u);
+  EXPECT_EQ(store.rowsPending(), 5u);
+  EXPECT_FALSE(store.flushIfDue(0.4));  // batch opened at t = 0.0 (the 21st row)
+  EXPECT_TRUE(store.flushIfDue(0.5));
+  EXPECT_EQ(store.rowsCommitted(), 25u);
+  EXPECT_EQ(store.commits(), 3u);
+  Db db(path);  // a second connection sees exactly the committed rows
+  EXPECT_EQ(db.count("SELECT count(*) FROM samples"), 25);
+}
+
+// A crash (no close, no destructor) loses at most the open batch: the child appends 2,500 rows
+// with 1,000-row batches and _exits; the file has the 2,000 committed ones and opens cleanly.
+TEST(LogStore, CrashLosesAtMostTheOpenBatch) {
+  const std::string path = tempPath(".sqlite");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    auto* store = new ln::LogStore(path, info(), {.batch_rows = 1000, .batch_s = 1e9, .overwrite = false});
+    for (std::uint64_t k = 0; k < 2500; ++k) appendRobot(*store, k, 0.0);
+    _exit(store->rowsCommitted() == 2000 ? 0 : 3);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_TRUE(fs::exists(path + "-wal"));  // not checkpointed: the reader recovers from it
+  Db db(path);
+  EXPECT_EQ(db.scalar("PRAGMA integrity_check"), "ok");
+  EXPECT_EQ(db.count("SELECT count(*) FROM samples"), 2000);
+  EXPECT_EQ(db.count("SELECT max(step) FROM samples"), 1999);
+  EXPECT_EQ(db.scalar("SELECT clean_shutdown FROM run"), "0");
+}
+
+TEST(LogStore, BadPathsAreOneClearErrorNamingThePath) {
+  const std::string dir = fs::path(tempPath("")).parent_path().string();
+  const auto message = [](const std::string& path, bool overwrite = false) -> std::string {
+    try {
+      ln::LogStore store(path, info(), {.batch_rows = 1000, .batch_s = 0.1, .overwrite = overwrite});
+    } catch (const ln::LogError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string missing = dir + "/no/such/dir/x.sqlite";
+  EXPECT_EQ(message(missing), "cannot create log file '" + missing + "': directory '" + dir +
+                                  "/no/such/dir' does not exist");
+  EXPECT_EQ(message(dir), "cannot create log file '" + dir + "': it is a directory");
+  const std::string ro = dir + "/readonly";
+  fs::create_directories(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+  if (::access(ro.c_str(), W_OK) != 0) {  // root can write anyway: nothing to check then
+    EXPECT_EQ(message(ro + "/x.sqlite").rfind("cannot create log file '" + ro + "/x.sqlite': directory '" + ro +
+                                              "' is not writable",
+                                              0),
+              0u)
+        << message(ro + "/x.sqlite");
+  }
+  fs::permissions(ro, fs::perms::owner_all);
+  const std::string existing = tempPath(".sqlite");
+  { ln::LogStore first(existing, info(), {}); }
+  EXPECT_EQ(message(existing), "log file '" + existing + "' already exists (pass --overwrite to replace it)");
+  EXPECT_EQ(message(existing, true), "");
+  const std::string file_as_dir = existing + "/x.sqlite";
+  EXPECT_NE(message(file_as_dir).find("is not a directory"), std::string::npos) << message(file_as_dir);
+}
+
+TEST(SeqTracker, VerdictsAndCounts) {
+  ln::SeqTracker t;
+  EXPECT_EQ(t.observe("a", 3).verdict, ln::SeqVerdict::kFirst);  // joined late: 0..2 missed
+  EXPECT_EQ(t.observe("a", 4).verdict, ln::SeqVerdict::kNext);
+  const ln::SeqResult gap = t.observe("a", 8);
+  EXPECT_EQ(gap.verdict, ln::SeqVerdict::kGap);
+  EXPECT_EQ(gap.previous, 4u);
+  EXPECT_EQ(gap.lost, 3u);
+  EXPECT_EQ(t.observe("a", 8).verdict, ln::SeqVerdict::kDuplicate);
+  EXPECT_EQ(t.observe("a", 5).verdict, ln::SeqVerdict::kDuplicate);
+  EXPECT_EQ(t.observe("a", 9).verdict, ln::SeqVerdict::kNext);  // duplicates keep the last seq
+  EXPECT_EQ(t.observe("b", 0).verdict, ln::SeqVerdict::kFirst);   // writers are independent
+  EXPECT_EQ(t.observe("b", 0).verdict, ln::SeqVerdict::kDuplicate);  // the plant's step-0 re-send
+  EXPECT_EQ(t.observe("b", 2).lost, 1u);
+  EXPECT_EQ(t.observe("a", 0).verdict, ln::SeqVerdict::kRestart);
+  EXPECT_EQ(t.observe("a", 1).verdict, ln::SeqVerdict::kNext);
+  EXPECT_EQ(t.lost(), 4u);
+  EXPECT_EQ(t.missedAtStart(), 3u);
+  EXPECT_EQ(t.duplicates(), 3u);
+  EXPECT_EQ(t.restarts(), 1u);
+  EXPECT_EQ(t.writers(), 2u);
+}
+
+}  // namespace
