@@ -1,4 +1,5 @@
 #include "capture_planner_node.hpp"
+#include "grapple/participant/convert.hpp"
 
 #include <fmt/core.h>
 
@@ -15,9 +16,9 @@
 namespace grapple::capture_node {
 namespace {
 
-Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
 msg::Vec3 arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-Eigen::Quaterniond quat(const msg::Quat& q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(); }
+using participant::quat;
+using participant::vec;
 
 void flatten(const Eigen::MatrixXd& M, std::vector<double>& out) {  // nj x N -> row-major by sample
   out.resize(static_cast<std::size_t>(M.size()));
@@ -51,22 +52,6 @@ class Checker {
 
 }  // namespace
 
-model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m) {
-  if (static_cast<int>(m.q_rad.size()) != model.nj() || static_cast<int>(m.qd_rad_s.size()) != model.nj()) {
-    throw std::invalid_argument(fmt::format("robot_state from '{}' has {} joint angles and {} rates; the robot has {} joints",
-                                            m.header.writer_id, m.q_rad.size(), m.qd_rad_s.size(), model.nj()));
-  }
-  model::State s = model.zeroState();
-  s.p_B_I = vec(m.base_pose_I.position_m);
-  s.q_IB = quat(m.base_pose_I.orientation);
-  s.v_B_I = vec(m.base_twist_I.linear_m_s);
-  s.w_B_I = vec(m.base_twist_I.angular_rad_s);
-  for (int j = 0; j < model.nj(); ++j) {
-    s.theta_rad[j] = m.q_rad[static_cast<std::size_t>(j)];
-    s.theta_dot_rad_s[j] = m.qd_rad_s[static_cast<std::size_t>(j)];
-  }
-  return s;
-}
 
 capture::TargetMotionState targetStateFromMsg(const msg::TargetState& m) {
   capture::TargetMotionState t;
@@ -133,7 +118,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   // at all (bad problem or numerical fault: reported, retried after replan_min_interval_s).
   auto publishPlan = [&](const std::string& why) {
     capture::Problem next = problem;
-    next.robot = robotStateFromMsg(*next.model, *robot);
+    next.robot = participant::robotStateFromMsg(*next.model, *robot);
     next.start_time_s = robot->header.sim_time_s;
     next.target = targetStateFromMsg(*target);
     if (!have_plan) next.capture_time_s = next.start_time_s + sc.capture.duration_s;

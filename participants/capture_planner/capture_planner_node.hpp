@@ -31,8 +31,7 @@ struct RunSummary {
   std::string last_status;          // status of the last plan's optimized run
 };
 
-// msg <-> planner conversions (pure; tested without a bus).
-model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m);
+
 capture::TargetMotionState targetStateFromMsg(const msg::TargetState& m);
 msg::CapturePlan planToMsg(const capture::Problem& problem, const capture::PlanResult& result,
                            std::uint64_t plan_id, const msg::Header& answers);

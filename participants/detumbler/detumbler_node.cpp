@@ -1,4 +1,5 @@
 #include "detumbler_node.hpp"
+#include "grapple/participant/convert.hpp"
 
 #include <fmt/core.h>
 
@@ -12,22 +13,8 @@
 namespace grapple::detumbler_node {
 namespace {
 
-Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
-Eigen::Quaterniond quat(const msg::Quat& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-}
-
-model::State robotFromMsg(const model::Model& model, const msg::RobotState& m) {
-  if (static_cast<int>(m.q_rad.size()) != model.nj())
-    throw std::invalid_argument(fmt::format(
-        "capture event: robot state from '{}' has {} joint angles; the robot has {} joints",
-        m.header.writer_id, m.q_rad.size(), model.nj()));
-  model::State s = model.zeroState();
-  s.p_B_I = vec(m.base_pose_I.position_m);
-  s.q_IB = quat(m.base_pose_I.orientation);
-  for (int j = 0; j < model.nj(); ++j) s.theta_rad[j] = m.q_rad[static_cast<std::size_t>(j)];
-  return s;
-}
+using participant::quat;
+using participant::vec;
 
 }  // namespace
 
@@ -38,7 +25,7 @@ detumble::DetumbleProblem problemFromCapture(const scenario::Scenario& s,
       detumble::eulerRatesFromAngularVelocity(phi_s, vec(event.target.twist_I.angular_rad_s));
   detumble::DetumbleProblem p = detumble::problemFromScenario(s, phi_s, phi_dot_s);
   if (workspace) {
-    const model::State robot = robotFromMsg(*s.robot.model, event.robot);
+    const model::State robot = participant::robotStateFromMsg(*s.robot.model, event.robot);
     const model::PointRef ee = s.robot.endEffector();
     const detumble::GraspGeometry g = detumble::graspFromRobot(
         *s.robot.model, ee, robot, vec(event.target.pose_I.position_m), phi_s);
