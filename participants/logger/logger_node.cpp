@@ -123,6 +123,7 @@ Json summaryJson(const RunSummary& s) {
   Json j{{"log", s.log},
          {"samples_logged", s.samples_logged},
          {"samples_lost", s.samples_lost},
+         {"samples_missed_at_start", s.samples_missed_at_start},
          {"stop_reason", s.stop_reason}};
   if (!s.terminal_phase.empty()) j["terminal_phase"] = s.terminal_phase;
   j["wall_time_s"] = s.wall_time_s;
@@ -235,6 +236,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     t.writers = s->seq.writers();
     summary.samples_logged += t.logged;
     summary.samples_lost += t.lost;
+    summary.samples_missed_at_start += t.missed_at_start;
     summary.topics.push_back(t);
   }
   end.topics = summary.topics;

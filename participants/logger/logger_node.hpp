@@ -33,7 +33,8 @@ struct NodeOptions {
 struct RunSummary {
   std::string log;
   std::uint64_t samples_logged = 0;
-  std::uint64_t samples_lost = 0;
+  std::uint64_t samples_lost = 0;            // seq gaps between received samples
+  std::uint64_t samples_missed_at_start = 0; // sum of each writer's first seq (sent before we matched)
   std::vector<TopicStats> topics;  // in topic-table order
   std::string stop_reason;         // "signal" | "terminal" | "timeout"
   std::string terminal_phase;      // with "terminal": STABILIZED | ABORTED | SAFE | TIMEOUT
@@ -48,7 +49,8 @@ std::string defaultLogPath(const std::string& run_id);
 // MissionStatus phases that end a mission.
 bool isTerminal(msg::Phase p);
 
-// The exit line: {"log", "samples_logged", "samples_lost", "stop_reason", ..., "topics": {name:
+// The exit line: {"log", "samples_logged", "samples_lost", "samples_missed_at_start",
+// "stop_reason", ["terminal_phase"], "wall_time_s", "cpu_time_s", "commits", "topics": {name:
 // {"logged", "lost", "missed_at_start", "duplicates", "restarts", "writers"}}}.
 monitor::Json summaryJson(const RunSummary& s);
 

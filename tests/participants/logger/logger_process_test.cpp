@@ -10,8 +10,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -32,18 +34,29 @@ namespace mon = grapple::monitor;
 using mon::Json;
 using Child = ts::ChildProcess;
 
+// A per-test temp folder for the log and the child outputs, removed when the test passed
+// (kept for a look when it failed).
+struct TempFolder {
+  std::string path;
+  ~TempFolder() {
+    if (!::testing::Test::HasFailure()) fs::remove_all(path);
+  }
+};
 struct Ids {
   int domain;
   std::string run;
-  std::string dir;  // per-test temp folder for the log and the child outputs
+  std::string dir;
+  std::shared_ptr<TempFolder> folder;
 };
 Ids ids() {
   const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string name = std::string(t->test_suite_name()) + "." + t->name();
-  Ids id{ts::testDomain(name, 20, 180), ts::testRunId(name, "log-"), ""};
+  Ids id{ts::testDomain(name, 20, 180), ts::testRunId(name, "log-"), "", nullptr};
   id.dir = (fs::path(::testing::TempDir()) / id.run).string();
   fs::remove_all(id.dir);
   fs::create_directories(id.dir);
+  id.folder = std::make_shared<TempFolder>();  // no temporary: its destructor would remove the folder
+  id.folder->path = id.dir;
   return id;
 }
 
@@ -201,6 +214,7 @@ TEST_P(LoggerVendors, LogsEverySampleOnceInOrderWithPayloadsThatRoundTrip) {
   EXPECT_EQ(j.at("log"), log);
   EXPECT_EQ(j.at("samples_logged"), total);
   EXPECT_EQ(j.at("samples_lost"), 0);
+  EXPECT_EQ(j.at("samples_missed_at_start"), 0);
   EXPECT_EQ(j.at("stop_reason"), "signal");
   Db db(log);
   EXPECT_EQ(db.scalar("PRAGMA integrity_check"), "ok");
@@ -256,6 +270,14 @@ TEST(LoggerProcess, KeepsUpWithAOneKilohertzStateStream) {
               "3000,0,2999")
         << t;
   }
+  // docs/logger.md's base-rate query, against the norm of the sample the publisher sent.
+  const auto sent = grapple::logger_test::makeSample<grapple::msg::RobotState>(1234, 1234, "test-pub");
+  const auto& w = sent.base_twist_I.angular_rad_s;
+  const double expected = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+  const double got = std::stod(db.scalar(
+      "SELECT printf('%.17g', sqrt(base_wx_rad_s * base_wx_rad_s + base_wy_rad_s * base_wy_rad_s + "
+      "base_wz_rad_s * base_wz_rad_s)) AS base_rate_rad_s FROM robot_state WHERE step = 1234"));
+  EXPECT_NEAR(got, expected, 1e-15 * expected);
   const double cpu = j.at("cpu_time_s").get<double>(), wall = j.at("wall_time_s").get<double>();
   RecordProperty("logger_cpu_s", std::to_string(cpu));
   RecordProperty("logger_wall_s", std::to_string(wall));
@@ -380,6 +402,7 @@ TEST_P(LateLogger, GetsTransientLocalPlansAndEventsAndStopsAfterTerminalStatus) 
   expectSteps(db, "grapple/capture_plan", 4, 1);
   expectSteps(db, "grapple/detumble_plan", 4, 1);
   EXPECT_EQ(j.at("topics").at("grapple/capture_plan").at("missed_at_start"), 4);
+  EXPECT_EQ(j.at("samples_missed_at_start"), 8);  // both plans: keep-last 1 kept only step 4
   expectSteps(db, "grapple/contact_event", 0, 5);
   expectSteps(db, "grapple/capture_event", 0, 5);
   EXPECT_EQ(db.scalar("SELECT count(*) FROM mission_status WHERE writer_id = 'test-pub'"), "5");
