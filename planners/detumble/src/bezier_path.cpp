@@ -7,6 +7,13 @@
 
 namespace grapple::detumble {
 
+double binomial(int n, int k) {
+  if (k < 0 || k > n) return 0.0;
+  double r = 1.0;
+  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
+  return r;
+}
+
 void bernsteinBasis(int n, double s, double* out) {
   // Triangle recurrence B_j^k = (1-s) B_j^(k-1) + s B_(j-1)^(k-1): stable, no binomials.
   const double u = 1.0 - s;

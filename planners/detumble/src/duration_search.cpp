@@ -12,12 +12,6 @@ namespace grapple::detumble {
 namespace detail {
 namespace {
 
-double binomial(int n, int k) {
-  if (k < 0 || k > n) return 0.0;
-  double r = 1.0;
-  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-  return r;
-}
 
 // One sampled constraint |q(x)| <= L with q(x) = c0 + c1 x + c2 x^2 (x = 1/T): the largest
 // x' <= x whose whole window [shrink x', x'] (T' in [T, T (1 + margin)]) is admissible, or -1.

@@ -10,13 +10,6 @@
 namespace grapple::detumble {
 namespace {
 
-double binomial(int n, int k) {
-  if (k < 0 || k > n) return 0.0;
-  double r = 1.0;
-  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-  return r;
-}
-
 // Minimax of g = G (u_fixed + E z) over z by Lawson's iteratively reweighted least squares on a
 // uniform grid of s (the weights concentrate on the extremal points and the weighted
 // least-squares solution converges to the Chebyshev one).

@@ -244,7 +244,9 @@ TEST(WarmStart, DecoupledPathSitsOnTheTorqueLimitForAPureSpin) {
     const gd::WarmStart w = gd::decoupledWarmStart(p);
     ASSERT_EQ(w.design.size(), gd::designSize(m));
     EXPECT_NEAR(w.bang_bang_s, T_bb, 1e-12);
-    if (m == 4) EXPECT_NEAR(w.duration_s, 4.0 / 3.0 * T_bb, 1e-12);
+    if (m == 4) {
+      EXPECT_NEAR(w.duration_s, 4.0 / 3.0 * T_bb, 1e-12);
+    }
     EXPECT_GT(w.duration_s, T_bb);
     EXPECT_LT(w.duration_s, previous * (1 + 1e-9)) << "m=" << m;
     previous = w.duration_s;

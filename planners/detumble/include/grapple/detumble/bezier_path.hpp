@@ -11,6 +11,9 @@ inline constexpr int kMaxDegree = 16;
 // 3 rows (alpha, beta, gamma), degree + 1 columns P_0 .. P_m [rad].
 using ControlPoints = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, kMaxDegree + 1>;
 
+// Binomial coefficient C(n, k) as a double (0 outside 0 <= k <= n).
+double binomial(int n, int k);
+
 // Fills out[0..n] with the Bernstein polynomials B_j^n(s), j = 0..n (de Casteljau recurrence).
 void bernsteinBasis(int n, double s, double* out);
 
