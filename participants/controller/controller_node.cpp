@@ -1,0 +1,660 @@
+// grapple-controller: the phase machine (Controller) and its loop on the bus. docs/controller.md.
+#include "controller_node.hpp"
+
+#include <fmt/core.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include "grapple/control/from_scenario.hpp"
+#include "grapple/detumble/from_scenario.hpp"
+#include "grapple/detumble/detumble.hpp"
+#include "grapple/detumble/workspace.hpp"
+
+namespace grapple::controller_node {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// No capture (latch) this long after the capture plan's last sample: ABORTED.
+constexpr double kNoCaptureGraceS = 3.0;
+// Largest offset of the measured target state from the detumble plan at the first step that
+// uses it before the controller re-solves the plan from the measured state.
+constexpr double kAnchorTolRad = 1e-3;
+constexpr double kAnchorTolRadS = 1e-3;
+
+Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
+Eigen::Quaterniond quat(const msg::Quat& q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(); }
+
+// First non-finite entry of a named array, as "<name>[i] is <value>".
+template <class V>
+std::string firstBad(const V& v, const char* name) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return fmt::format("{}[{}] is {}", name, i, v[i]);
+  return "";
+}
+
+std::string checkPose(const msg::Pose& p, const char* name) {
+  if (auto s = firstBad(p.position_m, "position_m"); !s.empty()) return fmt::format("{}.{}", name, s);
+  if (auto s = firstBad(p.orientation, "orientation"); !s.empty()) return fmt::format("{}.{}", name, s);
+  const double n = std::sqrt(p.orientation[0] * p.orientation[0] + p.orientation[1] * p.orientation[1] +
+                             p.orientation[2] * p.orientation[2] + p.orientation[3] * p.orientation[3]);
+  if (std::abs(n - 1.0) > 1e-6) return fmt::format("{}.orientation has norm {} (not unit)", name, n);
+  return "";
+}
+std::string checkTwist(const msg::Twist& t, const char* name) {
+  if (auto s = firstBad(t.linear_m_s, "linear_m_s"); !s.empty()) return fmt::format("{}.{}", name, s);
+  if (auto s = firstBad(t.angular_rad_s, "angular_rad_s"); !s.empty()) return fmt::format("{}.{}", name, s);
+  return "";
+}
+
+}  // namespace
+
+std::string checkRobotState(const msg::RobotState& m, int nj) {
+  const std::string where = fmt::format("robot_state step {} from '{}'", m.header.step, m.header.writer_id);
+  if (m.q_rad.size() != static_cast<std::size_t>(nj) || m.qd_rad_s.size() != static_cast<std::size_t>(nj))
+    return fmt::format("{}: {} joint angles and {} rates, the robot has {} joints", where, m.q_rad.size(),
+                       m.qd_rad_s.size(), nj);
+  for (const std::string& s : {firstBad(m.q_rad, "q_rad"), firstBad(m.qd_rad_s, "qd_rad_s"),
+                               checkPose(m.base_pose_I, "base_pose_I"), checkTwist(m.base_twist_I, "base_twist_I"),
+                               std::isfinite(m.header.sim_time_s) ? std::string() : std::string("header.sim_time_s is not finite")})
+    if (!s.empty()) return where + ": " + s;
+  return "";
+}
+
+std::string checkTargetState(const msg::TargetState& m) {
+  const std::string where = fmt::format("target_state step {} from '{}'", m.header.step, m.header.writer_id);
+  for (const std::string& s : {checkPose(m.pose_I, "pose_I"), checkTwist(m.twist_I, "twist_I"),
+                               firstBad(m.euler_torque_T_Nm, "euler_torque_T_Nm")})
+    if (!s.empty()) return where + ": " + s;
+  return "";
+}
+
+std::string checkCapturePlan(const msg::CapturePlan& p, int nj) {
+  const std::string where = fmt::format("capture plan {} from '{}'", p.plan_id, p.header.writer_id);
+  const std::size_t N = p.t_s.size(), n = static_cast<std::size_t>(nj);
+  if (p.joint_count != static_cast<std::uint32_t>(nj))
+    return fmt::format("{}: joint_count {}, the robot has {} joints", where, p.joint_count, nj);
+  if (N < 2) return fmt::format("{}: {} samples (need at least 2)", where, N);
+  if (p.q_rad.size() != N * n || p.qd_rad_s.size() != N * n || p.qdd_rad_s2.size() != N * n)
+    return fmt::format("{}: q/qd/qdd have {}/{}/{} values, expected {} samples x {} joints", where, p.q_rad.size(),
+                       p.qd_rad_s.size(), p.qdd_rad_s2.size(), N, n);
+  for (const std::string& s : {firstBad(p.t_s, "t_s"), firstBad(p.q_rad, "q_rad"), firstBad(p.qd_rad_s, "qd_rad_s"),
+                               firstBad(p.qdd_rad_s2, "qdd_rad_s2")})
+    if (!s.empty()) return where + ": " + s;
+  for (std::size_t i = 1; i < N; ++i)
+    if (!(p.t_s[i] > p.t_s[i - 1])) return fmt::format("{}: t_s not increasing at sample {}", where, i);
+  return "";
+}
+
+std::string checkDetumblePlan(const msg::DetumblePlan& p) {
+  const std::string where = fmt::format("detumble plan {} from '{}'", p.plan_id, p.header.writer_id);
+  if (p.degree < static_cast<std::uint32_t>(detumble::kMinDegree) || p.degree > static_cast<std::uint32_t>(detumble::kMaxDegree))
+    return fmt::format("{}: degree {} outside [{}, {}]", where, p.degree, detumble::kMinDegree, detumble::kMaxDegree);
+  if (p.control_points_rad.size() != 3u * (p.degree + 1))
+    return fmt::format("{}: {} control point values, expected {}", where, p.control_points_rad.size(), 3u * (p.degree + 1));
+  if (auto s = firstBad(p.control_points_rad, "control_points_rad"); !s.empty()) return where + ": " + s;
+  if (!(std::isfinite(p.T_s) && p.T_s > 0)) return fmt::format("{}: T_s is {}", where, p.T_s);
+  if (!std::isfinite(p.start_time_s)) return fmt::format("{}: start_time_s is {}", where, p.start_time_s);
+  return "";
+}
+
+model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m) {
+  model::State s = model.zeroState();
+  s.p_B_I = vec(m.base_pose_I.position_m);
+  s.q_IB = quat(m.base_pose_I.orientation);
+  s.v_B_I = vec(m.base_twist_I.linear_m_s);
+  s.w_B_I = vec(m.base_twist_I.angular_rad_s);
+  for (int j = 0; j < model.nj(); ++j) {
+    s.theta_rad[j] = m.q_rad[static_cast<std::size_t>(j)];
+    s.theta_dot_rad_s[j] = m.qd_rad_s[static_cast<std::size_t>(j)];
+  }
+  return s;
+}
+
+detumble::BezierPath pathFromMsg(const msg::DetumblePlan& p) {
+  detumble::BezierPath b;
+  b.degree = static_cast<int>(p.degree);
+  b.duration_s = p.T_s;
+  b.control_points.resize(3, b.degree + 1);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j <= b.degree; ++j)
+      b.control_points(i, j) = p.control_points_rad[static_cast<std::size_t>(i * (b.degree + 1) + j)];
+  return b;
+}
+
+JointPlan::JointPlan(const msg::CapturePlan& p)
+    : id_(p.plan_id), nj_(static_cast<int>(p.joint_count)), t_(p.t_s), q_(p.q_rad), qd_(p.qd_rad_s), qdd_(p.qdd_rad_s2) {}
+
+void JointPlan::sample(double t, control::JointReference& ref) const {
+  const std::size_t n = static_cast<std::size_t>(nj_);
+  const std::size_t N = t_.size();
+  if (t >= t_.back()) {  // held at the last angles, at rest
+    for (std::size_t j = 0; j < n; ++j) {
+      ref.theta_rad[static_cast<Eigen::Index>(j)] = q_[(N - 1) * n + j];
+      ref.theta_dot_rad_s[static_cast<Eigen::Index>(j)] = 0.0;
+      ref.theta_ddot_rad_s2[static_cast<Eigen::Index>(j)] = 0.0;
+    }
+    return;
+  }
+  const double tc = std::max(t, t_.front());
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), tc) - t_.begin()) - 1;
+  const double T = t_[i + 1] - t_[i];
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t a = i * n + j, b = (i + 1) * n + j;
+    const capture::Quintic qn = capture::Quintic::make(q_[a], qd_[a], qdd_[a], q_[b], qd_[b], qdd_[b], T);
+    double x, v, acc;
+    qn.eval(tc - t_[i], x, v, acc);
+    ref.theta_rad[static_cast<Eigen::Index>(j)] = x;
+    ref.theta_dot_rad_s[static_cast<Eigen::Index>(j)] = v;
+    ref.theta_ddot_rad_s2[static_cast<Eigen::Index>(j)] = acc;
+  }
+}
+
+const char* phaseName(msg::Phase p) {
+  switch (p) {
+    case msg::Phase::kInit: return "INIT";
+    case msg::Phase::kApproach: return "APPROACH";
+    case msg::Phase::kContact: return "CONTACT";
+    case msg::Phase::kCaptured: return "CAPTURED";
+    case msg::Phase::kDetumbling: return "DETUMBLING";
+    case msg::Phase::kStabilized: return "STABILIZED";
+    case msg::Phase::kAborted: return "ABORTED";
+    case msg::Phase::kSafe: return "SAFE";
+    case msg::Phase::kTimeout: return "TIMEOUT";
+  }
+  return "UNKNOWN";
+}
+
+std::string metricsJson(const Metrics& m, msg::Phase phase, const std::string& reason) {
+  std::string r;
+  for (char c : reason) {
+    if (c == '"' || c == '\\') r += '\\';
+    r += (c == '\n' ? ' ' : c);
+  }
+  return fmt::format(
+      "{{\"phase\":\"{}\",\"reason\":\"{}\",\"steps\":{},\"contact_time_s\":{:.17g},\"capture_time_s\":{:.17g},"
+      "\"predicted_capture_time_s\":{:.17g},\"contact_v0_m_s\":{:.17g},\"contact_peak_force_N\":{:.17g},"
+      "\"predicted_fmax_N\":{:.17g},\"detumble_T_s\":{:.17g},\"detumbler_T_s\":{:.17g},\"detumble_resolved\":{},"
+      "\"latch_attitude_offset_rad\":{:.17g},\"latch_rate_offset_rad_s\":{:.17g},\"detumble_start_s\":{:.17g},"
+      "\"stabilized_time_s\":{:.17g},\"max_approach_joint_err_rad\":{:.17g},\"max_ee_pos_err_m\":{:.17g},"
+      "\"max_ee_att_err\":{:.17g},\"max_base_rate_after_capture_rad_s\":{:.17g},"
+      "\"max_base_rate_after_capture_1s_rad_s\":{:.17g},\"max_abs_ee_torque_nm\":[{:.17g},{:.17g},{:.17g}],"
+      "\"final_target_rate_rad_s\":{:.17g},\"final_base_rate_rad_s\":{:.17g}}}",
+      phaseName(phase), r, m.steps, m.contact_time_s, m.capture_time_s, m.predicted_capture_time_s, m.contact_v0_m_s,
+      m.contact_peak_force_N, m.predicted_fmax_N, m.detumble_T_s, m.detumbler_T_s, m.detumble_resolved ? "true" : "false", m.latch_attitude_offset_rad, m.latch_rate_offset_rad_s, m.detumble_start_s, m.stabilized_time_s,
+      m.max_approach_joint_err_rad, m.max_ee_pos_err_m, m.max_ee_att_err, m.max_base_rate_after_capture_rad_s,
+      m.max_base_rate_after_capture_1s_rad_s, m.max_abs_ee_torque_T_Nm[0], m.max_abs_ee_torque_T_Nm[1],
+      m.max_abs_ee_torque_T_Nm[2], m.final_target_rate_rad_s, m.final_base_rate_rad_s);
+}
+
+// ---------------------------------------------------------------------------------------------
+Controller::Controller(const scenario::Scenario& sc)
+    : sc_(sc),
+      robot_(*sc.robot.model),
+      ee_(sc.robot.endEffector()),
+      nj_(sc.robot.model->nj()),
+      end_time_s_(sc.sim.end_time_s),
+      track_set_(control::jointTrackingSettingsFromScenario(sc)),
+      track_data_(*sc.robot.model),
+      coord_set_(control::coordinationSettingsFromScenario(sc)) {
+  jref_.theta_rad = Eigen::VectorXd::Zero(nj_);
+  jref_.theta_dot_rad_s = Eigen::VectorXd::Zero(nj_);
+  jref_.theta_ddot_rad_s2 = Eigen::VectorXd::Zero(nj_);
+}
+
+bool Controller::terminal() const {
+  return phase_ == msg::Phase::kStabilized || phase_ == msg::Phase::kAborted || phase_ == msg::Phase::kTimeout ||
+         phase_ == msg::Phase::kSafe;
+}
+
+void Controller::setPhase(msg::Phase p, std::string reason) {
+  if (phase_ == p) return;
+  phase_ = p;
+  reason_ = std::move(reason);
+}
+
+void Controller::abort(const std::string& reason, bool safe_mode) {
+  safe_mode_ = safe_mode_ || safe_mode;
+  if (phase_ == msg::Phase::kAborted) return;
+  phase_ = msg::Phase::kAborted;
+  reason_ = reason;
+}
+
+bool Controller::setCapturePlan(const msg::CapturePlan& p) {
+  if (terminal() || hasCapture()) return false;
+  if (const std::string why = checkCapturePlan(p, nj_); !why.empty()) {
+    abort(why);
+    return false;
+  }
+  plan_ = std::make_unique<JointPlan>(p);
+  metrics_.predicted_fmax_N = p.predicted_fmax_N;
+  metrics_.predicted_capture_time_s = p.capture_time_s;
+  if (phase_ == msg::Phase::kInit)
+    setPhase(msg::Phase::kApproach, fmt::format("capture plan {}: capture at {:.3f} s", p.plan_id, p.capture_time_s));
+  return true;
+}
+
+void Controller::onContact(const msg::ContactEvent& e) {
+  if (metrics_.contact_time_s < 0 && e.in_contact) {
+    metrics_.contact_time_s = e.header.sim_time_s;
+    metrics_.contact_v0_m_s = e.onset_velocity_m_s;
+  }
+  if (e.contact_id == 1) metrics_.contact_peak_force_N = std::max(metrics_.contact_peak_force_N, e.peak_force_N);
+  if (phase_ == msg::Phase::kApproach && e.in_contact)
+    setPhase(msg::Phase::kContact, fmt::format("contact {} at t = {:.6f} s, v0 = {:.4g} m/s", e.contact_id,
+                                               e.header.sim_time_s, e.onset_velocity_m_s));
+}
+
+bool Controller::onCapture(const msg::CaptureEvent& e) {
+  if (captured_ || terminal()) return false;
+  std::string why = checkRobotState(e.robot, nj_);
+  if (why.empty()) why = checkTargetState(e.target);
+  if (!why.empty()) {
+    abort("capture event " + std::to_string(e.capture_id) + ": " + why, true);
+    return false;
+  }
+  captured_ = true;
+  capture_id_ = e.capture_id;
+  metrics_.capture_time_s = e.capture_time_s;
+  setPhase(msg::Phase::kCaptured, fmt::format("capture {}: latched at t = {:.6f} s", e.capture_id, e.capture_time_s));
+  return true;
+}
+
+void Controller::buildCoordination(const model::State& s, const msg::TargetState& ts) {
+  // The grasp as it is at the first control step after the latch (as tests/planners/control/
+  // plant_test.cpp does): the end-effector frame in the target frame measured on the robot (so
+  // the tip-sphere offset is in it), the target CoM held where it is. Not the capture event's
+  // robot state: the plant's latch moves the arm within its first step (docs/controller.md).
+  const Eigen::Vector3d phi0 = detumble::eulerZyxFromQuaternion(quat(ts.pose_I.orientation));
+  const detumble::GraspGeometry grasp = detumble::graspFromRobot(robot_, ee_, s, vec(ts.pose_I.position_m), phi0);
+  coord_ = std::make_unique<control::CoordinationModel>(robot_, ee_, control::targetEstimate(sc_), grasp);
+  coord_data_ = std::make_unique<control::CoordinationData>(*coord_);
+  hold_data_ = std::make_unique<control::JointTrackingData>(coord_->combined());
+  q_hold_ = s.q_IB;  // the base attitude held from now on
+  hold_set_ = true;
+  if (ref_) ref_->q_IB_d = q_hold_;
+}
+
+void Controller::anchorPath(const model::State& s, const msg::TargetState& ts, double t) {
+  // The detumbler plans from the target's state at the latch instant (capture event); the
+  // first control step after it can differ: the latch exchanges momentum between the arm and the
+  // target (the approach does not match the target's spin), and the plant's latch moves the pair
+  // within that step (docs/controller.md). If the measured attitude or rate is off the plan's
+  // start by more than kAnchorTol, the same problem (scenario estimate and settings, box shifted
+  // by the detumble library) is solved again from the measured state, starting now.
+  anchored_ = true;
+  const double tp = t - path_start_s_;
+  const Eigen::Vector3d phi_m = detumble::eulerZyxFromQuaternion(quat(ts.pose_I.orientation));
+  const Eigen::Vector3d w_m = vec(ts.twist_I.angular_rad_s);
+  Eigen::Vector3d dphi = phi_m - ref_->path.phi(tp);
+  for (int i = 0; i < 3; ++i) dphi[i] = std::remainder(dphi[i], 2.0 * M_PI);
+  const double dw = (w_m - ref_->path.wI(tp)).norm();
+  metrics_.latch_attitude_offset_rad = dphi.norm();
+  metrics_.latch_rate_offset_rad_s = dw;
+  if (dphi.norm() <= kAnchorTolRad && dw <= kAnchorTolRadS) return;
+  detumble::DetumbleProblem p =
+      detumble::problemFromScenario(sc_, phi_m, detumble::eulerRatesFromAngularVelocity(phi_m, w_m));
+  p.workspace_ok = detumble::makeWorkspaceCheck(sc_.robot.model, ee_, s, coord_->grasp());
+  const detumble::DetumbleResult r = detumble::solveDetumble(p, detumble::optionsFromScenario(sc_));
+  if (r.status != detumble::DetumbleStatus::kSolved) {
+    reason_ += fmt::format("; re-solve from the measured state failed ({}), detumbler's plan kept", detumble::toString(r.status));
+    return;
+  }
+  ref_->path = r.path;
+  path_start_s_ = t;
+  metrics_.detumble_T_s = r.path.duration_s;
+  metrics_.detumble_resolved = true;
+  reason_ += fmt::format("; re-solved from the state at t = {:.3f} s (attitude off by {:.3g} rad, rate by {:.3g} rad/s): T = {:.4f} s",
+                         t, dphi.norm(), dw, r.path.duration_s);
+}
+
+bool Controller::setDetumblePlan(const msg::DetumblePlan& p) {
+  if (!hasCapture() || hasDetumblePlan() || terminal() || p.capture_id != capture_id_) return false;
+  if (const std::string why = checkDetumblePlan(p); !why.empty()) {
+    abort(why);
+    return false;
+  }
+  ref_ = std::make_unique<control::CoordinationReference>(control::CoordinationReference{pathFromMsg(p), q_hold_});
+  path_start_s_ = p.start_time_s;
+  metrics_.detumble_T_s = metrics_.detumbler_T_s = p.T_s;
+  setPhase(msg::Phase::kDetumbling,
+           fmt::format("detumble plan {} for capture {}: T = {:.4f} s", p.plan_id, p.capture_id, p.T_s));
+  return true;
+}
+
+void Controller::fill(const Eigen::VectorXd& u, msg::ActuatorCommand& out) const {
+  out.mode = msg::CommandMode::kTorque;
+  out.base_force_I_N = {u[0], u[1], u[2]};
+  out.base_torque_I_Nm = {u[3], u[4], u[5]};
+  out.joint_torque_Nm.resize(static_cast<std::size_t>(nj_));
+  for (int j = 0; j < nj_; ++j) out.joint_torque_Nm[static_cast<std::size_t>(j)] = u[6 + j];
+}
+
+void Controller::commandHold(const model::State& s, msg::ActuatorCommand& out) {
+  // Joint rates to zero (no stiffness: hold where it is) and, once the attitude is held (after
+  // the latch or an abort), the base rate to zero at that attitude; before that the base is free.
+  if (!hold_set_ && terminal()) {
+    q_hold_ = s.q_IB;
+    hold_set_ = true;
+  }
+  control::JointTrackingSettings hs = track_set_;
+  hs.joints.kp_per_s2 = 0.0;
+  hs.base = hold_set_ ? control::BaseMode::kHoldAttitude : control::BaseMode::kFree;
+  hs.base_attitude = coord_set_.base_attitude;
+  const model::Model& m = coord_ ? coord_->combined() : robot_;
+  control::JointTrackingData& d = coord_ ? *hold_data_ : track_data_;
+  const control::JointTrackingResult r = control::holdControl(m, hs, d, s, s.theta_rad, q_hold_);
+  if (r.status != control::ControlStatus::kOk) {
+    if (!terminal()) abort(fmt::format("hold law: {}", control::toString(r.status)));
+    out.mode = msg::CommandMode::kZero;
+    out.base_force_I_N = out.base_torque_I_Nm = {0, 0, 0};
+    out.joint_torque_Nm.assign(static_cast<std::size_t>(nj_), 0.0);
+    return;
+  }
+  fill(d.u, out);
+}
+
+bool Controller::step(const msg::RobotState& rs, const msg::TargetState& ts, msg::ActuatorCommand& out) {
+  const msg::Phase before = phase_;
+  ++metrics_.steps;
+  const double t = rs.header.sim_time_s;
+  out.header.step = rs.header.step;
+  out.header.sim_time_s = t;
+  std::string bad = checkRobotState(rs, nj_);
+  if (bad.empty()) bad = checkTargetState(ts);
+  if (bad.empty() && rs.header.step != ts.header.step)
+    bad = fmt::format("robot_state step {} paired with target_state step {}", rs.header.step, ts.header.step);
+  if (!bad.empty()) abort(bad, true);
+  out.capture_plan_id = plan_ ? plan_->id() : 0;
+  out.detumble_plan_id = 0;
+  if (safe_mode_) {  // nothing trustworthy to compute from: ask the plant for SAFE
+    out.mode = msg::CommandMode::kSafe;
+    out.base_force_I_N = out.base_torque_I_Nm = {0, 0, 0};
+    out.joint_torque_Nm.assign(static_cast<std::size_t>(nj_), 0.0);
+    return phase_ != before;
+  }
+  const model::State s = robotStateFromMsg(robot_, rs);
+  const double w_T = vec(ts.twist_I.angular_rad_s).norm();
+  const double w_B = s.w_B_I.norm();
+  metrics_.final_target_rate_rad_s = w_T;
+  metrics_.final_base_rate_rad_s = w_B;
+  if (captured_ && !coord_ && !safe_mode_) buildCoordination(s, ts);
+  if (ref_ && coord_ && !anchored_ && !terminal()) anchorPath(s, ts, t);
+  if (hasCapture()) {
+    metrics_.max_base_rate_after_capture_rad_s = std::max(metrics_.max_base_rate_after_capture_rad_s, w_B);
+    if (t >= metrics_.capture_time_s + 1.0)
+      metrics_.max_base_rate_after_capture_1s_rad_s = std::max(metrics_.max_base_rate_after_capture_1s_rad_s, w_B);
+    for (int i = 0; i < 3; ++i)
+      metrics_.max_abs_ee_torque_T_Nm[static_cast<std::size_t>(i)] =
+          std::max(metrics_.max_abs_ee_torque_T_Nm[static_cast<std::size_t>(i)],
+                   std::abs(ts.euler_torque_T_Nm[static_cast<std::size_t>(i)]));
+  }
+  if (!terminal() && t >= end_time_s_ - 1e-9)
+    setPhase(msg::Phase::kTimeout, fmt::format("sim.end_time_s {} s reached in {}", end_time_s_, phaseName(phase_)));
+  try {
+    switch (phase_) {
+      case msg::Phase::kApproach:
+      case msg::Phase::kContact: {
+        if (ts.latched) {  // latched but no capture event yet (real time): do not push on
+          commandHold(s, out);
+          break;
+        }
+        if (t > plan_->endTime() + kNoCaptureGraceS) {
+          abort(fmt::format("no capture by t = {:.3f} s ({} s after the capture plan's end at {:.3f} s)", t,
+                            kNoCaptureGraceS, plan_->endTime()));
+          commandHold(s, out);
+          break;
+        }
+        plan_->sample(t, jref_);
+        const control::JointTrackingResult r = control::jointTrackingControl(robot_, track_set_, track_data_, s, jref_);
+        if (r.status != control::ControlStatus::kOk) {
+          abort(fmt::format("joint tracking at t = {:.3f} s: {}", t, control::toString(r.status)));
+          commandHold(s, out);
+          break;
+        }
+        metrics_.max_approach_joint_err_rad = std::max(metrics_.max_approach_joint_err_rad, r.max_abs_theta_error_rad);
+        fill(track_data_.u, out);
+        break;
+      }
+      case msg::Phase::kDetumbling:
+      case msg::Phase::kStabilized: {
+        const double tp = t - path_start_s_;
+        const control::CoordinationResult r =
+            control::coordinationControl(*coord_, coord_set_, *ref_, *coord_data_, s, tp);
+        if (r.status != control::ControlStatus::kOk) {
+          abort(fmt::format("coordination control at t = {:.3f} s: {}", t, control::toString(r.status)));
+          commandHold(s, out);
+          break;
+        }
+        out.detumble_plan_id = 1;
+        fill(coord_data_->u, out);
+        if (phase_ == msg::Phase::kDetumbling) {
+          if (metrics_.detumble_start_s < 0) metrics_.detumble_start_s = t;
+          metrics_.max_ee_pos_err_m = std::max(metrics_.max_ee_pos_err_m, r.e_p_E_I_m.norm());
+          metrics_.max_ee_att_err = std::max(metrics_.max_ee_att_err, r.d_eps_E_I.norm());
+          if (w_T < sc_.detumble.stop_rate_rad_s) {
+            if (below_since_s_ < 0) below_since_s_ = t;
+            if (t - below_since_s_ >= sc_.detumble.hold_time_s - 1e-9) {
+              metrics_.stabilized_time_s = t;
+              setPhase(msg::Phase::kStabilized,
+                       fmt::format("target rate {:.3g} rad/s below {} rad/s for {} s (since t = {:.3f} s)", w_T,
+                                   sc_.detumble.stop_rate_rad_s, sc_.detumble.hold_time_s, below_since_s_));
+            }
+          } else {
+            below_since_s_ = -1.0;
+          }
+        }
+        break;
+      }
+      default:  // INIT (real time, no plan yet), CAPTURED without its plan, ABORTED, TIMEOUT
+        commandHold(s, out);
+        break;
+    }
+  } catch (const control::ControlError& e) {  // bad input the checks above did not catch
+    abort(e.what(), true);
+    out.mode = msg::CommandMode::kSafe;
+    out.base_force_I_N = out.base_torque_I_Nm = {0, 0, 0};
+    out.joint_torque_Nm.assign(static_cast<std::size_t>(nj_), 0.0);
+  }
+  return phase_ != before;
+}
+
+// ---------------------------------------------------------------------------------------------
+RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
+  const scenario::Scenario sc = scenario::loadScenario(o.scenario);
+  if (!(std::isfinite(o.wait_s) && o.wait_s > 0))
+    throw std::invalid_argument(fmt::format("--wait-s must be > 0, got {}", o.wait_s));
+  const bool realtime = o.realtime > 0;
+  Controller ctl(sc);
+  const int status_every = std::max(1, static_cast<int>(std::lround(sc.control.rate_hz)));  // 1 Hz sim
+
+  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "controller"});
+  auto robot_r = participant->createReader(bus::kRobotState);
+  auto target_r = participant->createReader(bus::kTargetState);
+  auto contact_r = participant->createReader(bus::kContactEvent);
+  auto capture_r = participant->createReader(bus::kCaptureEvent);
+  auto cplan_r = participant->createReader(bus::kCapturePlan);
+  auto dplan_r = participant->createReader(bus::kDetumblePlan);
+  auto cmd_w = participant->createWriter(bus::kActuatorCommand);
+  auto status_w = participant->createWriter(bus::kMissionStatus);
+  const auto wait = std::chrono::milliseconds(static_cast<long long>(o.wait_s * 1000));
+  if (!robot_r->waitForMatch(1, wait))
+    throw std::runtime_error(fmt::format("no writer of grapple/robot_state (the plant) within --wait-s {} s ({})",
+                                         o.wait_s, robot_r->describe()));
+  if (!cmd_w->waitForMatch(1, wait))
+    throw std::runtime_error(fmt::format("no reader of grapple/actuator_command (the plant) within --wait-s {} s ({})",
+                                         o.wait_s, cmd_w->describe()));
+
+  RunSummary sum;
+  std::map<std::uint64_t, msg::RobotState> robots;
+  std::map<std::uint64_t, msg::TargetState> targets;
+  std::map<std::uint32_t, msg::CaptureEvent> captures;
+  std::map<std::uint32_t, msg::DetumblePlan> dplans;
+  std::optional<msg::ActuatorCommand> last_cmd;
+  std::optional<msg::Phase> published;
+  std::uint64_t seq_cmd = 0, seq_status = 0, k = 0;
+  double cur_time = 0.0, last_w_T = 0.0, last_w_B = 0.0;
+  auto last_progress = Clock::now();
+  bool answered_any = false;
+  msg::RobotState rs;
+  msg::TargetState ts;
+  msg::ContactEvent ce;
+  msg::CaptureEvent cap;
+  msg::CapturePlan cp;
+  msg::DetumblePlan dp;
+  msg::ActuatorCommand cmd;
+
+  auto publishStatus = [&](std::uint64_t step, double t) {
+    msg::MissionStatus st;
+    st.header.step = step;
+    st.header.sim_time_s = t;
+    st.header.writer_id = "controller";
+    st.header.seq = seq_status++;
+    st.phase = ctl.phase();
+    st.reason = ctl.reason();
+    st.target_rate_rad_s = last_w_T;
+    st.base_rate_rad_s = last_w_B;
+    status_w->write(st);
+    if (!published || *published != ctl.phase()) {
+      std::fprintf(ctl.phase() == msg::Phase::kAborted ? stderr : stdout, "grapple-controller: %s at step %llu (t = %.3f s): %s\n",
+                   phaseName(ctl.phase()), static_cast<unsigned long long>(step), t, ctl.reason().c_str());
+      if (ctl.terminal()) std::printf("grapple-controller: summary %s\n", metricsJson(ctl.metrics(), ctl.phase(), ctl.reason()).c_str());
+      std::fflush(stdout);
+      std::fflush(stderr);
+    }
+    published = ctl.phase();
+  };
+  auto syncStatus = [&](std::uint64_t step, double t) {
+    if (!published || *published != ctl.phase()) publishStatus(step, t);
+  };
+  auto acceptCapturePlan = [&](const msg::CapturePlan& p) {
+    // Lockstep: the first plan only (planned from step 0's state while the plant waits there);
+    // a re-plan's arrival step depends on wall time, so using it would break determinism.
+    // Real time: the newest plan replaces the old one until the latch.
+    if (!ctl.hasCapturePlan() || (realtime && !ctl.hasCapture())) {
+      if (ctl.setCapturePlan(p))
+        std::printf("grapple-controller: using capture plan %llu (planned at step %llu)\n",
+                    static_cast<unsigned long long>(p.plan_id), static_cast<unsigned long long>(p.header.step));
+      return;
+    }
+    ++sum.ignored_replans;
+    std::printf("grapple-controller: lockstep: capture re-plan %llu (from step %llu) not used\n",
+                static_cast<unsigned long long>(p.plan_id), static_cast<unsigned long long>(p.header.step));
+  };
+  auto drainInputs = [&] {
+    while (contact_r->take(ce, std::chrono::nanoseconds(0))) {
+      ctl.onContact(ce);
+      syncStatus(ce.header.step, ce.header.sim_time_s);
+    }
+    while (capture_r->take(cap, std::chrono::nanoseconds(0))) captures.emplace(cap.capture_id, cap);
+    while (cplan_r->take(cp, std::chrono::nanoseconds(0))) acceptCapturePlan(cp);
+    while (dplan_r->take(dp, std::chrono::nanoseconds(0))) dplans.emplace(dp.capture_id, dp);
+  };
+  // Lockstep: blocks (polling every 50 ms, wall deadline wait_s) until ready() holds.
+  auto blockUntil = [&](const auto& ready) {
+    const auto deadline = Clock::now() + wait;
+    while (!ready() && !stop && Clock::now() < deadline) {
+      drainInputs();
+      if (ready()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return ready();
+  };
+
+  while (!stop) {
+    // States, by step. A re-sent state of the step already answered gets the same command again.
+    bool got = robot_r->take(rs, std::chrono::milliseconds(20));
+    for (; got; got = robot_r->take(rs, std::chrono::nanoseconds(0))) {
+      if (!realtime && rs.header.step < k) {
+        if (last_cmd && rs.header.step == last_cmd->header.step) cmd_w->write(*last_cmd);
+        continue;
+      }
+      robots[rs.header.step] = rs;
+    }
+    while (target_r->take(ts, std::chrono::nanoseconds(0))) {
+      if (!realtime && ts.header.step < k) continue;
+      targets[ts.header.step] = ts;
+    }
+    drainInputs();
+    // The step to answer.
+    std::optional<std::uint64_t> step;
+    if (!realtime) {
+      if (robots.count(k) && targets.count(k)) step = k;
+    } else {
+      for (auto it = robots.rbegin(); it != robots.rend(); ++it)
+        if (targets.count(it->first) && (!answered_any || it->first >= k)) {
+          step = it->first;
+          break;
+        }
+    }
+    if (!step) {
+      if (Clock::now() - last_progress > wait) {
+        if (!answered_any)
+          throw std::runtime_error(fmt::format("no robot_state + target_state of step {} within --wait-s {} s ({})", k,
+                                               o.wait_s, robot_r->describe()));
+        std::printf("grapple-controller: no state for %.3g s after step %llu: the plant has stopped\n", o.wait_s,
+                    static_cast<unsigned long long>(k - 1));
+        break;
+      }
+      continue;
+    }
+    const msg::RobotState& r = robots[*step];
+    const msg::TargetState& tg = targets[*step];
+    cur_time = r.header.sim_time_s;
+    last_w_T = std::hypot(tg.twist_I.angular_rad_s[0], tg.twist_I.angular_rad_s[1], tg.twist_I.angular_rad_s[2]);
+    last_w_B = std::hypot(r.base_twist_I.angular_rad_s[0], r.base_twist_I.angular_rad_s[1], r.base_twist_I.angular_rad_s[2]);
+    // Inputs this step needs (lockstep blocks on them; real time uses what has come).
+    std::string bad = checkRobotState(r, sc.robot.model->nj());
+    if (bad.empty()) bad = checkTargetState(tg);
+    if (!bad.empty()) ctl.abort(bad, true);
+    if (!ctl.terminal() && !ctl.hasCapturePlan() && !realtime) {
+      if (!blockUntil([&] { return ctl.hasCapturePlan() || ctl.terminal(); }) && !ctl.terminal() && !stop)
+        ctl.abort(fmt::format("no capture plan within --wait-s {} s", o.wait_s));
+    }
+    if (!ctl.terminal() && tg.latched && !ctl.hasCapture()) {
+      auto have = [&] { return !captures.empty(); };
+      if (!realtime && !blockUntil(have) && !stop)
+        ctl.abort(fmt::format("target latched at step {} but no capture event within --wait-s {} s", *step, o.wait_s));
+      if (have()) ctl.onCapture(captures.begin()->second);
+      syncStatus(*step, cur_time);
+    }
+    if (!ctl.terminal() && ctl.hasCapture() && !ctl.hasDetumblePlan()) {
+      auto have = [&] { return dplans.count(ctl.captureId()) > 0; };
+      if (!realtime && !blockUntil(have) && !stop)
+        ctl.abort(fmt::format("no detumble plan for capture {} within --wait-s {} s", ctl.captureId(), o.wait_s));
+      if (have()) ctl.setDetumblePlan(dplans[ctl.captureId()]);
+    }
+    if (stop) break;
+    syncStatus(*step, cur_time);
+    cmd = msg::ActuatorCommand{};
+    ctl.step(r, tg, cmd);
+    cmd.header.writer_id = "controller";
+    cmd.header.seq = seq_cmd++;
+    cmd_w->write(cmd);
+    last_cmd = cmd;
+    answered_any = true;
+    last_progress = Clock::now();
+    if (!published || *published != ctl.phase() || *step % static_cast<std::uint64_t>(status_every) == 0)
+      publishStatus(*step, cur_time);
+    k = *step + 1;
+    robots.erase(robots.begin(), robots.upper_bound(*step));
+    targets.erase(targets.begin(), targets.upper_bound(*step));
+  }
+  if (answered_any) publishStatus(k - 1, cur_time);
+  sum.phase = ctl.phase();
+  sum.reason = ctl.reason();
+  sum.metrics = ctl.metrics();
+  cmd_w->waitForAcknowledgments(std::chrono::seconds(2));
+  status_w->waitForAcknowledgments(std::chrono::seconds(2));
+  return sum;
+}
+
+}  // namespace grapple::controller_node

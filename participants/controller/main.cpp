@@ -1,0 +1,31 @@
+// grapple-controller: the mission controller on the bus (mission.md "Participants", "Phases").
+// Flags, then controller_node::run until SIGINT/SIGTERM or the plant stops. Bad flags -> one line
+// on stderr, exit 2; a set-up failure (bad or missing scenario, bus error, no plant within
+// --wait-s) -> one line, exit 1; a run that ended ABORTED (bad input state, control fault, a plan
+// or event that never came) -> its reason on one line, exit 1.
+#include <cstdio>
+
+#include "controller_node.hpp"
+#include "grapple/participant/cli.hpp"
+
+int main(int argc, char** argv) {
+  namespace cn = grapple::controller_node;
+  namespace gp = grapple::participant;
+  CLI::App app{"grapple-controller: approach tracking, capture, coordination control (detumbling) on the bus"};
+  cn::NodeOptions o;
+  std::string dds;
+  gp::addCommonFlags(app, o, dds, "real time: command from the latest state, never block (default: lockstep)",
+                     "longest wait for an input a step needs (plant, state, plan, event) [s]");
+  if (const auto code = gp::parse(app, argc, argv, "grapple-controller", dds, o.vendor)) return *code;
+  std::atomic<bool>& stop = gp::installStopHandlers();
+  return gp::run("grapple-controller", [&] {
+    const cn::RunSummary s = cn::run(o, stop);
+    std::printf("grapple-controller: final %s\n", cn::metricsJson(s.metrics, s.phase, s.reason).c_str());
+    std::fflush(stdout);
+    if (s.phase == grapple::msg::Phase::kAborted) {
+      std::fprintf(stderr, "grapple-controller: error: ABORTED: %s\n", s.reason.c_str());
+      return 1;
+    }
+    return 0;
+  });
+}
