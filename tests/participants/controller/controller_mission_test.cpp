@@ -257,8 +257,8 @@ TEST(ControllerMission, Wang7dof20ReachesStabilizedWithinThePapersBounds) {
   EXPECT_EQ(m.digest.size(), 16u);
 }
 
-// Determinism: two lockstep runs of the same scenario give the same plant digest, and a run with
-// every participant on fastdds gives it too (the commands do not depend on the vendor).
+// Determinism: two lockstep runs of the same scenario give the same plant digest, and so do a run
+// with every participant on fastdds and a mixed one (the commands do not depend on the vendor).
 TEST(ControllerMission, EqualRunsGiveEqualDigests) {
   const Mission a = runMission("a", 24.5);
   ASSERT_EQ(a.plant_rc, 0) << dump(a);
@@ -268,11 +268,17 @@ TEST(ControllerMission, EqualRunsGiveEqualDigests) {
   f.plant = f.planner = f.detumbler = f.controller = "fastdds";
   const Mission c = runMission("c", 24.5, f);
   ASSERT_EQ(c.plant_rc, 0) << dump(c);
-  std::printf("digests: cyclonedds %s, cyclonedds %s, fastdds %s (wall %.1f, %.1f, %.1f s)\n", a.digest.c_str(),
-              b.digest.c_str(), c.digest.c_str(), a.wall_s, b.wall_s, c.wall_s);
+  Vendors x;  // mixed: plant and capture planner on fastdds, controller and detumbler on cyclonedds
+  x.plant = x.planner = "fastdds";
+  const Mission d = runMission("d", 24.5, x);
+  ASSERT_EQ(d.plant_rc, 0) << dump(d);
+  std::printf("digests: cyclonedds %s, cyclonedds %s, fastdds %s, mixed %s (wall %.1f, %.1f, %.1f, %.1f s)\n",
+              a.digest.c_str(), b.digest.c_str(), c.digest.c_str(), d.digest.c_str(), a.wall_s, b.wall_s, c.wall_s,
+              d.wall_s);
   ASSERT_EQ(a.digest.size(), 16u);
   EXPECT_EQ(a.digest, b.digest);
   EXPECT_EQ(a.digest, c.digest);
+  EXPECT_EQ(a.digest, d.digest);
   // The runs went through the latch and into detumbling (the digest covers those steps).
   EXPECT_TRUE(sawPhase(a, msg::Phase::kDetumbling)) << dump(a);
   EXPECT_TRUE(sawPhase(c, msg::Phase::kDetumbling)) << dump(c);
