@@ -185,12 +185,12 @@ std::string metricsJson(const Metrics& m, msg::Phase phase, const std::string& r
       "\"predicted_fmax_N\":{:.17g},\"detumble_T_s\":{:.17g},\"detumbler_T_s\":{:.17g},\"detumble_resolved\":{},"
       "\"latch_attitude_offset_rad\":{:.17g},\"latch_rate_offset_rad_s\":{:.17g},\"detumble_start_s\":{:.17g},"
       "\"stabilized_time_s\":{:.17g},\"max_approach_joint_err_rad\":{:.17g},\"max_ee_pos_err_m\":{:.17g},"
-      "\"max_ee_att_err\":{:.17g},\"max_base_rate_after_capture_rad_s\":{:.17g},"
+      "\"max_ee_att_err\":{:.17g},\"max_ee_pos_err_t_s\":{:.17g},\"max_ee_att_err_t_s\":{:.17g},\"max_base_rate_after_capture_rad_s\":{:.17g},"
       "\"max_base_rate_after_capture_1s_rad_s\":{:.17g},\"max_abs_ee_torque_nm\":[{:.17g},{:.17g},{:.17g}],"
       "\"final_target_rate_rad_s\":{:.17g},\"final_base_rate_rad_s\":{:.17g}}}",
       phaseName(phase), r, m.steps, m.contact_time_s, m.capture_time_s, m.predicted_capture_time_s, m.contact_v0_m_s,
       m.contact_peak_force_N, m.predicted_fmax_N, m.detumble_T_s, m.detumbler_T_s, m.detumble_resolved ? "true" : "false", m.latch_attitude_offset_rad, m.latch_rate_offset_rad_s, m.detumble_start_s, m.stabilized_time_s,
-      m.max_approach_joint_err_rad, m.max_ee_pos_err_m, m.max_ee_att_err, m.max_base_rate_after_capture_rad_s,
+      m.max_approach_joint_err_rad, m.max_ee_pos_err_m, m.max_ee_att_err, m.max_ee_pos_err_t_s, m.max_ee_att_err_t_s, m.max_base_rate_after_capture_rad_s,
       m.max_base_rate_after_capture_1s_rad_s, m.max_abs_ee_torque_T_Nm[0], m.max_abs_ee_torque_T_Nm[1],
       m.max_abs_ee_torque_T_Nm[2], m.final_target_rate_rad_s, m.final_base_rate_rad_s);
 }
@@ -438,8 +438,14 @@ bool Controller::step(const msg::RobotState& rs, const msg::TargetState& ts, msg
         fill(coord_data_->u, out);
         if (phase_ == msg::Phase::kDetumbling) {
           if (metrics_.detumble_start_s < 0) metrics_.detumble_start_s = t;
-          metrics_.max_ee_pos_err_m = std::max(metrics_.max_ee_pos_err_m, r.e_p_E_I_m.norm());
-          metrics_.max_ee_att_err = std::max(metrics_.max_ee_att_err, r.d_eps_E_I.norm());
+          if (r.e_p_E_I_m.norm() > metrics_.max_ee_pos_err_m) {
+            metrics_.max_ee_pos_err_m = r.e_p_E_I_m.norm();
+            metrics_.max_ee_pos_err_t_s = t;
+          }
+          if (r.d_eps_E_I.norm() > metrics_.max_ee_att_err) {
+            metrics_.max_ee_att_err = r.d_eps_E_I.norm();
+            metrics_.max_ee_att_err_t_s = t;
+          }
           if (w_T < sc_.detumble.stop_rate_rad_s) {
             if (below_since_s_ < 0) below_since_s_ = t;
             if (t - below_since_s_ >= sc_.detumble.hold_time_s - 1e-9) {

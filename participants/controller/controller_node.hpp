@@ -85,6 +85,8 @@ struct Metrics {
   double max_approach_joint_err_rad = 0.0;  // |theta_d - theta|_inf during APPROACH / CONTACT
   double max_ee_pos_err_m = 0.0;      // |r_e_d - r_e| during DETUMBLING
   double max_ee_att_err = 0.0;        // |d eps_e| during DETUMBLING
+  double max_ee_pos_err_t_s = -1.0;   // sim times of those peaks
+  double max_ee_att_err_t_s = -1.0;
   double max_base_rate_after_capture_rad_s = 0.0;
   double max_base_rate_after_capture_1s_rad_s = 0.0;  // from 1 s after the latch on
   msg::Vec3 max_abs_ee_torque_T_Nm{};  // true target's Euler torque (plant), after the latch

@@ -231,7 +231,8 @@ TEST(ControllerMission, Wang7dof20ReachesStabilizedWithinThePapersBounds) {
   // 7.4e-3), target brought to rest (below detumble.stop_rate_rad_s = 1e-3 for 2 s: STABILIZED).
   // Tolerance on the tracking bounds: x2. The plant's latch moves the arm and the target within
   // its first step (joint 7 turns ~2.4 rad, the target ~0.036 rad; docs/controller.md), so the
-  // first steps after the latch start from a disturbed state; measured 2.9e-3 m and 1.6e-3.
+  // path starts from a disturbed state; measured 2.9e-3 m and 1.6e-3, both peaking 0.43 s after
+  // the latch (the PD transient of the velocity error left by the latch).
   const double dr = s["max_ee_pos_err_m"].get<double>(), deps = s["max_ee_att_err"].get<double>();
   std::printf("  vs paper: |dr_e| %.3g m (bound 2e-3, asserted < 4e-3), |d eps_e| %.3g (bound 1e-3, asserted < 2e-3), "
               "base rate from latch + 1 s %.3g rad/s (bound 1e-3), target torque from latch + 50 ms (%.4f, %.4f, %.4f) "
