@@ -344,11 +344,14 @@ TEST(LoggerProcess, SigkillLeavesAReadablePrefix) {
 TEST(LoggerProcess, CountsSeqGapsAsLost) {
   const Ids id = ids();
   const std::string log = id.dir + "/gap.sqlite";
-  Child logger(ts::binPath("grapple-logger"), plus(common(id, "cyclonedds"), {"--log", log}), logs(id, "logger"));
+  Child logger(ts::binPath("grapple-logger"),
+               plus(common(id, "cyclonedds"), {"--log", log, "--topics", "robot_state,grapple/mission_status"}),
+               logs(id, "logger"));
   ASSERT_TRUE(waitReady(logger)) << logger.err();
   Child pub(ts::binPath("grapple-test-logger-publisher"),
             plus(common(id, "fastdds"),
-                 {"--topics", "robot_state,mission_status", "--count", "30", "--rate", "200", "--gap-at", "10"}),
+                 {"--topics", "robot_state,mission_status,clock", "--count", "30", "--rate", "200", "--gap-at", "10",
+                  "--no-wait", "clock"}),
             logs(id, "pub"));
   ASSERT_EQ(pub.waitOrKill(std::chrono::seconds(60)), 0) << pub.err();
   logger.terminate();
@@ -368,6 +371,10 @@ TEST(LoggerProcess, CountsSeqGapsAsLost) {
     EXPECT_EQ(rows[10].step, 11);
   }
   EXPECT_EQ(db.scalar("SELECT samples_lost FROM run"), "2");
+  // --topics: the clock the publisher also wrote is not subscribed, so not logged.
+  EXPECT_FALSE(j.at("topics").contains("grapple/clock")) << j.dump();
+  EXPECT_EQ(db.scalar("SELECT count(*) FROM samples WHERE topic = 'grapple/clock'"), "0");
+  EXPECT_EQ(db.scalar("SELECT topics FROM run"), "grapple/robot_state,grapple/mission_status");
   EXPECT_EQ(db.scalar("SELECT sum(lost) FROM topic_stats"), "2");
 }
 

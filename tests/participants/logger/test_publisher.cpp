@@ -1,7 +1,8 @@
 // grapple-test-logger-publisher: writes makeSample<T>(k) (samples.hpp) for k = 0..count-1 on
 // each listed topic, at --rate rounds per second, so the logger tests can rebuild every sample.
 // --gap-at K skips round K (seq keeps counting rounds, so the logger sees a one-sample gap);
-// --terminal PHASE writes one more mission_status with that phase at the end.
+// --terminal PHASE writes one more mission_status with that phase at the end; --no-wait T,...
+// names topics whose writers need no matched reader before the first round.
 // Prints {"sent": {topic: n}} on stdout when done. Bad flags -> exit 2.
 #include <atomic>
 #include <chrono>
@@ -35,6 +36,7 @@ struct Flags {
   double linger_s = 0;
   std::string terminal;
   std::string writer_id = "test-pub";
+  std::vector<std::string> no_wait;  // topics without an expected reader
 };
 
 struct AnyWriter {
@@ -43,6 +45,7 @@ struct AnyWriter {
   std::function<void(int)> requireMatch;
   std::function<void()> waitAcks;
   std::uint64_t sent = 0;
+  bool wait = true;
 };
 
 int run(const Flags& f) {
@@ -59,6 +62,7 @@ int run(const Flags& f) {
     const mon::TopicEntry& e = mon::resolveTopic(name);
     auto w = std::make_unique<AnyWriter>();
     w->topic = std::string(e.name);
+    for (const std::string& n : f.no_wait) w->wait = w->wait && &mon::resolveTopic(n) != &e;
     mon::visitTopic(e, [&](const auto& topic) {
       using T = typename std::decay_t<decltype(topic)>::Message;
       std::shared_ptr<bus::Writer<T>> writer = participant->createWriter(topic);
@@ -70,7 +74,9 @@ int run(const Flags& f) {
     writers.push_back(std::move(w));
   }
   if (f.wait_readers > 0) {
-    for (const auto& w : writers) w->requireMatch(f.wait_readers);
+    for (const auto& w : writers) {
+      if (w->wait) w->requireMatch(f.wait_readers);
+    }
     // The reader may match us a little after we matched it (bus/README.md "Known limits").
     std::this_thread::sleep_for(std::chrono::milliseconds(f.settle_ms));
   }
@@ -132,6 +138,7 @@ int main(int argc, char** argv) {
   app.add_option("--linger", f.linger_s);
   app.add_option("--terminal", f.terminal);
   app.add_option("--writer-id", f.writer_id);
+  app.add_option("--no-wait", f.no_wait)->delimiter(',');
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
