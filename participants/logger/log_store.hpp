@@ -72,7 +72,7 @@ class LogStore {
   LogStore& operator=(const LogStore&) = delete;
 
   // Adds one sample to the open batch (opens one if none). `payload` is the sample's JSON.
-  // [no alloc: the prepared statement binds the caller's buffers] Throws LogError.
+  // [no copy: the prepared statement binds the caller's buffers; SQLite may allocate pages] Throws LogError.
   void append(std::string_view topic, const msg::Header& header, double receive_wall_time,
               std::string_view payload, double now_s);
   // One row of `seq_gaps`: `lost` samples between after_seq and next_seq.
