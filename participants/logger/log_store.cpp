@@ -57,7 +57,8 @@ CREATE TABLE topic_stats (
   missed_at_start INTEGER NOT NULL,
   duplicates INTEGER NOT NULL,
   restarts INTEGER NOT NULL,
-  writers INTEGER NOT NULL
+  writers INTEGER NOT NULL,
+  gaps INTEGER NOT NULL
 );
 CREATE VIEW clock AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
   json_extract(payload, '$.dt_s') AS dt_s,
@@ -304,7 +305,7 @@ void LogStore::close(const RunEnd& end) {
   sqlite3_stmt* st = nullptr;
   if (sqlite3_prepare_v2(db_,
                          "INSERT OR REPLACE INTO topic_stats (topic, logged, lost, missed_at_start, "
-                         "duplicates, restarts, writers) VALUES (?,?,?,?,?,?,?)",
+                         "duplicates, restarts, writers, gaps) VALUES (?,?,?,?,?,?,?,?)",
                          -1, &st, nullptr) != SQLITE_OK) {
     fail("prepare topic_stats");
   }
@@ -317,6 +318,7 @@ void LogStore::close(const RunEnd& end) {
     sqlite3_bind_int64(st, 5, static_cast<sqlite3_int64>(t.duplicates));
     sqlite3_bind_int64(st, 6, static_cast<sqlite3_int64>(t.restarts));
     sqlite3_bind_int64(st, 7, static_cast<sqlite3_int64>(t.writers));
+    sqlite3_bind_int64(st, 8, static_cast<sqlite3_int64>(t.gaps));
     const int rc = sqlite3_step(st);
     sqlite3_reset(st);
     if (rc != SQLITE_DONE) {

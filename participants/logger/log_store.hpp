@@ -49,11 +49,12 @@ struct StoreOptions {
 struct TopicStats {
   std::string topic;
   std::uint64_t logged = 0;           // rows in `samples`
-  std::uint64_t lost = 0;             // seq gaps between received samples, per writer
-  std::uint64_t missed_at_start = 0;  // first seq seen per writer (samples sent before we joined)
+  std::uint64_t lost = 0;             // samples the log lacks: gaps + missed_at_start
+  std::uint64_t missed_at_start = 0;  // first seq seen per writer (samples sent before we matched)
   std::uint64_t duplicates = 0;       // re-sent samples (seq already seen), not logged again
   std::uint64_t restarts = 0;         // a writer's seq went back to 0
   std::uint64_t writers = 0;          // distinct writer ids
+  std::uint64_t gaps = 0;             // seq gaps between received samples, per writer
 };
 
 struct RunEnd {

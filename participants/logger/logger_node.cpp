@@ -117,7 +117,8 @@ Json summaryJson(const RunSummary& s) {
   Json topics = Json::object();
   for (const TopicStats& t : s.topics) {
     topics[t.topic] = Json{{"logged", t.logged},         {"lost", t.lost},
-                           {"missed_at_start", t.missed_at_start}, {"duplicates", t.duplicates},
+                           {"gaps", t.gaps},             {"missed_at_start", t.missed_at_start},
+                           {"duplicates", t.duplicates},
                            {"restarts", t.restarts},     {"writers", t.writers}};
   }
   Json j{{"log", s.log},
@@ -229,7 +230,10 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     TopicStats t;
     t.topic = std::string(s->name());
     t.logged = s->logged;
-    t.lost = s->seq.lost();
+    // seq counts from 0 per writer (messages.hpp), so a first seq > 0 is missing samples too:
+    // the launcher's samples_lost must say the log is incomplete however it happened.
+    t.gaps = s->seq.lost();
+    t.lost = t.gaps + s->seq.missedAtStart();
     t.missed_at_start = s->seq.missedAtStart();
     t.duplicates = s->seq.duplicates();
     t.restarts = s->seq.restarts();

@@ -33,7 +33,7 @@ struct NodeOptions {
 struct RunSummary {
   std::string log;
   std::uint64_t samples_logged = 0;
-  std::uint64_t samples_lost = 0;            // seq gaps between received samples
+  std::uint64_t samples_lost = 0;            // samples the log lacks: seq gaps + missed at start
   std::uint64_t samples_missed_at_start = 0; // sum of each writer's first seq (sent before we matched)
   std::vector<TopicStats> topics;  // in topic-table order
   std::string stop_reason;         // "signal" | "terminal" | "timeout"
@@ -51,7 +51,8 @@ bool isTerminal(msg::Phase p);
 
 // The exit line: {"log", "samples_logged", "samples_lost", "samples_missed_at_start",
 // "stop_reason", ["terminal_phase"], "wall_time_s", "cpu_time_s", "commits", "topics": {name:
-// {"logged", "lost", "missed_at_start", "duplicates", "restarts", "writers"}}}.
+// {"logged", "lost", "gaps", "missed_at_start", "duplicates", "restarts", "writers"}}}.
+// lost = gaps (between received samples) + missed_at_start (before the first one), per writer.
 monitor::Json summaryJson(const RunSummary& s);
 
 // Opens the log first (a bad path fails before any DDS start-up), then the participant and

@@ -101,7 +101,7 @@ TEST(LogStore, RowsRoundTripThroughTheFileAndTheViews) {
     for (std::uint64_t k = 0; k < 50; ++k) appendRobot(store, k, 0.0);
     store.close({.end_wall_time = 2.0, .stop_reason = "signal",
                  .topics = {{.topic = "grapple/robot_state", .logged = 50, .lost = 3, .missed_at_start = 1,
-                             .duplicates = 0, .restarts = 0, .writers = 1}}});
+                             .duplicates = 0, .restarts = 0, .writers = 1, .gaps = 2}}});
   }
   EXPECT_FALSE(fs::exists(path + "-wal")) << "closed file keeps its WAL";
   Db db(path);
@@ -112,7 +112,7 @@ TEST(LogStore, RowsRoundTripThroughTheFileAndTheViews) {
   EXPECT_EQ(db.scalar("SELECT run_id || ',' || clean_shutdown || ',' || samples_logged || ',' || samples_lost || "
                       "',' || stop_reason || ',' || schema_version FROM run"),
             "unit,1,50,3,signal," + std::to_string(ln::kSchemaVersion));
-  EXPECT_EQ(db.scalar("SELECT missed_at_start FROM topic_stats"), "1");
+  EXPECT_EQ(db.scalar("SELECT missed_at_start || ',' || gaps FROM topic_stats"), "1,2");
   for (std::uint64_t k : {0u, 17u, 49u}) {
     SCOPED_TRACE(k);
     const auto sent = lt::makeSample<grapple::msg::RobotState>(k, k, "w");

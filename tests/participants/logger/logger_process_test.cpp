@@ -362,6 +362,7 @@ TEST(LoggerProcess, CountsSeqGapsAsLost) {
   Db db(log);
   for (const char* t : {"grapple/robot_state", "grapple/mission_status"}) {
     EXPECT_EQ(j.at("topics").at(t).at("lost"), 1) << t;
+    EXPECT_EQ(j.at("topics").at(t).at("gaps"), 1) << t;
     EXPECT_EQ(db.scalar(std::string("SELECT after_seq || ',' || next_seq || ',' || lost FROM seq_gaps WHERE topic = '") +
                         t + "'"),
               "9,11,1");
@@ -404,12 +405,13 @@ TEST_P(LateLogger, GetsTransientLocalPlansAndEventsAndStopsAfterTerminalStatus) 
   const Json j = lastJsonLine(logger.out());
   EXPECT_EQ(j.at("stop_reason"), "terminal");
   EXPECT_EQ(j.at("terminal_phase"), "STABILIZED");
-  EXPECT_EQ(j.at("samples_lost"), 0);
+  EXPECT_EQ(j.at("samples_lost"), 8);  // the log lacks plans 0..3 of both plan topics
   Db db(log);
   expectSteps(db, "grapple/capture_plan", 4, 1);
   expectSteps(db, "grapple/detumble_plan", 4, 1);
   EXPECT_EQ(j.at("topics").at("grapple/capture_plan").at("missed_at_start"), 4);
   EXPECT_EQ(j.at("samples_missed_at_start"), 8);  // both plans: keep-last 1 kept only step 4
+  EXPECT_EQ(j.at("topics").at("grapple/capture_plan").at("gaps"), 0);
   expectSteps(db, "grapple/contact_event", 0, 5);
   expectSteps(db, "grapple/capture_event", 0, 5);
   EXPECT_EQ(db.scalar("SELECT count(*) FROM mission_status WHERE writer_id = 'test-pub'"), "5");
