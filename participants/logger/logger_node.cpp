@@ -66,6 +66,12 @@ class TypedSink final : public TopicSink {
       const double now = monotonicS();
       const SeqResult r = seq.observe(sample_.header.writer_id, sample_.header.seq);
       if (r.verdict == SeqVerdict::kDuplicate) continue;
+      if (r.verdict == SeqVerdict::kFirst && sample_.header.seq > 0) {
+        std::fprintf(stderr, "grapple-logger: warning: %.*s from '%s' starts at seq %llu (sent before this logger "
+                     "matched the writer, or beyond its history depth)\n",
+                     static_cast<int>(topic_.name.size()), topic_.name.data(), sample_.header.writer_id.c_str(),
+                     static_cast<unsigned long long>(sample_.header.seq));
+      }
       if (r.verdict == SeqVerdict::kGap) {
         store.recordGap(topic_.name, sample_.header.writer_id, r.previous, sample_.header.seq, wall, now);
       }

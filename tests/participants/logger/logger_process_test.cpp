@@ -406,6 +406,8 @@ TEST_P(LateLogger, GetsTransientLocalPlansAndEventsAndStopsAfterTerminalStatus) 
   EXPECT_EQ(j.at("stop_reason"), "terminal");
   EXPECT_EQ(j.at("terminal_phase"), "STABILIZED");
   EXPECT_EQ(j.at("samples_lost"), 8);  // the log lacks plans 0..3 of both plan topics
+  EXPECT_NE(logger.err().find("warning: grapple/capture_plan from 'test-pub' starts at seq 4"), std::string::npos)
+      << logger.err();
   Db db(log);
   expectSteps(db, "grapple/capture_plan", 4, 1);
   expectSteps(db, "grapple/detumble_plan", 4, 1);
