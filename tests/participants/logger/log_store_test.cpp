@@ -23,8 +23,19 @@ namespace lt = grapple::logger_test;
 namespace fs = std::filesystem;
 using grapple::monitor::Json;
 
+fs::path tempDir() { return fs::path(::testing::TempDir()) / ("grapple-logger-" + std::to_string(getpid())); }
+
+// Removes this process's temp folder at the end unless a test failed (kept for a look then).
+class TempCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(tempDir());
+  }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempCleanup);
+
 std::string tempPath(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("grapple-logger-" + std::to_string(getpid()));
+  const fs::path dir = tempDir();
   fs::create_directories(dir);
   const fs::path p = dir / (::testing::UnitTest::GetInstance()->current_test_info()->name() + name);
   for (const char* s : {"", "-wal", "-shm"}) fs::remove(p.string() + s);
