@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -510,6 +511,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   double cur_time = 0.0, last_w_T = 0.0, last_w_B = 0.0;
   auto last_progress = Clock::now();
   bool answered_any = false;
+  std::optional<double> terminal_since;  // sim time the phase became terminal
   msg::RobotState rs;
   msg::TargetState ts;
   msg::ContactEvent ce;
@@ -642,6 +644,19 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     syncStatus(*step, cur_time);
     cmd = msg::ActuatorCommand{};
     ctl.step(r, tg, cmd);
+    if (ctl.terminal() && !terminal_since) terminal_since = cur_time;
+    const bool end_run = terminal_since && o.end_after_terminal_s >= 0.0 &&
+                         cur_time >= *terminal_since + o.end_after_terminal_s - 1e-9 &&
+                         cmd.mode != msg::CommandMode::kSafe;
+    if (end_run) {
+      // The mission is over: this step's command is the last one (the plant ends the run).
+      if (cmd.mode == msg::CommandMode::kZero) {
+        cmd.base_force_I_N = {};
+        cmd.base_torque_I_Nm = {};
+        std::fill(cmd.joint_torque_Nm.begin(), cmd.joint_torque_Nm.end(), 0.0);
+      }
+      cmd.mode = msg::CommandMode::kEnd;
+    }
     cmd.header.writer_id = "controller";
     cmd.header.seq = seq_cmd++;
     cmd_w->write(cmd);
@@ -653,6 +668,11 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     k = *step + 1;
     robots.erase(robots.begin(), robots.upper_bound(*step));
     targets.erase(targets.begin(), targets.upper_bound(*step));
+    if (end_run) {
+      std::printf("grapple-controller: ended the run at step %llu (t = %.3f s)\n",
+                  static_cast<unsigned long long>(*step), cur_time);
+      break;
+    }
   }
   if (answered_any) publishStatus(k - 1, cur_time);
   sum.phase = ctl.phase();

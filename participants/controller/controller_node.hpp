@@ -37,6 +37,10 @@ struct NodeOptions {
   std::string run_id;
   double realtime = 0.0;  // 0: lockstep; X > 0: real time (command from the latest state)
   double wait_s = 60.0;   // longest wall wait for an input a step needs (state, plan, event)
+  // After a terminal phase, keep commanding this long [s sim], then answer with an END command
+  // (the plant applies it, publishes one more state and exits: docs/plant.md) and stop.
+  // Negative: never end the run (answer every step until stopped).
+  double end_after_terminal_s = 0.0;
 };
 
 // "" if every field the controller uses is finite and sized for nj joints with a unit base

@@ -1,5 +1,6 @@
 // grapple-controller: the mission controller on the bus (mission.md "Participants", "Phases").
-// Flags, then controller_node::run until SIGINT/SIGTERM or the plant stops. Bad flags -> one line
+// Flags, then controller_node::run until the mission is over (END command after a terminal
+// phase), SIGINT/SIGTERM, or the plant stops. Bad flags -> one line
 // on stderr, exit 2; a set-up failure (bad or missing scenario, bus error, no plant within
 // --wait-s) -> one line, exit 1; a run that ended ABORTED (bad input state, control fault, a plan
 // or event that never came) -> its reason on one line, exit 1.
@@ -16,6 +17,9 @@ int main(int argc, char** argv) {
   std::string dds;
   gp::addCommonFlags(app, o, dds, "real time: command from the latest state, never block (default: lockstep)",
                      "longest wait for an input a step needs (plant, state, plan, event) [s]");
+  app.add_option("--end-after", o.end_after_terminal_s,
+                 "after a terminal phase, command this long [s sim], then end the run with an END "
+                 "command (default 0; negative: never, answer every step until stopped)");
   if (const auto code = gp::parse(app, argc, argv, "grapple-controller", dds, o.vendor)) return *code;
   std::atomic<bool>& stop = gp::installStopHandlers();
   return gp::run("grapple-controller", [&] {

@@ -67,6 +67,19 @@ nlohmann::json lastJsonLine(const std::string& out) {
   return nullptr;
 }
 
+// The JSON after `prefix` on the last line that starts with it, or null.
+nlohmann::json lastPrefixedJson(const std::string& out, const std::string& prefix) {
+  const std::size_t at = out.rfind(prefix);
+  if (at == std::string::npos) return nullptr;
+  const std::size_t start = at + prefix.size();
+  const std::size_t end = out.find('\n', start);
+  try {
+    return nlohmann::json::parse(out.substr(start, end == std::string::npos ? std::string::npos : end - start));
+  } catch (const nlohmann::json::exception&) {
+    return nullptr;
+  }
+}
+
 template <class T>
 nlohmann::json opt(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
@@ -150,6 +163,7 @@ int run(const LaunchOptions& o) {
   std::string failure;  // why the run was cut short, "" if it ended normally
   bool interrupted = false;
   std::optional<Clock::time_point> terminal_seen;
+  bool stopped_plant_after_terminal = false;  // then its exit code 130 is ours, not a failure
   auto last_progress = Clock::now();
   msg::Phase shown = msg::Phase::kInit;
   while (true) {
@@ -191,6 +205,7 @@ int run(const LaunchOptions& o) {
       fmt::print(stderr, "[launch] {} reached 15 s ago and the plant still runs: stopping it\n",
                  phaseName(ob.phase));
       plant->signal(SIGINT);
+      stopped_plant_after_terminal = true;
       terminal_seen = Clock::now() + std::chrono::hours(1);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -234,10 +249,19 @@ int run(const LaunchOptions& o) {
   const Observations& ob = observer.observations();
 
   const nlohmann::json plant_summary = lastJsonLine(plant->out());
-  nlohmann::json logger_summary = nullptr;
-  for (auto& p : procs)
+  nlohmann::json logger_summary = nullptr, controller_summary = nullptr;
+  for (auto& p : procs) {
     if (p->name() == "logger") logger_summary = lastJsonLine(p->out());
-  if (failure.empty() && plant->exitCode() != 0)
+    if (p->name() == "controller") controller_summary = lastPrefixedJson(p->out(), "grapple-controller: final ");
+  }
+  // The path the controller flew: it re-solves the detumbler's plan from the state measured
+  // after the latch when they differ (docs/controller.md), so the tracking errors and T are its
+  // own, against its own reference; the launcher's measure against the detumbler's plan is kept
+  // as an extra key (equal when the controller did not re-solve).
+  const bool flown = controller_summary.is_object() && controller_summary.contains("max_ee_pos_err_m");
+  const bool resolved = flown && controller_summary.value("detumble_resolved", false);
+  if (failure.empty() && plant->exitCode() != 0 &&
+      !(stopped_plant_after_terminal && plant->exitCode() == 130))
     failure = fmt::format("plant exited with code {}{}", plant->exitCode(),
                           plant->lastErrorLine().empty() ? "" : ": " + plant->lastErrorLine());
 
@@ -273,14 +297,19 @@ int run(const LaunchOptions& o) {
   j["predicted_fmax_n"] = opt(ob.predicted_fmax_n);
   j["measured_fmax_n"] = opt(ob.measured_fmax_n);
   j["contact_duration_s"] = opt(ob.contact_duration_s);
-  j["detumble_T_s"] = opt(ob.detumble_T_s);
+  j["detumble_T_s"] = flown && controller_summary.value("detumble_T_s", 0.0) > 0
+                          ? controller_summary["detumble_T_s"] : opt(ob.detumble_T_s);
+  j["detumbler_T_s"] = opt(ob.detumble_T_s);
+  j["detumble_resolved"] = resolved;
   j["detumble_time_s"] = (ob.capture_time_s && ob.stabilized_time_s)
                              ? nlohmann::json(*ob.stabilized_time_s - *ob.capture_time_s)
                              : nlohmann::json(nullptr);
   j["max_abs_ee_torque_nm"] = ob.max_abs_ee_torque_nm;
+  j["latch_peak_ee_torque_nm"] = ob.latch_peak_ee_torque_nm;
   j["max_base_rate_rad_s"] = ob.max_base_rate_rad_s;
-  j["max_ee_pos_err_m"] = ob.max_ee_pos_err_m;
-  j["max_ee_att_err"] = ob.max_ee_att_err;
+  j["max_ee_pos_err_m"] = flown ? controller_summary["max_ee_pos_err_m"] : nlohmann::json(ob.max_ee_pos_err_m);
+  j["max_ee_att_err"] = flown ? controller_summary["max_ee_att_err"] : nlohmann::json(ob.max_ee_att_err);
+  j["ee_err_vs_detumbler_plan"] = {ob.max_ee_pos_err_m, ob.max_ee_att_err};
   j["final_target_rate_rad_s"] = ob.final_target_rate_rad_s;
   j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
   j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")

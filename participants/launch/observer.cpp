@@ -44,10 +44,12 @@ void Observer::onRobotState(const msg::RobotState& s) {
 
 void Observer::onTargetState(const msg::TargetState& s) {
   if (!obs_.capture_time_s || s.header.sim_time_s < *obs_.capture_time_s) return;
-  for (int i = 0; i < 3; ++i)
-    obs_.max_abs_ee_torque_nm[static_cast<std::size_t>(i)] =
-        std::max(obs_.max_abs_ee_torque_nm[static_cast<std::size_t>(i)],
-                 std::abs(s.euler_torque_T_Nm[static_cast<std::size_t>(i)]));
+  const double period = 1.0 / sc_.control.rate_hz;
+  const double start = obs_.detumble_start_s.value_or(*obs_.capture_time_s);
+  const bool latch = s.header.sim_time_s < start + period + 1e-9;
+  if (!latch && obs_.stabilized_time_s && s.header.sim_time_s > *obs_.stabilized_time_s) return;
+  std::array<double, 3>& out = latch ? obs_.latch_peak_ee_torque_nm : obs_.max_abs_ee_torque_nm;
+  for (std::size_t i = 0; i < 3; ++i) out[i] = std::max(out[i], std::abs(s.euler_torque_T_Nm[i]));
 }
 
 bool Observer::poll() {
@@ -138,6 +140,7 @@ bool Observer::poll() {
 
 void Observer::computeMeasurements() {
   obs_.max_abs_ee_torque_nm = {};
+  obs_.latch_peak_ee_torque_nm = {};
   obs_.max_base_rate_rad_s = obs_.max_ee_pos_err_m = obs_.max_ee_att_err = 0.0;
   for (const msg::RobotState& s : robot_states_) onRobotState(s);
   for (const msg::TargetState& s : target_states_) onTargetState(s);

@@ -33,7 +33,10 @@ struct Observations {
   std::optional<double> measured_fmax_n, contact_duration_s;
   std::optional<double> detumble_T_s, detumble_start_s;
   std::optional<double> stabilized_time_s;
-  std::array<double, 3> max_abs_ee_torque_nm{};  // after capture
+  // While the controller detumbles: from one control period after the plan's start (the latch)
+  // to STABILIZED. The latch step itself (the plant's constraint impulse) is reported apart.
+  std::array<double, 3> max_abs_ee_torque_nm{};
+  std::array<double, 3> latch_peak_ee_torque_nm{};  // from the capture to one period after
   double max_base_rate_rad_s = 0.0;              // after capture
   double max_ee_pos_err_m = 0.0, max_ee_att_err = 0.0;  // while detumbling
   double final_target_rate_rad_s = 0.0;
