@@ -499,6 +499,12 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   if (!cmd_w->waitForMatch(1, wait))
     throw std::runtime_error(fmt::format("no reader of grapple/actuator_command (the plant) within --wait-s {} s ({})",
                                          o.wait_s, cmd_w->describe()));
+  if (o.command_readers > 1 && !cmd_w->waitForMatch(o.command_readers, wait))
+    std::fprintf(stderr, "grapple-controller: warning: fewer than %d readers of grapple/actuator_command within %g s (%s)\n",
+                 o.command_readers, o.wait_s, cmd_w->describe().c_str());
+  if (o.status_readers > 0 && !status_w->waitForMatch(o.status_readers, wait))
+    std::fprintf(stderr, "grapple-controller: warning: fewer than %d readers of grapple/mission_status within %g s (%s)\n",
+                 o.status_readers, o.wait_s, status_w->describe().c_str());
 
   RunSummary sum;
   std::map<std::uint64_t, msg::RobotState> robots;

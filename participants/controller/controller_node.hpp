@@ -41,6 +41,11 @@ struct NodeOptions {
   // (the plant applies it, publishes one more state and exits: docs/plant.md) and stop.
   // Negative: never end the run (answer every step until stopped).
   double end_after_terminal_s = 0.0;
+  // Readers of actuator_command (the plant, and a logger) and of mission_status (a launcher, a
+  // logger) to wait for before the first command: both topics are volatile or keep only the
+  // latest, so a reader that matches late misses the start.
+  int command_readers = 1;
+  int status_readers = 0;
 };
 
 // "" if every field the controller uses is finite and sized for nj joints with a unit base

@@ -20,6 +20,12 @@ int main(int argc, char** argv) {
   app.add_option("--end-after", o.end_after_terminal_s,
                  "after a terminal phase, command this long [s sim], then end the run with an END "
                  "command (default 0; negative: never, answer every step until stopped)");
+  app.add_option("--command-readers", o.command_readers,
+                 "wait (up to --wait-s) for this many readers of actuator_command before the first command")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--status-readers", o.status_readers,
+                 "... and for this many readers of mission_status")
+      ->check(CLI::NonNegativeNumber);
   if (const auto code = gp::parse(app, argc, argv, "grapple-controller", dds, o.vendor)) return *code;
   std::atomic<bool>& stop = gp::installStopHandlers();
   return gp::run("grapple-controller", [&] {

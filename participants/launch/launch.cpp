@@ -149,7 +149,18 @@ int run(const LaunchOptions& o) {
                                      "--run-id", run_id};
     if (o.realtime > 0) argv.insert(argv.end(), {"--realtime", fmt::format("{}", o.realtime)});
     if (n == "logger") argv.insert(argv.end(), {"--log", log_path});
-    if (n == "plant") argv.push_back("--json");
+    if (n == "controller") {
+      const int logger = started("logger") ? 1 : 0;
+      argv.insert(argv.end(), {"--command-readers", std::to_string(1 + logger), "--status-readers",
+                               std::to_string(1 + logger)});
+    }
+    if (n == "plant") {
+      // Every state reader must match before step 0 (states are volatile): the launcher's own,
+      // and the capture planner's, controller's and logger's when they run.
+      int readers = 1;
+      for (const char* r : {"capture-planner", "controller", "logger"}) readers += started(r) ? 1 : 0;
+      argv.insert(argv.end(), {"--json", "--readers", std::to_string(readers)});
+    }
     procs.push_back(std::make_unique<Process>(n, argv));
   }
   Process* plant = procs.back().get();
@@ -314,8 +325,11 @@ int run(const LaunchOptions& o) {
   j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
   j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")
                             ? logger_summary["samples_logged"] : nlohmann::json(nullptr);
+  // What the log lacks: gaps in seq and, per writer, the samples before the logger matched.
   j["samples_lost"] = logger_summary.is_object() && logger_summary.contains("samples_lost")
-                          ? logger_summary["samples_lost"] : nlohmann::json(nullptr);
+                          ? nlohmann::json(logger_summary["samples_lost"].get<long long>() +
+                                           logger_summary.value("samples_missed_at_start", 0LL))
+                          : nlohmann::json(nullptr);
   j["state_digest"] = plant_summary.is_object() ? plant_summary.value("state_digest", "") : "";
   nlohmann::ordered_json codes;
   for (auto& p : procs) codes[p->name()] = p->exitCode();

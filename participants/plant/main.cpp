@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
                      "lockstep: how long to wait for a command (and a command writer) [s]");
   app.add_option("--end-time", o.end_time_s, "end of the run [s sim] (default: the scenario's sim.end_time_s)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--readers", o.state_readers,
+                 "wait (up to --wait-s) for this many readers of the state topics before step 0")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--json", json, "print the run summary as one JSON object on the last line of stdout");
   if (const auto code = gp::parse(app, argc, argv, "grapple-plant", dds, o.vendor)) return *code;
   o.stop = &gp::installStopHandlers();

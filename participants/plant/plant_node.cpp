@@ -219,17 +219,17 @@ RunSummary run(const NodeOptions& o) {
   auto cmd_r = participant->createReader(bus::kActuatorCommand);
   const auto wait = std::chrono::milliseconds(static_cast<long long>(o.wait_s * 1000));
   // Discovery waits in slices, so that a stop signal is honoured while waiting.
-  const auto waitMatched = [&](auto& endpoint) {
+  const auto waitMatched = [&](auto& endpoint, int count) {
     const auto deadline = Clock::now() + wait;
     while (Clock::now() < deadline) {
       if (o.stop != nullptr && o.stop->load()) return false;
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      if (endpoint.waitForMatch(1, std::clamp(left, std::chrono::milliseconds(1), std::chrono::milliseconds(100))))
+      if (endpoint.waitForMatch(count, std::clamp(left, std::chrono::milliseconds(1), std::chrono::milliseconds(100))))
         return true;
     }
     return false;
   };
-  if (!waitMatched(*cmd_r)) {
+  if (!waitMatched(*cmd_r, 1)) {
     if (o.stop != nullptr && o.stop->load()) throw std::runtime_error("stopped by a signal before the run started");
     // Lockstep cannot step without a controller; real time runs on and its watchdog goes SAFE.
     if (!realtime) {
@@ -239,8 +239,12 @@ RunSummary run(const NodeOptions& o) {
     log->warn("no writer of grapple/actuator_command within {} s; running in real time, the watchdog will put the "
               "plant in SAFE", o.wait_s);
   }
-  if (!waitMatched(*robot_w)) {
-    log->warn("no reader of grapple/robot_state within {} s; running anyway", o.wait_s);
+  // The state is volatile: a reader that matches after step k never sees it (the logger would
+  // miss the start). Wait for the readers the launcher expects (--readers), on both state topics.
+  const int readers = std::max(1, o.state_readers);
+  if (!waitMatched(*robot_w, readers) || !waitMatched(*target_w, readers)) {
+    log->warn("fewer than {} reader(s) of grapple/robot_state and grapple/target_state within {} s ({}, {}); "
+              "running anyway", readers, o.wait_s, robot_w->describe(), target_w->describe());
   }
 
   RunSummary sum;

@@ -24,6 +24,8 @@ struct NodeOptions {
   // Set (by a SIGINT/SIGTERM handler) to end the run cleanly after the current step: the states
   // published so far, the digest and the summary are kept. nullptr: not polled.
   const std::atomic<bool>* stop = nullptr;
+  // Readers of robot_state and target_state to wait for (up to wait_s) before step 0.
+  int state_readers = 1;
 };
 
 // Robot/target state messages from the plant's measurements (header filled by the caller).
