@@ -5,4 +5,13 @@ if(TARGET grapple-launch)
     TIMEOUT 120
     LABELS bus)
   add_dependencies(grapple_launch_test grapple-launch grapple-plant grapple-capture-planner grapple-detumbler)
+  if(TARGET grapple-controller AND TARGET grapple-logger)
+    grapple_test(grapple_launch_mission_test
+      SOURCES launch_mission_test.cpp
+      DEPS nlohmann_json::nlohmann_json grapple_test_support
+      TIMEOUT 400
+      LABELS bus)
+    add_dependencies(grapple_launch_mission_test grapple-launch grapple-plant grapple-capture-planner
+                     grapple-detumbler grapple-controller grapple-logger)
+  endif()
 endif()
