@@ -1,5 +1,6 @@
 // grapple-controller: the phase machine (Controller) and its loop on the bus. docs/controller.md.
 #include "controller_node.hpp"
+#include "grapple/participant/convert.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -31,8 +32,8 @@ constexpr double kNoCaptureGraceS = 3.0;
 constexpr double kAnchorTolRad = 1e-3;
 constexpr double kAnchorTolRadS = 1e-3;
 
-Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
-Eigen::Quaterniond quat(const msg::Quat& q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(); }
+using participant::quat;
+using participant::vec;
 
 // First non-finite entry of a named array, as "<name>[i] is <value>".
 template <class V>
@@ -107,18 +108,6 @@ std::string checkDetumblePlan(const msg::DetumblePlan& p) {
   return "";
 }
 
-model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m) {
-  model::State s = model.zeroState();
-  s.p_B_I = vec(m.base_pose_I.position_m);
-  s.q_IB = quat(m.base_pose_I.orientation);
-  s.v_B_I = vec(m.base_twist_I.linear_m_s);
-  s.w_B_I = vec(m.base_twist_I.angular_rad_s);
-  for (int j = 0; j < model.nj(); ++j) {
-    s.theta_rad[j] = m.q_rad[static_cast<std::size_t>(j)];
-    s.theta_dot_rad_s[j] = m.qd_rad_s[static_cast<std::size_t>(j)];
-  }
-  return s;
-}
 
 detumble::BezierPath pathFromMsg(const msg::DetumblePlan& p) {
   detumble::BezierPath b;
@@ -159,20 +148,6 @@ void JointPlan::sample(double t, control::JointReference& ref) const {
   }
 }
 
-const char* phaseName(msg::Phase p) {
-  switch (p) {
-    case msg::Phase::kInit: return "INIT";
-    case msg::Phase::kApproach: return "APPROACH";
-    case msg::Phase::kContact: return "CONTACT";
-    case msg::Phase::kCaptured: return "CAPTURED";
-    case msg::Phase::kDetumbling: return "DETUMBLING";
-    case msg::Phase::kStabilized: return "STABILIZED";
-    case msg::Phase::kAborted: return "ABORTED";
-    case msg::Phase::kSafe: return "SAFE";
-    case msg::Phase::kTimeout: return "TIMEOUT";
-  }
-  return "UNKNOWN";
-}
 
 std::string metricsJson(const Metrics& m, msg::Phase phase, const std::string& reason) {
   std::string r;
@@ -382,7 +357,7 @@ bool Controller::step(const msg::RobotState& rs, const msg::TargetState& ts, msg
     out.joint_torque_Nm.assign(static_cast<std::size_t>(nj_), 0.0);
     return phase_ != before;
   }
-  const model::State s = robotStateFromMsg(robot_, rs);
+  const model::State s = participant::robotStateFromMsg(robot_, rs);
   const double w_T = vec(ts.twist_I.angular_rad_s).norm();
   const double w_B = s.w_B_I.norm();
   metrics_.final_target_rate_rad_s = w_T;

@@ -57,7 +57,6 @@ std::string checkTargetState(const msg::TargetState& m);
 std::string checkCapturePlan(const msg::CapturePlan& p, int nj);
 std::string checkDetumblePlan(const msg::DetumblePlan& p);
 
-model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m);
 detumble::BezierPath pathFromMsg(const msg::DetumblePlan& p);
 
 // The capture plan's joint trajectory, quintic Hermite between its samples (q, qd, qdd match
@@ -77,7 +76,7 @@ class JointPlan {
   std::vector<double> t_, q_, qd_, qdd_;
 };
 
-const char* phaseName(msg::Phase p);
+using msg::phaseName;  // mission.md names, shared (bus/messages.hpp)
 
 // Running numbers of the mission as the controller saw them (printed as JSON by main).
 struct Metrics {

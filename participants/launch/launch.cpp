@@ -25,20 +25,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 
-const char* phaseName(msg::Phase p) {
-  switch (p) {
-    case msg::Phase::kInit: return "INIT";
-    case msg::Phase::kApproach: return "APPROACH";
-    case msg::Phase::kContact: return "CONTACT";
-    case msg::Phase::kCaptured: return "CAPTURED";
-    case msg::Phase::kDetumbling: return "DETUMBLING";
-    case msg::Phase::kStabilized: return "STABILIZED";
-    case msg::Phase::kAborted: return "ABORTED";
-    case msg::Phase::kSafe: return "SAFE";
-    case msg::Phase::kTimeout: return "TIMEOUT";
-  }
-  return "UNKNOWN";
-}
+using msg::phaseName;
 
 std::string programName(const std::string& participant) { return "grapple-" + participant; }
 

@@ -177,6 +177,22 @@ enum class Phase : std::uint8_t {
   kStabilized = 5, kAborted = 6, kSafe = 7, kTimeout = 8,
 };
 
+// The mission.md name of a phase ("STABILIZED", ...), "UNKNOWN" for a value out of range.
+inline const char* phaseName(Phase p) {
+  switch (p) {
+    case Phase::kInit: return "INIT";
+    case Phase::kApproach: return "APPROACH";
+    case Phase::kContact: return "CONTACT";
+    case Phase::kCaptured: return "CAPTURED";
+    case Phase::kDetumbling: return "DETUMBLING";
+    case Phase::kStabilized: return "STABILIZED";
+    case Phase::kAborted: return "ABORTED";
+    case Phase::kSafe: return "SAFE";
+    case Phase::kTimeout: return "TIMEOUT";
+  }
+  return "UNKNOWN";
+}
+
 struct MissionStatus {
   Header header;
   Phase phase = Phase::kInit;
