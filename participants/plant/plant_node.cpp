@@ -241,8 +241,10 @@ RunSummary run(const NodeOptions& o) {
   }
   // The state is volatile: a reader that matches after step k never sees it (the logger would
   // miss the start). Wait for the readers the launcher expects (--readers), on both state topics.
+  // (Default 1: a reader of robot_state, the controller; more, as the launcher asks: as many on
+  // target_state too, every state reader reads both.)
   const int readers = std::max(1, o.state_readers);
-  if (!waitMatched(*robot_w, readers) || !waitMatched(*target_w, readers)) {
+  if (!waitMatched(*robot_w, readers) || (readers > 1 && !waitMatched(*target_w, readers))) {
     log->warn("fewer than {} reader(s) of grapple/robot_state and grapple/target_state within {} s ({}, {}); "
               "running anyway", readers, o.wait_s, robot_w->describe(), target_w->describe());
   }
