@@ -6,5 +6,5 @@ grapple_library(grapple_participant_cli
 # Message <-> model conversions shared by the participants (robot state, vectors, quaternions).
 grapple_library(grapple_participant_convert
   SOURCES src/convert.cpp
-  PUBLIC_DEPS grapple_bus grapple_model Eigen3::Eigen
+  PUBLIC_DEPS grapple_bus grapple_model grapple_detumble Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)

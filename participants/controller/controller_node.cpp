@@ -109,17 +109,6 @@ std::string checkDetumblePlan(const msg::DetumblePlan& p) {
 }
 
 
-detumble::BezierPath pathFromMsg(const msg::DetumblePlan& p) {
-  detumble::BezierPath b;
-  b.degree = static_cast<int>(p.degree);
-  b.duration_s = p.T_s;
-  b.control_points.resize(3, b.degree + 1);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j <= b.degree; ++j)
-      b.control_points(i, j) = p.control_points_rad[static_cast<std::size_t>(i * (b.degree + 1) + j)];
-  return b;
-}
-
 JointPlan::JointPlan(const msg::CapturePlan& p)
     : id_(p.plan_id), nj_(static_cast<int>(p.joint_count)), t_(p.t_s), q_(p.q_rad), qd_(p.qd_rad_s), qdd_(p.qdd_rad_s2) {}
 
@@ -298,7 +287,7 @@ bool Controller::setDetumblePlan(const msg::DetumblePlan& p) {
     abort(why);
     return false;
   }
-  ref_ = std::make_unique<control::CoordinationReference>(control::CoordinationReference{pathFromMsg(p), q_hold_});
+  ref_ = std::make_unique<control::CoordinationReference>(control::CoordinationReference{participant::pathFromMsg(p), q_hold_});
   path_start_s_ = p.start_time_s;
   metrics_.detumble_T_s = metrics_.detumbler_T_s = p.T_s;
   setPhase(msg::Phase::kDetumbling,

@@ -57,7 +57,6 @@ std::string checkTargetState(const msg::TargetState& m);
 std::string checkCapturePlan(const msg::CapturePlan& p, int nj);
 std::string checkDetumblePlan(const msg::DetumblePlan& p);
 
-detumble::BezierPath pathFromMsg(const msg::DetumblePlan& p);
 
 // The capture plan's joint trajectory, quintic Hermite between its samples (q, qd, qdd match
 // the plan at every sample). Before the first sample: the first; after the last: held at the

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "grapple/control/coordination.hpp"
 #include "grapple/control/types.hpp"
@@ -83,17 +84,12 @@ bool Observer::poll() {
   }
   msg::DetumblePlan dp;
   while (detumble_plan_r_->take(dp, now)) {
-    const int m = static_cast<int>(dp.degree);
-    if (m < detumble::kMinDegree || m > detumble::kMaxDegree ||
-        dp.control_points_rad.size() != static_cast<std::size_t>(3 * (m + 1)))
-      continue;
     detumble::BezierPath path;
-    path.degree = m;
-    path.duration_s = dp.T_s;
-    path.control_points.resize(3, m + 1);
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j <= m; ++j)
-        path.control_points(i, j) = dp.control_points_rad[static_cast<std::size_t>(i * (m + 1) + j)];
+    try {
+      path = participant::pathFromMsg(dp);
+    } catch (const std::invalid_argument&) {
+      continue;  // not a usable plan (the controller aborts on it and says why)
+    }
     path_ = path;
     obs_.detumble_T_s = dp.T_s;
     obs_.detumble_start_s = dp.start_time_s;

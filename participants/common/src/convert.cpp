@@ -25,4 +25,21 @@ model::State robotStateFromMsg(const model::Model& model, const msg::RobotState&
   return s;
 }
 
+detumble::BezierPath pathFromMsg(const msg::DetumblePlan& p) {
+  const int m = static_cast<int>(p.degree);
+  if (m < detumble::kMinDegree || m > detumble::kMaxDegree ||
+      p.control_points_rad.size() != static_cast<std::size_t>(3 * (m + 1)))
+    throw std::invalid_argument(fmt::format(
+        "detumble plan {} from '{}': degree {} with {} control point values", p.plan_id,
+        p.header.writer_id, p.degree, p.control_points_rad.size()));
+  detumble::BezierPath b;
+  b.degree = m;
+  b.duration_s = p.T_s;
+  b.control_points.resize(3, m + 1);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j <= m; ++j)
+      b.control_points(i, j) = p.control_points_rad[static_cast<std::size_t>(i * (m + 1) + j)];
+  return b;
+}
+
 }  // namespace grapple::participant

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "grapple/bus/messages.hpp"
+#include "grapple/detumble/bezier_path.hpp"
 #include "grapple/model/model.hpp"
 
 namespace grapple::participant {
@@ -18,5 +19,9 @@ inline Eigen::Quaterniond quat(const msg::Quat& q) {
 // The floating-base state in a robot_state sample. Throws std::invalid_argument naming the
 // writer when the joint counts differ from the model's.
 model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m);
+
+// The Bezier path of a detumble plan (control points row-major [angle][j], T). Throws
+// std::invalid_argument when the degree is outside [4, 16] or the point count does not match.
+detumble::BezierPath pathFromMsg(const msg::DetumblePlan& p);
 
 }  // namespace grapple::participant
