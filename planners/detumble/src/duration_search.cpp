@@ -7,6 +7,7 @@
 #include "evaluator.hpp"
 #include "simd_clones.hpp"
 #include "grapple/detumble/detumble.hpp"
+#include "grapple/detumble/euler.hpp"
 
 namespace grapple::detumble {
 namespace detail {
@@ -176,8 +177,7 @@ Evaluator::Evaluator(const DetumbleProblem& problem, const PsoOptions& options)
   cb0_ = cb;
   sg0_ = sg;
   cg0_ = cg;
-  const Eigen::Vector3d w_B(w_s_.z() - sb * w_s_.x(), cg * w_s_.y() + sg * cb * w_s_.x(),
-                            -sg * w_s_.y() + cg * cb * w_s_.x());
+  const Eigen::Vector3d w_B = bodyRateFromEulerRates(phi_s_, w_s_);
   const Eigen::Vector3d h_B = I_ * w_B;
   T_hint_ = std::max(T_min_, (h_B.cwiseAbs().cwiseQuotient(limit_)).maxCoeff());
   w1_ = problem.weight_time;

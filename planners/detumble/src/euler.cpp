@@ -37,6 +37,12 @@ Eigen::Matrix3d eulerRateToInertialDot(const Eigen::Vector3d& phi_rad,
   return Jd;
 }
 
+Eigen::Vector3d bodyRateFromEulerRates(const Eigen::Vector3d& phi, const Eigen::Vector3d& r) {
+  const double sb = std::sin(phi.y()), cb = std::cos(phi.y());
+  const double sg = std::sin(phi.z()), cg = std::cos(phi.z());
+  return {r.z() - sb * r.x(), cg * r.y() + sg * cb * r.x(), -sg * r.y() + cg * cb * r.x()};
+}
+
 Eigen::Vector3d eulerTorque(const Eigen::Matrix3d& inertia_B_kgm2, const Eigen::Vector3d& w_B,
                             const Eigen::Vector3d& w_dot_B) {
   const Eigen::Vector3d h_B = inertia_B_kgm2 * w_B;

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "grapple/detumble/detumble.hpp"
+#include "grapple/detumble/euler.hpp"
 
 namespace grapple::detumble {
 namespace {
@@ -84,14 +85,9 @@ const DecoupledShape& decoupledShape(int degree) { return decoupledShapeImpl(deg
 
 namespace {
 
-// Start body momentum h_B = I w_B, w_B = R^T J_phi phi_dot (the body-frame Euler-rate matrix).
+// Start body momentum h_B = I w_B.
 Eigen::Vector3d startBodyMomentum(const DetumbleProblem& p) {
-  const double sb = std::sin(p.phi_start_rad.y()), cb = std::cos(p.phi_start_rad.y());
-  const double sg = std::sin(p.phi_start_rad.z()), cg = std::cos(p.phi_start_rad.z());
-  const Eigen::Vector3d& r = p.phi_dot_start_rad_s;
-  const Eigen::Vector3d w_B(r.z() - sb * r.x(), cg * r.y() + sg * cb * r.x(),
-                            -sg * r.y() + cg * cb * r.x());
-  return p.inertia_B_kgm2 * w_B;
+  return p.inertia_B_kgm2 * bodyRateFromEulerRates(p.phi_start_rad, p.phi_dot_start_rad_s);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "grapple/monitor/json.hpp"
 #include "log_store.hpp"
+#include "log_db.hpp"
 #include "samples.hpp"
 #include "seq_tracker.hpp"
 
@@ -53,52 +54,7 @@ ln::RunInfo info() {
   return r;
 }
 
-// Read side: a plain connection, as a user would open the file.
-class Db {
- public:
-  explicit Db(const std::string& path) {
-    EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK) << path;
-  }
-  ~Db() { sqlite3_close(db_); }
-  // First column of the first row, as text ("" if no row).
-  std::string scalar(const std::string& sql) {
-    sqlite3_stmt* st = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql << ": " << sqlite3_errmsg(db_);
-    std::string out;
-    if (st && sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0)) {
-      out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-    }
-    sqlite3_finalize(st);
-    return out;
-  }
-  long count(const std::string& sql) { return std::stol(scalar(sql)); }
-  // First column of the first row as a double (the stored 8 bytes, not a printed form).
-  double real(const std::string& sql) {
-    sqlite3_stmt* st = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
-    double out = std::nan("");
-    if (st && sqlite3_step(st) == SQLITE_ROW) out = sqlite3_column_double(st, 0);
-    sqlite3_finalize(st);
-    return out;
-  }
-  // Every column of every row, joined by '|' (EXPLAIN QUERY PLAN has its text in column 3).
-  std::string all(const std::string& sql) {
-    sqlite3_stmt* st = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
-    std::string out;
-    while (st && sqlite3_step(st) == SQLITE_ROW) {
-      for (int c = 0; c < sqlite3_column_count(st); ++c) {
-        const unsigned char* t = sqlite3_column_text(st, c);
-        out += std::string(t ? reinterpret_cast<const char*>(t) : "") + "|";
-      }
-    }
-    sqlite3_finalize(st);
-    return out;
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
+using grapple::logger_test::Db;
 
 void appendRobot(ln::LogStore& store, std::uint64_t k, double now_s) {
   const auto s = lt::makeSample<grapple::msg::RobotState>(k, k, "w");

@@ -24,6 +24,7 @@
 #include "grapple/test_support/child_process.hpp"
 #include "grapple/test_support/run_command.hpp"
 #include "grapple/test_support/test_ids.hpp"
+#include "log_db.hpp"
 #include "samples.hpp"
 
 namespace {
@@ -99,49 +100,8 @@ bool waitReady(const Child& c, std::chrono::seconds limit = std::chrono::seconds
   return false;
 }
 
-struct Row {
-  std::int64_t id, step, seq;
-  std::string writer_id, payload;
-  double sim_time_s;
-};
-
-class Db {
- public:
-  explicit Db(const std::string& path) {
-    EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK) << path;
-  }
-  ~Db() { sqlite3_close(db_); }
-  std::string scalar(const std::string& sql) {
-    sqlite3_stmt* st = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql << ": " << sqlite3_errmsg(db_);
-    std::string out;
-    if (st && sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0)) {
-      out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-    }
-    sqlite3_finalize(st);
-    return out;
-  }
-  std::vector<Row> rows(const std::string& topic) {
-    sqlite3_stmt* st = nullptr;
-    EXPECT_EQ(sqlite3_prepare_v2(db_,
-                                 "SELECT id, step, seq, writer_id, payload, sim_time_s FROM samples WHERE topic = ? "
-                                 "ORDER BY id",
-                                 -1, &st, nullptr),
-              SQLITE_OK);
-    sqlite3_bind_text(st, 1, topic.c_str(), -1, SQLITE_TRANSIENT);
-    std::vector<Row> out;
-    while (sqlite3_step(st) == SQLITE_ROW) {
-      out.push_back({sqlite3_column_int64(st, 0), sqlite3_column_int64(st, 1), sqlite3_column_int64(st, 2),
-                     reinterpret_cast<const char*>(sqlite3_column_text(st, 3)),
-                     reinterpret_cast<const char*>(sqlite3_column_text(st, 4)), sqlite3_column_double(st, 5)});
-    }
-    sqlite3_finalize(st);
-    return out;
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
+using grapple::logger_test::Db;
+using grapple::logger_test::Row;
 
 // The payload of `row` read back into the topic's struct equals the publisher's sample for its
 // step (and the columns equal its header). Returns false (with a failure) otherwise.
