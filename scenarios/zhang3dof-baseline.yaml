@@ -49,6 +49,7 @@ capture:
   gain_rho: 0.03                     # capture.md §5: 0.02-0.05 reach M_ie ~ 1.24 kg
   approach_speed_m_s: 0.2
   plan_rate_hz: 1
+  sample_rate_hz: 2                  # ours: a slow 180 s approach; 2 Hz keeps the plan near 36 kB
 
 control:
   rate_hz: 100

@@ -23,10 +23,11 @@
 #define GRAPPLE_FIELDS_CapturePlan(F)                                                          \
   F(header) F(plan_id) F(task) F(gain) F(joint_count) F(t_s) F(q_rad) F(qd_rad_s) F(qdd_rad_s2) \
   F(capture_time_s) F(capture_q_rad) F(capture_grasp_pose_I) F(predicted_iem_kg)                \
-  F(predicted_fmax_N) F(baseline_capture_q_rad) F(baseline_iem_kg) F(baseline_fmax_N)
+  F(predicted_fmax_N) F(baseline_capture_q_rad) F(baseline_iem_kg) F(baseline_fmax_N) \
+  F(predicted_contact_velocity_m_s)
 #define GRAPPLE_FIELDS_DetumblePlan(F)                                                        \
   F(header) F(plan_id) F(capture_id) F(degree) F(control_points_rad) F(phi_f_rad) F(T_s)       \
-  F(start_time_s) F(cost) F(iterations) F(converged_iteration) F(solve_time_s)
+  F(start_time_s) F(cost) F(iterations) F(converged_iteration) F(solve_time_s) F(rejected_reason)
 #define GRAPPLE_FIELDS_MissionStatus(F) \
   F(header) F(phase) F(reason) F(target_rate_rad_s) F(base_rate_rad_s)
 

@@ -298,7 +298,8 @@ json toJson(const msg::CaptureEvent& v) {
 json toJson(const msg::CapturePlan& v) {
   const auto& [header, plan_id, task, gain, joint_count, t_s, q_rad, qd_rad_s, qdd_rad_s2,
                capture_time_s, capture_q_rad, capture_grasp_pose_I, predicted_iem_kg,
-               predicted_fmax_N, baseline_capture_q_rad, baseline_iem_kg, baseline_fmax_N] = v;
+               predicted_fmax_N, baseline_capture_q_rad, baseline_iem_kg, baseline_fmax_N,
+               predicted_contact_velocity_m_s] = v;
   return {{"header", toJson(header)},
           {"plan_id", plan_id},
           {"task", toName(task)},
@@ -315,12 +316,13 @@ json toJson(const msg::CapturePlan& v) {
           {"predicted_fmax_N", predicted_fmax_N},
           {"baseline_capture_q_rad", arr(baseline_capture_q_rad)},
           {"baseline_iem_kg", baseline_iem_kg},
-          {"baseline_fmax_N", baseline_fmax_N}};
+          {"baseline_fmax_N", baseline_fmax_N},
+          {"predicted_contact_velocity_m_s", predicted_contact_velocity_m_s}};
 }
 
 json toJson(const msg::DetumblePlan& v) {
   const auto& [header, plan_id, capture_id, degree, control_points_rad, phi_f_rad, T_s,
-               start_time_s, cost, iterations, converged_iteration, solve_time_s] = v;
+               start_time_s, cost, iterations, converged_iteration, solve_time_s, rejected_reason] = v;
   return {{"header", toJson(header)},
           {"plan_id", plan_id},
           {"capture_id", capture_id},
@@ -332,7 +334,8 @@ json toJson(const msg::DetumblePlan& v) {
           {"cost", cost},
           {"iterations", iterations},
           {"converged_iteration", converged_iteration},
-          {"solve_time_s", solve_time_s}};
+          {"solve_time_s", solve_time_s},
+          {"rejected_reason", rejected_reason}};
 }
 
 json toJson(const msg::MissionStatus& v) {
@@ -403,14 +406,16 @@ void fromJson(const json& j, msg::CapturePlan& o, std::string_view path) {
       "capture_q_rad", o.capture_q_rad)("capture_grasp_pose_I", o.capture_grasp_pose_I)(
       "predicted_iem_kg", o.predicted_iem_kg)("predicted_fmax_N", o.predicted_fmax_N)(
       "baseline_capture_q_rad", o.baseline_capture_q_rad)("baseline_iem_kg", o.baseline_iem_kg)(
-      "baseline_fmax_N", o.baseline_fmax_N).done();
+      "baseline_fmax_N", o.baseline_fmax_N)(
+      "predicted_contact_velocity_m_s", o.predicted_contact_velocity_m_s).done();
 }
 
 void fromJson(const json& j, msg::DetumblePlan& o, std::string_view path) {
   Fields(j, path)("header", o.header)("plan_id", o.plan_id)("capture_id", o.capture_id)(
       "degree", o.degree)("control_points_rad", o.control_points_rad)("phi_f_rad", o.phi_f_rad)(
       "T_s", o.T_s)("start_time_s", o.start_time_s)("cost", o.cost)("iterations", o.iterations)(
-      "converged_iteration", o.converged_iteration)("solve_time_s", o.solve_time_s).done();
+      "converged_iteration", o.converged_iteration)("solve_time_s", o.solve_time_s)(
+      "rejected_reason", o.rejected_reason).done();
 }
 
 void fromJson(const json& j, msg::MissionStatus& o, std::string_view path) {

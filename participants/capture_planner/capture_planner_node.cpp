@@ -85,6 +85,7 @@ msg::CapturePlan planToMsg(const capture::Problem& p, const capture::PlanResult&
   out.capture_grasp_pose_I.orientation = {q.w(), q.x(), q.y(), q.z()};
   out.predicted_iem_kg = r.optimized.iem_kg;
   out.predicted_fmax_N = r.optimized.fmax_n;
+  out.predicted_contact_velocity_m_s = r.optimized.v0_m_s;
   out.baseline_capture_q_rad = toVector(r.baseline.capture_q_rad);
   out.baseline_iem_kg = r.baseline.iem_kg;
   out.baseline_fmax_N = r.baseline.fmax_n;

@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <map>
 #include <stdexcept>
-#include <thread>
 
 #include "grapple/control/from_scenario.hpp"
 #include "grapple/detumble/from_scenario.hpp"
@@ -27,11 +26,6 @@ using Clock = std::chrono::steady_clock;
 
 // No capture (latch) this long after the capture plan's last sample: ABORTED.
 constexpr double kNoCaptureGraceS = 3.0;
-// Largest offset of the measured target state from the detumble plan at the first step that
-// uses it before the controller re-solves the plan from the measured state.
-constexpr double kAnchorTolRad = 1e-3;
-constexpr double kAnchorTolRadS = 1e-3;
-
 using participant::quat;
 using participant::vec;
 
@@ -147,14 +141,15 @@ std::string metricsJson(const Metrics& m, msg::Phase phase, const std::string& r
   return fmt::format(
       "{{\"phase\":\"{}\",\"reason\":\"{}\",\"steps\":{},\"contact_time_s\":{:.17g},\"capture_time_s\":{:.17g},"
       "\"predicted_capture_time_s\":{:.17g},\"contact_v0_m_s\":{:.17g},\"contact_peak_force_N\":{:.17g},"
-      "\"predicted_fmax_N\":{:.17g},\"detumble_T_s\":{:.17g},\"detumbler_T_s\":{:.17g},\"detumble_resolved\":{},"
-      "\"latch_attitude_offset_rad\":{:.17g},\"latch_rate_offset_rad_s\":{:.17g},\"detumble_start_s\":{:.17g},"
+      "\"predicted_fmax_N\":{:.17g},\"predicted_contact_velocity_m_s\":{:.17g},\"detumble_T_s\":{:.17g},"
+      "\"detumble_start_s\":{:.17g},"
       "\"stabilized_time_s\":{:.17g},\"max_approach_joint_err_rad\":{:.17g},\"max_ee_pos_err_m\":{:.17g},"
       "\"max_ee_att_err\":{:.17g},\"max_ee_pos_err_t_s\":{:.17g},\"max_ee_att_err_t_s\":{:.17g},\"max_base_rate_after_capture_rad_s\":{:.17g},"
       "\"max_base_rate_after_capture_1s_rad_s\":{:.17g},\"max_abs_ee_torque_nm\":[{:.17g},{:.17g},{:.17g}],"
       "\"final_target_rate_rad_s\":{:.17g},\"final_base_rate_rad_s\":{:.17g}}}",
       phaseName(phase), r, m.steps, m.contact_time_s, m.capture_time_s, m.predicted_capture_time_s, m.contact_v0_m_s,
-      m.contact_peak_force_N, m.predicted_fmax_N, m.detumble_T_s, m.detumbler_T_s, m.detumble_resolved ? "true" : "false", m.latch_attitude_offset_rad, m.latch_rate_offset_rad_s, m.detumble_start_s, m.stabilized_time_s,
+      m.contact_peak_force_N, m.predicted_fmax_N, m.predicted_contact_velocity_m_s, m.detumble_T_s, m.detumble_start_s,
+      m.stabilized_time_s,
       m.max_approach_joint_err_rad, m.max_ee_pos_err_m, m.max_ee_att_err, m.max_ee_pos_err_t_s, m.max_ee_att_err_t_s, m.max_base_rate_after_capture_rad_s,
       m.max_base_rate_after_capture_1s_rad_s, m.max_abs_ee_torque_T_Nm[0], m.max_abs_ee_torque_T_Nm[1],
       m.max_abs_ee_torque_T_Nm[2], m.final_target_rate_rad_s, m.final_base_rate_rad_s);
@@ -176,6 +171,7 @@ Controller::Controller(const scenario::Scenario& sc)
 }
 
 bool Controller::terminal() const {
+  if (phase_ == msg::Phase::kCaptured && !sc_.has_detumble) return true;  // a capture-only mission
   return phase_ == msg::Phase::kStabilized || phase_ == msg::Phase::kAborted || phase_ == msg::Phase::kTimeout ||
          phase_ == msg::Phase::kSafe;
 }
@@ -202,6 +198,7 @@ bool Controller::setCapturePlan(const msg::CapturePlan& p) {
   plan_ = std::make_unique<JointPlan>(p);
   metrics_.predicted_fmax_N = p.predicted_fmax_N;
   metrics_.predicted_capture_time_s = p.capture_time_s;
+  metrics_.predicted_contact_velocity_m_s = p.predicted_contact_velocity_m_s;
   if (phase_ == msg::Phase::kInit)
     setPhase(msg::Phase::kApproach, fmt::format("capture plan {}: capture at {:.3f} s", p.plan_id, p.capture_time_s));
   return true;
@@ -229,17 +226,28 @@ bool Controller::onCapture(const msg::CaptureEvent& e) {
   captured_ = true;
   capture_id_ = e.capture_id;
   metrics_.capture_time_s = e.capture_time_s;
-  setPhase(msg::Phase::kCaptured, fmt::format("capture {}: latched at t = {:.6f} s", e.capture_id, e.capture_time_s));
+  setPhase(msg::Phase::kCaptured,
+           fmt::format("capture {}: latched at t = {:.6f} s{}", e.capture_id, e.capture_time_s,
+                       sc_.has_detumble ? "" : " (the scenario has no detumble phase: the mission ends here)"));
+  if (sc_.has_detumble) {
+    try {
+      buildCoordination(e);
+    } catch (const control::ControlError& err) {
+      abort(fmt::format("capture {}: {}", e.capture_id, err.what()));
+    }
+  } else {
+    q_hold_ = participant::robotStateFromMsg(robot_, e.robot).q_IB;
+    hold_set_ = true;
+  }
   return true;
 }
 
-void Controller::buildCoordination(const model::State& s, const msg::TargetState& ts) {
-  // The grasp as it is at the first control step after the latch (as tests/planners/control/
-  // plant_test.cpp does): the end-effector frame in the target frame measured on the robot (so
-  // the tip-sphere offset is in it), the target CoM held where it is. Not the capture event's
-  // robot state: the plant's latch moves the arm within its first step (docs/controller.md).
-  const Eigen::Vector3d phi0 = detumble::eulerZyxFromQuaternion(quat(ts.pose_I.orientation));
-  const detumble::GraspGeometry grasp = detumble::graspFromRobot(robot_, ee_, s, vec(ts.pose_I.position_m), phi0);
+void Controller::buildCoordination(const msg::CaptureEvent& e) {
+  // The grasp of the latch instant (the capture event, just after the capture impulse): the
+  // end-effector frame in the target frame measured on the robot (so the tip-sphere offset is
+  // in it), the target CoM's position and velocity. The plant's latch keeps this relative pose.
+  const detumble::GraspGeometry grasp = participant::graspFromMsg(robot_, ee_, e.robot, e.target);
+  const model::State s = participant::robotStateFromMsg(robot_, e.robot);
   coord_ = std::make_unique<control::CoordinationModel>(robot_, ee_, control::targetEstimate(sc_), grasp);
   coord_data_ = std::make_unique<control::CoordinationData>(*coord_);
   hold_data_ = std::make_unique<control::JointTrackingData>(coord_->combined());
@@ -248,48 +256,19 @@ void Controller::buildCoordination(const model::State& s, const msg::TargetState
   if (ref_) ref_->q_IB_d = q_hold_;
 }
 
-void Controller::anchorPath(const model::State& s, const msg::TargetState& ts, double t) {
-  // The detumbler plans from the target's state at the latch instant (capture event); the
-  // first control step after it can differ: the latch exchanges momentum between the arm and the
-  // target (the approach does not match the target's spin), and the plant's latch moves the pair
-  // within that step (docs/controller.md). If the measured attitude or rate is off the plan's
-  // start by more than kAnchorTol, the same problem (scenario estimate and settings, box shifted
-  // by the detumble library) is solved again from the measured state, starting now.
-  anchored_ = true;
-  const double tp = t - path_start_s_;
-  const Eigen::Vector3d phi_m = detumble::eulerZyxFromQuaternion(quat(ts.pose_I.orientation));
-  const Eigen::Vector3d w_m = vec(ts.twist_I.angular_rad_s);
-  Eigen::Vector3d dphi = phi_m - ref_->path.phi(tp);
-  for (int i = 0; i < 3; ++i) dphi[i] = std::remainder(dphi[i], 2.0 * M_PI);
-  const double dw = (w_m - ref_->path.wI(tp)).norm();
-  metrics_.latch_attitude_offset_rad = dphi.norm();
-  metrics_.latch_rate_offset_rad_s = dw;
-  if (dphi.norm() <= kAnchorTolRad && dw <= kAnchorTolRadS) return;
-  detumble::DetumbleProblem p =
-      detumble::problemFromScenario(sc_, phi_m, detumble::eulerRatesFromAngularVelocity(phi_m, w_m));
-  p.workspace_ok = detumble::makeWorkspaceCheck(sc_.robot.model, ee_, s, coord_->grasp());
-  const detumble::DetumbleResult r = detumble::solveDetumble(p, detumble::optionsFromScenario(sc_));
-  if (r.status != detumble::DetumbleStatus::kSolved) {
-    reason_ += fmt::format("; re-solve from the measured state failed ({}), detumbler's plan kept", detumble::toString(r.status));
-    return;
-  }
-  ref_->path = r.path;
-  path_start_s_ = t;
-  metrics_.detumble_T_s = r.path.duration_s;
-  metrics_.detumble_resolved = true;
-  reason_ += fmt::format("; re-solved from the state at t = {:.3f} s (attitude off by {:.3g} rad, rate by {:.3g} rad/s): T = {:.4f} s",
-                         t, dphi.norm(), dw, r.path.duration_s);
-}
-
 bool Controller::setDetumblePlan(const msg::DetumblePlan& p) {
   if (!hasCapture() || hasDetumblePlan() || terminal() || p.capture_id != capture_id_) return false;
+  if (!p.rejected_reason.empty()) {  // the detumbler found no plan it could stand behind
+    abort(p.rejected_reason);
+    return false;
+  }
   if (const std::string why = checkDetumblePlan(p); !why.empty()) {
     abort(why);
     return false;
   }
   ref_ = std::make_unique<control::CoordinationReference>(control::CoordinationReference{participant::pathFromMsg(p), q_hold_});
   path_start_s_ = p.start_time_s;
-  metrics_.detumble_T_s = metrics_.detumbler_T_s = p.T_s;
+  metrics_.detumble_T_s = p.T_s;
   setPhase(msg::Phase::kDetumbling,
            fmt::format("detumble plan {} for capture {}: T = {:.4f} s", p.plan_id, p.capture_id, p.T_s));
   return true;
@@ -351,8 +330,6 @@ bool Controller::step(const msg::RobotState& rs, const msg::TargetState& ts, msg
   const double w_B = s.w_B_I.norm();
   metrics_.final_target_rate_rad_s = w_T;
   metrics_.final_base_rate_rad_s = w_B;
-  if (captured_ && !coord_ && !safe_mode_) buildCoordination(s, ts);
-  if (ref_ && coord_ && !anchored_ && !terminal()) anchorPath(s, ts, t);
   if (hasCapture()) {
     metrics_.max_base_rate_after_capture_rad_s = std::max(metrics_.max_base_rate_after_capture_rad_s, w_B);
     if (t >= metrics_.capture_time_s + 1.0)
@@ -479,7 +456,6 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   std::optional<msg::Phase> published;
   std::uint64_t seq_cmd = 0, seq_status = 0, k = 0;
   double cur_time = 0.0, last_w_T = 0.0, last_w_B = 0.0;
-  auto last_progress = Clock::now();
   bool answered_any = false;
   std::optional<double> terminal_since;  // sim time the phase became terminal
   msg::RobotState rs;
@@ -527,62 +503,71 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     std::printf("grapple-controller: lockstep: capture re-plan %llu (from step %llu) not used\n",
                 static_cast<unsigned long long>(p.plan_id), static_cast<unsigned long long>(p.header.step));
   };
-  auto drainInputs = [&] {
-    while (contact_r->take(ce, std::chrono::nanoseconds(0))) {
-      ctl.onContact(ce);
-      syncStatus(ce.header.step, ce.header.sim_time_s);
-    }
-    while (capture_r->take(cap, std::chrono::nanoseconds(0))) captures.emplace(cap.capture_id, cap);
-    while (cplan_r->take(cp, std::chrono::nanoseconds(0))) acceptCapturePlan(cp);
-    while (dplan_r->take(dp, std::chrono::nanoseconds(0))) dplans.emplace(dp.capture_id, dp);
+  auto storeCapture = [&](const msg::CaptureEvent& e) { captures.emplace(e.capture_id, e); };
+  auto storeDetumblePlan = [&](const msg::DetumblePlan& p) { dplans.emplace(p.capture_id, p); };
+  auto handleContact = [&](const msg::ContactEvent& e) {
+    ctl.onContact(e);
+    syncStatus(e.header.step, e.header.sim_time_s);
   };
-  // Lockstep: blocks (polling every 50 ms, wall deadline wait_s) until ready() holds.
-  auto blockUntil = [&](const auto& ready) {
+  auto drainInputs = [&] {
+    while (contact_r->take(ce, std::chrono::nanoseconds(0))) handleContact(ce);
+    while (capture_r->take(cap, std::chrono::nanoseconds(0))) storeCapture(cap);
+    while (cplan_r->take(cp, std::chrono::nanoseconds(0))) acceptCapturePlan(cp);
+    while (dplan_r->take(dp, std::chrono::nanoseconds(0))) storeDetumblePlan(dp);
+  };
+  // Blocks on one reader until ready() holds, handling every sample it takes: the vendor's own
+  // wait (a sample wakes it at once), never a sleep. The wall deadline is wait_s; the stop flag
+  // is looked at every 100 ms (a deadline for Ctrl-C, not a poll for data).
+  auto blockOn = [&](auto& reader, auto& sample, const auto& handle, const auto& ready) {
     const auto deadline = Clock::now() + wait;
-    while (!ready() && !stop && Clock::now() < deadline) {
-      drainInputs();
-      if (ready()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    while (!ready() && !stop) {
+      const auto now = Clock::now();
+      if (now >= deadline) break;
+      const auto chunk = std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(100));
+      if (reader->take(sample, std::chrono::duration_cast<std::chrono::nanoseconds>(chunk))) handle(sample);
     }
     return ready();
   };
+  // States, by step. Lockstep: a re-sent state of the step already answered gets the same
+  // command again (the plant re-sends step 0 until a command arrives).
+  auto storeRobot = [&](const msg::RobotState& m) {
+    if (!realtime && m.header.step < k) {
+      if (last_cmd && m.header.step == last_cmd->header.step) cmd_w->write(*last_cmd);
+      return;
+    }
+    if (realtime && answered_any && m.header.step < k) return;
+    robots[m.header.step] = m;
+  };
+  auto storeTarget = [&](const msg::TargetState& m) {
+    if (m.header.step < k && (!realtime || answered_any)) return;
+    targets[m.header.step] = m;
+  };
+  const auto no_wait = std::chrono::nanoseconds(0);
 
   while (!stop) {
-    // States, by step. A re-sent state of the step already answered gets the same command again.
-    bool got = robot_r->take(rs, std::chrono::milliseconds(20));
-    for (; got; got = robot_r->take(rs, std::chrono::nanoseconds(0))) {
-      if (!realtime && rs.header.step < k) {
-        if (last_cmd && rs.header.step == last_cmd->header.step) cmd_w->write(*last_cmd);
-        continue;
-      }
-      robots[rs.header.step] = rs;
-    }
-    while (target_r->take(ts, std::chrono::nanoseconds(0))) {
-      if (!realtime && ts.header.step < k) continue;
-      targets[ts.header.step] = ts;
-    }
-    drainInputs();
-    // The step to answer.
+    while (robot_r->take(rs, no_wait)) storeRobot(rs);
+    while (target_r->take(ts, no_wait)) storeTarget(ts);
+    // The step to answer. Lockstep: step k, both states (waiting on each reader for what is
+    // missing). Real time: the newest robot state not older than k, with its target state.
     std::optional<std::uint64_t> step;
     if (!realtime) {
-      if (robots.count(k) && targets.count(k)) step = k;
-    } else {
-      for (auto it = robots.rbegin(); it != robots.rend(); ++it)
-        if (targets.count(it->first) && (!answered_any || it->first >= k)) {
-          step = it->first;
-          break;
-        }
+      if (blockOn(robot_r, rs, storeRobot, [&] { return robots.count(k) > 0; }) &&
+          blockOn(target_r, ts, storeTarget, [&] { return targets.count(k) > 0; }))
+        step = k;
+    } else if (blockOn(robot_r, rs, storeRobot, [&] { return !robots.empty(); })) {
+      while (robot_r->take(rs, no_wait)) storeRobot(rs);
+      const std::uint64_t newest = robots.rbegin()->first;
+      if (blockOn(target_r, ts, storeTarget, [&] { return targets.count(newest) > 0; })) step = newest;
     }
+    if (stop) break;
+    drainInputs();  // events and plans that came with (or before) this step's states
     if (!step) {
-      if (Clock::now() - last_progress > wait) {
-        if (!answered_any)
-          throw std::runtime_error(fmt::format("no robot_state + target_state of step {} within --wait-s {} s ({})", k,
-                                               o.wait_s, robot_r->describe()));
-        std::printf("grapple-controller: no state for %.3g s after step %llu: the plant has stopped\n", o.wait_s,
-                    static_cast<unsigned long long>(k - 1));
-        break;
-      }
-      continue;
+      if (!answered_any)
+        throw std::runtime_error(fmt::format("no robot_state + target_state of step {} within --wait-s {} s ({})", k,
+                                             o.wait_s, robot_r->describe()));
+      std::printf("grapple-controller: no state for %.3g s after step %llu: the plant has stopped\n", o.wait_s,
+                  static_cast<unsigned long long>(k - 1));
+      break;
     }
     const msg::RobotState& r = robots[*step];
     const msg::TargetState& tg = targets[*step];
@@ -594,19 +579,23 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     if (bad.empty()) bad = checkTargetState(tg);
     if (!bad.empty()) ctl.abort(bad, true);
     if (!ctl.terminal() && !ctl.hasCapturePlan() && !realtime) {
-      if (!blockUntil([&] { return ctl.hasCapturePlan() || ctl.terminal(); }) && !ctl.terminal() && !stop)
+      if (!blockOn(cplan_r, cp, acceptCapturePlan, [&] { return ctl.hasCapturePlan() || ctl.terminal(); }) &&
+          !ctl.terminal() && !stop)
         ctl.abort(fmt::format("no capture plan within --wait-s {} s", o.wait_s));
     }
     if (!ctl.terminal() && tg.latched && !ctl.hasCapture()) {
+      // A latch follows a touch: its contact event first, so the phases come in order
+      // (touch and latch can fall into one control step; events and states are other writers).
+      if (!realtime) blockOn(contact_r, ce, handleContact, [&] { return ctl.metrics().contact_time_s >= 0.0; });
       auto have = [&] { return !captures.empty(); };
-      if (!realtime && !blockUntil(have) && !stop)
+      if (!realtime && !blockOn(capture_r, cap, storeCapture, have) && !stop)
         ctl.abort(fmt::format("target latched at step {} but no capture event within --wait-s {} s", *step, o.wait_s));
       if (have()) ctl.onCapture(captures.begin()->second);
       syncStatus(*step, cur_time);
     }
     if (!ctl.terminal() && ctl.hasCapture() && !ctl.hasDetumblePlan()) {
       auto have = [&] { return dplans.count(ctl.captureId()) > 0; };
-      if (!realtime && !blockUntil(have) && !stop)
+      if (!realtime && !blockOn(dplan_r, dp, storeDetumblePlan, have) && !stop)
         ctl.abort(fmt::format("no detumble plan for capture {} within --wait-s {} s", ctl.captureId(), o.wait_s));
       if (have()) ctl.setDetumblePlan(dplans[ctl.captureId()]);
     }
@@ -632,7 +621,6 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     cmd_w->write(cmd);
     last_cmd = cmd;
     answered_any = true;
-    last_progress = Clock::now();
     if (!published || *published != ctl.phase() || *step % static_cast<std::uint64_t>(status_every) == 0)
       publishStatus(*step, cur_time);
     k = *step + 1;

@@ -6,7 +6,8 @@
 // Phases (mission.md "Phases"): INIT (no capture plan yet) -> APPROACH (joint-space computed
 // torque on the capture plan, free base) -> CONTACT (first contact_event; the same law) ->
 // CAPTURED (target_state.latched: grasp measured from the capture event's robot state, the
-// estimated target merged onto the end-effector) -> DETUMBLING (detumble plan of that capture:
+// estimated target merged onto the end-effector; terminal, a success, in a scenario without a
+// detumble phase) -> DETUMBLING (detumble plan of that capture:
 // coordination control, base attitude held at the latch) -> STABILIZED (|w_T| below
 // detumble.stop_rate_rad_s for detumble.hold_time_s). ABORTED on a fault, TIMEOUT at
 // sim.end_time_s. After a terminal phase the controller keeps answering every step: STABILIZED
@@ -82,11 +83,7 @@ struct Metrics {
   std::uint64_t steps = 0;
   double contact_time_s = -1.0;       // first touch (contact event)
   double capture_time_s = -1.0;       // latch (capture event)
-  double detumble_T_s = 0.0;         // of the path tracked
-  double detumbler_T_s = 0.0;        // of the detumbler's plan
-  bool detumble_resolved = false;    // re-solved from the first post-latch state (anchorPath)
-  double latch_attitude_offset_rad = 0.0;  // measured target attitude - plan at that step
-  double latch_rate_offset_rad_s = 0.0;
+  double detumble_T_s = 0.0;         // of the detumbler's plan (the path flown)
   double detumble_start_s = -1.0;     // sim time of the first coordination command
   double stabilized_time_s = -1.0;
   double max_approach_joint_err_rad = 0.0;  // |theta_d - theta|_inf during APPROACH / CONTACT
@@ -102,6 +99,7 @@ struct Metrics {
   double contact_v0_m_s = 0.0;
   double contact_peak_force_N = 0.0;
   double predicted_fmax_N = 0.0;
+  double predicted_contact_velocity_m_s = 0.0;
   double predicted_capture_time_s = 0.0;
 };
 
@@ -139,8 +137,7 @@ class Controller {
  private:
   void setPhase(msg::Phase p, std::string reason);
   void commandHold(const model::State& s, msg::ActuatorCommand& out);
-  void buildCoordination(const model::State& s, const msg::TargetState& ts);
-  void anchorPath(const model::State& s, const msg::TargetState& ts, double t);
+  void buildCoordination(const msg::CaptureEvent& e);
   void fill(const Eigen::VectorXd& u, msg::ActuatorCommand& out) const;
 
   const scenario::Scenario& sc_;
@@ -158,7 +155,6 @@ class Controller {
   std::unique_ptr<control::JointTrackingData> hold_data_;  // on the combined model
   std::unique_ptr<control::CoordinationReference> ref_;
   bool captured_ = false;
-  bool anchored_ = false;
   std::uint32_t capture_id_ = 0;
   double path_start_s_ = 0.0;
   Eigen::Quaterniond q_hold_ = Eigen::Quaterniond::Identity();  // attitude held after the latch / abort

@@ -27,12 +27,30 @@ detumble::DetumbleProblem problemFromCapture(const scenario::Scenario& s,
   if (workspace) {
     const model::State robot = participant::robotStateFromMsg(*s.robot.model, event.robot);
     const model::PointRef ee = s.robot.endEffector();
-    const detumble::GraspGeometry g = detumble::graspFromRobot(
-        *s.robot.model, ee, robot, vec(event.target.pose_I.position_m), phi_s);
-    p.workspace_ok = detumble::makeWorkspaceCheck(s.robot.model, ee, robot, g);
+    const detumble::GraspGeometry g = participant::graspFromMsg(*s.robot.model, ee, event.robot, event.target);
+    p.workspace_ok = detumble::makeWorkspaceCheck(s.robot.model, ee, robot, g, detumble::workspaceOptionsFromScenario(s));
   }
   return p;
 }
+
+namespace {
+// Why there is no plan: the solver's status and, when the workspace check is what failed, the
+// first sample of the unconstrained best path that leaves the workspace and why.
+std::string rejectionReason(const scenario::Scenario& s, const msg::CaptureEvent& event,
+                            const detumble::DetumbleResult& r, const detumble::PsoOptions& options) {
+  std::string why = fmt::format("detumble plan for capture {}: {}", event.capture_id, detumble::toString(r.status));
+  // The path the swarm would fly without the workspace check, and where it leaves the workspace.
+  detumble::DetumbleProblem free = problemFromCapture(s, event, false);
+  const detumble::DetumbleResult fr = detumble::solveDetumble(free, options);
+  if (fr.status != detumble::DetumbleStatus::kSolved) return why + " (no admissible path even without the workspace check)";
+  const model::State robot = participant::robotStateFromMsg(*s.robot.model, event.robot);
+  const model::PointRef ee = s.robot.endEffector();
+  const detumble::GraspGeometry g = participant::graspFromMsg(*s.robot.model, ee, event.robot, event.target);
+  const std::string ws = detumble::explainWorkspace(s.robot.model, ee, robot, g,
+                                                    detumble::workspaceOptionsFromScenario(s), fr.path);
+  return ws.empty() ? why : why + "; the best path without the check: " + ws;
+}
+}  // namespace
 
 msg::DetumblePlan planToMsg(const detumble::DetumbleResult& r, std::uint64_t plan_id,
                             const msg::CaptureEvent& event) {
@@ -104,8 +122,14 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     }
     summary.last_status = detumble::toString(r.status);
     if (r.status != detumble::DetumbleStatus::kSolved) {
-      std::fprintf(stderr, "grapple-detumbler: capture %u at t = %.3f s: no plan (%s)\n",
-                   ev.capture_id, ev.capture_time_s, summary.last_status.c_str());
+      // Rejected before anything flies: the controller gets the reason (and aborts with it).
+      const std::string why = rejectionReason(sc, ev, r, options);
+      std::fprintf(stderr, "grapple-detumbler: capture %u at t = %.3f s: no plan: %s\n", ev.capture_id,
+                   ev.capture_time_s, why.c_str());
+      msg::DetumblePlan rejected = planToMsg(r, ++summary.plans, ev);
+      rejected.rejected_reason = why;
+      answered[ev.capture_id] = rejected;
+      publish(rejected);
       continue;
     }
     ++summary.plans;

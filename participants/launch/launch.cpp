@@ -129,8 +129,10 @@ int run(const LaunchOptions& o) {
   Observer observer(sc, {.vendor = bus::parseVendor(o.dds), .domain = o.domain, .run_id = run_id,
                          .name = "launch"});
   std::vector<std::unique_ptr<Process>> procs;
+  // A scenario without a detumble phase ends at the latch: no detumbler to start.
+  const auto runs = [&](const std::string& n) { return started(n) && (n != "detumbler" || sc.has_detumble); };
   for (const std::string& n : kParticipants) {
-    if (!started(n)) continue;
+    if (!runs(n)) continue;
     std::vector<std::string> argv = {(bin / programName(n)).string(), "--scenario", o.scenario,
                                      "--dds", vendor[n], "--domain", std::to_string(o.domain),
                                      "--run-id", run_id};
@@ -252,12 +254,6 @@ int run(const LaunchOptions& o) {
     if (p->name() == "logger") logger_summary = lastJsonLine(p->out());
     if (p->name() == "controller") controller_summary = lastPrefixedJson(p->out(), "grapple-controller: final ");
   }
-  // The path the controller flew: it re-solves the detumbler's plan from the state measured
-  // after the latch when they differ (docs/controller.md), so the tracking errors and T are its
-  // own, against its own reference; the launcher's measure against the detumbler's plan is kept
-  // as an extra key (equal when the controller did not re-solve).
-  const bool flown = controller_summary.is_object() && controller_summary.contains("max_ee_pos_err_m");
-  const bool resolved = flown && controller_summary.value("detumble_resolved", false);
   if (failure.empty() && plant->exitCode() != 0 &&
       !(stopped_plant_after_terminal && plant->exitCode() == 130))
     failure = fmt::format("plant exited with code {}{}", plant->exitCode(),
@@ -295,19 +291,23 @@ int run(const LaunchOptions& o) {
   j["predicted_fmax_n"] = opt(ob.predicted_fmax_n);
   j["measured_fmax_n"] = opt(ob.measured_fmax_n);
   j["contact_duration_s"] = opt(ob.contact_duration_s);
-  j["detumble_T_s"] = flown && controller_summary.value("detumble_T_s", 0.0) > 0
-                          ? controller_summary["detumble_T_s"] : opt(ob.detumble_T_s);
-  j["detumbler_T_s"] = opt(ob.detumble_T_s);
-  j["detumble_resolved"] = resolved;
+  j["contact_onset_velocity_m_s"] = opt(ob.contact_onset_velocity_m_s);
+  j["predicted_contact_velocity_m_s"] = opt(ob.predicted_contact_velocity_m_s);
+  j["fmax_error"] = ob.measured_fmax_n && ob.predicted_fmax_n && *ob.predicted_fmax_n > 0
+                        ? nlohmann::json(*ob.measured_fmax_n / *ob.predicted_fmax_n - 1.0)
+                        : nlohmann::json(nullptr);
+  j["detumble_T_s"] = opt(ob.detumble_T_s);
   j["detumble_time_s"] = (ob.capture_time_s && ob.stabilized_time_s)
                              ? nlohmann::json(*ob.stabilized_time_s - *ob.capture_time_s)
                              : nlohmann::json(nullptr);
   j["max_abs_ee_torque_nm"] = ob.max_abs_ee_torque_nm;
   j["latch_peak_ee_torque_nm"] = ob.latch_peak_ee_torque_nm;
   j["max_base_rate_rad_s"] = ob.max_base_rate_rad_s;
-  j["max_ee_pos_err_m"] = flown ? controller_summary["max_ee_pos_err_m"] : nlohmann::json(ob.max_ee_pos_err_m);
-  j["max_ee_att_err"] = flown ? controller_summary["max_ee_att_err"] : nlohmann::json(ob.max_ee_att_err);
-  j["ee_err_vs_detumbler_plan"] = {ob.max_ee_pos_err_m, ob.max_ee_att_err};
+  j["max_base_rate_settled_rad_s"] = ob.max_base_rate_settled_rad_s;
+  // Tracking against the path the detumbler published, measured here from the robot states
+  // (the controller's own figures are in its summary line).
+  j["max_ee_pos_err_m"] = ob.max_ee_pos_err_m;
+  j["max_ee_att_err"] = ob.max_ee_att_err;
   j["final_target_rate_rad_s"] = ob.final_target_rate_rad_s;
   j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
   j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")
@@ -318,6 +318,7 @@ int run(const LaunchOptions& o) {
                                            logger_summary.value("samples_missed_at_start", 0LL))
                           : nlohmann::json(nullptr);
   j["state_digest"] = plant_summary.is_object() ? plant_summary.value("state_digest", "") : "";
+  j["controller"] = controller_summary;  // the controller's own figures (its summary line)
   nlohmann::ordered_json codes;
   for (auto& p : procs) codes[p->name()] = p->exitCode();
   j["exit_codes"] = codes;
@@ -331,7 +332,7 @@ int run(const LaunchOptions& o) {
   }
   std::fflush(stdout);
   if (interrupted) return 130;
-  return outcome == "STABILIZED" ? 0 : 1;
+  return outcome == "STABILIZED" || (outcome == "CAPTURED" && !sc.has_detumble) ? 0 : 1;
 }
 
 }  // namespace grapple::launch

@@ -30,7 +30,10 @@ Observer::Observer(const scenario::Scenario& scenario, const bus::ParticipantOpt
 
 void Observer::onRobotState(const msg::RobotState& s) {
   if (!obs_.capture_time_s || s.header.sim_time_s < *obs_.capture_time_s) return;
-  obs_.max_base_rate_rad_s = std::max(obs_.max_base_rate_rad_s, vec(s.base_twist_I.angular_rad_s).norm());
+  const double w_B = vec(s.base_twist_I.angular_rad_s).norm();
+  obs_.max_base_rate_rad_s = std::max(obs_.max_base_rate_rad_s, w_B);
+  if (s.header.sim_time_s >= *obs_.capture_time_s + kSettleAfterLatchS - 1e-9)
+    obs_.max_base_rate_settled_rad_s = std::max(obs_.max_base_rate_settled_rad_s, w_B);
   if (!path_ || !grasp_ || !obs_.detumble_start_s) return;
   if (s.header.sim_time_s < *obs_.detumble_start_s) return;
   if (obs_.stabilized_time_s && s.header.sim_time_s > *obs_.stabilized_time_s) return;
@@ -62,11 +65,13 @@ bool Observer::poll() {
     if (!obs_.capture_time_s) {  // the plan the approach flew (the last one before the latch)
       obs_.predicted_iem_kg = cp.predicted_iem_kg;
       obs_.predicted_fmax_n = cp.predicted_fmax_N;
+      obs_.predicted_contact_velocity_m_s = cp.predicted_contact_velocity_m_s;
     }
   }
   msg::ContactEvent ce;
   while (contact_r_->take(ce, now)) {
     if (ce.contact_id != 1) continue;  // the first touch is the capture impact
+    if (ce.in_contact && !obs_.contact_onset_velocity_m_s) obs_.contact_onset_velocity_m_s = ce.onset_velocity_m_s;
     obs_.measured_fmax_n = std::max(obs_.measured_fmax_n.value_or(0.0), ce.peak_force_N);
     obs_.contact_duration_s = std::max(obs_.contact_duration_s.value_or(0.0), ce.duration_s);
   }
@@ -74,16 +79,12 @@ bool Observer::poll() {
   while (capture_r_->take(cap, now)) {
     if (obs_.capture_time_s) continue;
     obs_.capture_time_s = cap.capture_time_s;
-    const std::shared_ptr<const model::Model>& model = sc_.robot.model;
-    const model::State at_latch = participant::robotStateFromMsg(*model, cap.robot);
-    const Eigen::Quaterniond q_IT = quat(cap.target.pose_I.orientation);
-    grasp_ = detumble::graspFromRobot(*model, sc_.robot.endEffector(), at_latch,
-                                      vec(cap.target.pose_I.position_m),
-                                      detumble::eulerZyxFromQuaternion(q_IT));
+    grasp_ = participant::graspFromMsg(*sc_.robot.model, sc_.robot.endEffector(), cap.robot, cap.target);
     changed = true;
   }
   msg::DetumblePlan dp;
   while (detumble_plan_r_->take(dp, now)) {
+    if (!dp.rejected_reason.empty()) continue;  // no plan (the controller aborts with the reason)
     detumble::BezierPath path;
     try {
       path = participant::pathFromMsg(dp);
@@ -111,7 +112,8 @@ bool Observer::poll() {
     if (st.phase == msg::Phase::kStabilized && !obs_.stabilized_time_s)
       obs_.stabilized_time_s = st.header.sim_time_s;
     if ((st.phase == msg::Phase::kStabilized || st.phase == msg::Phase::kAborted ||
-         st.phase == msg::Phase::kTimeout || st.phase == msg::Phase::kSafe) &&
+         st.phase == msg::Phase::kTimeout || st.phase == msg::Phase::kSafe ||
+         (st.phase == msg::Phase::kCaptured && !sc_.has_detumble)) &&
         !obs_.terminal) {
       obs_.terminal = true;
       obs_.terminal_time_s = st.header.sim_time_s;
@@ -137,7 +139,7 @@ bool Observer::poll() {
 void Observer::computeMeasurements() {
   obs_.max_abs_ee_torque_nm = {};
   obs_.latch_peak_ee_torque_nm = {};
-  obs_.max_base_rate_rad_s = obs_.max_ee_pos_err_m = obs_.max_ee_att_err = 0.0;
+  obs_.max_base_rate_rad_s = obs_.max_base_rate_settled_rad_s = obs_.max_ee_pos_err_m = obs_.max_ee_att_err = 0.0;
   for (const msg::RobotState& s : robot_states_) onRobotState(s);
   for (const msg::TargetState& s : target_states_) onTargetState(s);
   if (!target_states_.empty())

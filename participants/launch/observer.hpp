@@ -19,10 +19,15 @@
 
 namespace grapple::launch {
 
+// The base rate counts as settled from this long after the latch on (mission.md: the capture
+// transient itself is in max_base_rate_rad_s).
+inline constexpr double kSettleAfterLatchS = 0.5;
+
 struct Observations {
   msg::Phase phase = msg::Phase::kInit;  // latest phase from the controller
   std::string phase_reason;
-  bool terminal = false;  // a terminal phase (STABILIZED, ABORTED, TIMEOUT) from the controller
+  bool terminal = false;  // a terminal phase (STABILIZED, ABORTED, TIMEOUT; CAPTURED in a
+                          // scenario without a detumble phase) from the controller
   double terminal_time_s = 0.0;
   bool plant_safe = false;  // the plant reported SAFE
   std::string plant_safe_reason;
@@ -31,6 +36,7 @@ struct Observations {
   std::optional<double> capture_time_s;
   std::optional<double> predicted_iem_kg, predicted_fmax_n;
   std::optional<double> measured_fmax_n, contact_duration_s;
+  std::optional<double> contact_onset_velocity_m_s, predicted_contact_velocity_m_s;
   std::optional<double> detumble_T_s, detumble_start_s;
   std::optional<double> stabilized_time_s;
   // While the controller detumbles: from one control period after the plan's start (the latch)
@@ -38,6 +44,7 @@ struct Observations {
   std::array<double, 3> max_abs_ee_torque_nm{};
   std::array<double, 3> latch_peak_ee_torque_nm{};  // from the capture to one period after
   double max_base_rate_rad_s = 0.0;              // after capture
+  double max_base_rate_settled_rad_s = 0.0;      // from kSettleAfterLatchS after the capture on
   double max_ee_pos_err_m = 0.0, max_ee_att_err = 0.0;  // while detumbling
   double final_target_rate_rad_s = 0.0;
 };

@@ -106,6 +106,7 @@ CREATE VIEW capture_plan AS SELECT id, writer_id, step, sim_time_s, seq, receive
   json_extract(payload, '$.capture_time_s') AS capture_time_s,
   json_extract(payload, '$.predicted_iem_kg') AS predicted_iem_kg,
   json_extract(payload, '$.predicted_fmax_N') AS predicted_fmax_N,
+  json_extract(payload, '$.predicted_contact_velocity_m_s') AS predicted_contact_velocity_m_s,
   payload
   FROM samples WHERE topic = 'grapple/capture_plan';
 CREATE VIEW detumble_plan AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,

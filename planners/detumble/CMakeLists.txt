@@ -11,4 +11,5 @@ grapple_library(grapple_detumble
     src/paper_cases.cpp
     src/from_scenario.cpp
     src/workspace.cpp
-  PUBLIC_DEPS grapple_model grapple_scenario Eigen3::Eigen)
+  PUBLIC_DEPS grapple_model grapple_scenario Eigen3::Eigen
+  PRIVATE_DEPS fmt::fmt)

@@ -150,6 +150,7 @@ msg::CapturePlan makeSample<msg::CapturePlan>(std::uint64_t i, std::size_t n) {
   fill(s.baseline_capture_q_rad, g, n);
   s.baseline_iem_kg = g.d();
   s.baseline_fmax_N = g.d();
+  s.predicted_contact_velocity_m_s = g.d();
   return s;
 }
 
@@ -169,6 +170,7 @@ msg::DetumblePlan makeSample<msg::DetumblePlan>(std::uint64_t i, std::size_t n) 
   s.iterations = g.u32();
   s.converged_iteration = g.u32();
   s.solve_time_s = g.d();
+  s.rejected_reason = i % 2 ? std::string() : "no plan " + std::to_string(i) + std::string(n % 32, 'r');
   return s;
 }
 

@@ -1,10 +1,19 @@
 #include "grapple/participant/convert.hpp"
 
+#include "grapple/detumble/from_scenario.hpp"
+
 #include <fmt/core.h>
 
 #include <stdexcept>
 
 namespace grapple::participant {
+
+detumble::GraspGeometry graspFromMsg(const model::Model& model, const model::PointRef& ee, const msg::RobotState& robot,
+                                     const msg::TargetState& target) {
+  return detumble::graspFromRobot(model, ee, robotStateFromMsg(model, robot), vec(target.pose_I.position_m),
+                                  detumble::eulerZyxFromQuaternion(quat(target.pose_I.orientation)),
+                                  vec(target.twist_I.linear_m_s));
+}
 
 model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m) {
   if (static_cast<int>(m.q_rad.size()) != model.nj() ||

@@ -5,7 +5,11 @@ namespace grapple::capture {
 Problem problemFromScenario(const scenario::Scenario& s) {
   Problem p;
   p.model = s.robot.model;
-  p.end_effector = s.robot.endEffector();
+  // The tip sphere's centre stands for the end-effector (it carries its frame): the plant's
+  // contact is between that sphere and the target, so its surface is what must touch.
+  const scenario::TipSphere tip = scenario::tipSphere(s);
+  p.end_effector = tip.centre;
+  p.tip_radius_m = tip.radius_m;
   p.lower_rad = s.robot.lower_rad;
   p.upper_rad = s.robot.upper_rad;
   p.robot = s.robot.initialState();
@@ -25,7 +29,7 @@ Problem problemFromScenario(const scenario::Scenario& s) {
   p.task = s.capture.task == scenario::TaskKind::kPose ? TaskMode::kPose : TaskMode::kPosition;
   p.gain_rho = s.capture.optimize ? s.capture.gain_rho : 0.0;
   p.approach_speed_m_s = s.capture.approach_speed_m_s;
-  p.sample_rate_hz = s.capture.plan_rate_hz;
+  p.sample_rate_hz = s.capture.sample_rate_hz;
   return p;
 }
 
@@ -33,6 +37,7 @@ PlannerOptions optionsFromScenario(const scenario::Scenario& s) {
   PlannerOptions o;
   if (s.capture.plan_rate_hz > 0.0) o.replan_min_interval_s = 1.0 / s.capture.plan_rate_hz;
   o.replan_ee_error_m = s.capture.replan_ee_error_m;
+  o.limit_margin_rad = s.control.limit_margin_rad;  // the margin coordination control keeps too
   o.replan_target_error_m = s.capture.replan_target_error_m;
   return o;
 }

@@ -82,7 +82,8 @@ bool isPlanar(const model::Model& m, const model::State& s, Eigen::Vector3d* axi
 
 struct Planner::Workspace {
   explicit Workspace(const model::Model& m)
-      : data(m), data_probe(m), iem(m), state(m.zeroState()), probe(m.zeroState()) {
+      : data(m), data_probe(m), data_pred(m), iem(m), state(m.zeroState()), probe(m.zeroState()),
+        pred(m.zeroState()) {
     const int nj = m.nj();
     J_f.resize(6, nj);
     grad.resize(nj);
@@ -94,9 +95,9 @@ struct Planner::Workspace {
     S.resize(nj, nj);
     S_llt = Eigen::LLT<Eigen::MatrixXd>(nj);
   }
-  model::Data data, data_probe;
+  model::Data data, data_probe, data_pred;
   IemWorkspace iem;
-  model::State state, probe;
+  model::State state, probe, pred;
   Eigen::MatrixXd J_f, Jt, A;
   Eigen::VectorXd grad, grad_lim, qd_task, qd_null, qd, tmp_nj;
   Eigen::MatrixXd S;                 // Schur complement of H_b in H (nj x nj)
@@ -112,7 +113,8 @@ namespace {
 // Everything a run needs that does not depend on the gain.
 struct Setup {
   TargetMotionState target_tc;
-  Eigen::Vector3d p_c, v_G, u_n;
+  Eigen::Vector3d p_G, p_c, v_G, u_n;  // grasp point, aim of the end-effector point (tip sphere
+                                       // centre: one radius out of the target along -u_n)
   Eigen::Matrix3d R_c;
   IemTarget iem_target;
   bool planar = false;
@@ -145,6 +147,7 @@ std::string checkProblem(const Problem& p, const PlannerOptions& o) {
   if (!(p.capture_time_s > p.start_time_s))
     return fmt::format("capture time {:.6g} s is not after the start {:.6g} s", p.capture_time_s, p.start_time_s);
   if (!(p.approach_speed_m_s > 0.0)) return fmt::format("approach speed {:.6g} m/s is not positive", p.approach_speed_m_s);
+  if (!(p.tip_radius_m >= 0.0)) return fmt::format("tip radius {:.6g} m is negative", p.tip_radius_m);
   if (!(p.gain_rho >= 0.0)) return fmt::format("gain {:.6g} is negative", p.gain_rho);
   if (!(o.rate_hz > 0.0)) return "rate_hz must be positive";
   if (!(p.target_model.mass_kg > 0.0)) return "target mass must be positive";
@@ -157,9 +160,10 @@ Setup makeSetup(const Problem& p, const PlannerOptions& o, model::Data& d) {
   po.max_step_s = o.target_max_step_s;
   s.target_tc = propagateTorqueFree(p.target, p.target_model.I_T_kgm2, p.capture_time_s, po);
   const Eigen::Matrix3d R_IT = s.target_tc.q_IT.toRotationMatrix();
-  s.p_c = graspPosition(s.target_tc, p.target_model.p_TG_T_m);
+  s.p_G = graspPosition(s.target_tc, p.target_model.p_TG_T_m);
   s.v_G = graspVelocity(s.target_tc, p.target_model.p_TG_T_m);
   s.u_n = (R_IT * p.target_model.u_n_T).normalized();
+  s.p_c = s.p_G - p.tip_radius_m * s.u_n;  // the sphere's surface touches the grasp point at tc
   s.R_c = R_IT * p.target_model.q_TG.toRotationMatrix();
   s.iem_target.mass_kg = p.target_model.mass_kg;
   s.iem_target.I_t_I_kgm2 = R_IT * p.target_model.I_T_kgm2 * R_IT.transpose();
@@ -344,17 +348,42 @@ struct Resolver {
     return true;
   }
 
-  // Base twist from momentum conservation, H_b^-1 (h_b - H_bm theta_dot); explicit Euler.
+  // Base twist from momentum conservation, H_b^-1 (h_b - H_bm theta_dot), integrated with
+  // Heun's method (the twist at the start, from resolve(), and at the Euler-predicted end):
+  // the plant integrates the true dynamics, and an explicit Euler base drifted by O(h) over a
+  // long approach (3 mm at the end of the 23.6 s wang7dof approach at 100 Hz), which moved the
+  // touch tens of milliseconds off the planned time. Joints: theta += qd h (qd held over h).
   void integrate(model::State& s, const Eigen::VectorXd& qd, double h) {
     twist.noalias() = b0 - w.data.X.lazyProduct(qd);
-    s.p_B_I += twist.head<3>() * h;
-    const Eigen::Vector3d wdt = twist.tail<3>() * h;
+    w.pred = s;
+    step(w.pred, twist, qd, h);
+    const Vector6d twist_end = baseTwistAt(w.pred, qd);
+    step(s, 0.5 * (twist + twist_end), qd, h);
+  }
+
+  static void step(model::State& s, const Vector6d& tw, const Eigen::VectorXd& qd, double h) {
+    s.p_B_I += tw.head<3>() * h;
+    const Eigen::Vector3d wdt = tw.tail<3>() * h;
     const double ang = wdt.norm();
     if (ang > 0.0) {
       s.q_IB = Eigen::Quaterniond(Eigen::AngleAxisd(ang, wdt / ang)) * s.q_IB;
       s.q_IB.normalize();
     }
     s.theta_rad += qd * h;
+  }
+
+  // H_b^-1 (h_b - H_bm qd) at state s (the system momentum su.h, taken about s's base point).
+  Vector6d baseTwistAt(const model::State& s, const Eigen::VectorXd& qd) {
+    model::Data& d = w.data_pred;
+    model::crba(m, d, s);
+    const BaseInertiaSolver hb_solver(d.H.topLeftCorner<6, 6>());
+    Eigen::Vector3d mc = Eigen::Vector3d::Zero();
+    for (int i = 0; i < m.bodyCount(); ++i) mc += m.body(i).inertia.mass_kg * d.c_I[static_cast<std::size_t>(i)];
+    Vector6d y;
+    y.head<3>() = su.h.P_I;
+    y.tail<3>() = su.h.L_I + (mc / mtot - s.p_B_I).cross(su.h.P_I);
+    y.noalias() -= d.H.topRightCorner(6, m.nj()).lazyProduct(qd);
+    return hb_solver.solve(y);
   }
 
   Eigen::Vector3d eeAfter(const Eigen::VectorXd& qd, double h) {
@@ -535,7 +564,7 @@ PlanResult Planner::plan(const Problem& p) {
   const Setup su = makeSetup(p, options_, ws_->data);
   r.target_at_capture = su.target_tc;
   r.grasp_pose_I.linear() = su.R_c;
-  r.grasp_pose_I.translation() = su.p_c;
+  r.grasp_pose_I.translation() = su.p_G;
   r.grasp_velocity_I_m_s = su.v_G;
   r.u_n_I = su.u_n;
   r.planar = su.planar;

@@ -26,6 +26,23 @@ void checkSettings(const CoordinationSettings& s) {
     throw ControlError(fmt::format(
         "CoordinationSettings: nullspace_damping_per_s = {} (must be finite and >= 0)",
         s.nullspace_damping_per_s));
+  if (s.lower_rad.size() != s.upper_rad.size())
+    throw ControlError(fmt::format("CoordinationSettings: {} lower and {} upper joint limits", s.lower_rad.size(),
+                                   s.upper_rad.size()));
+  if (!(std::isfinite(s.limit_margin_rad) && s.limit_margin_rad >= 0.0) ||
+      !(std::isfinite(s.limit_gain_per_s2) && s.limit_gain_per_s2 >= 0.0))
+    throw ControlError(fmt::format("CoordinationSettings: limit_margin_rad = {}, limit_gain_per_s2 = {} (must be finite and >= 0)",
+                                   s.limit_margin_rad, s.limit_gain_per_s2));
+}
+
+double limitPush(const CoordinationSettings& s, int j, double theta) {
+  if (s.limit_gain_per_s2 <= 0.0 || s.limit_margin_rad <= 0.0 || j >= s.lower_rad.size()) return 0.0;
+  const double m = s.limit_margin_rad;
+  double z = 0.0;
+  const double d_lo = theta - s.lower_rad[j], d_hi = s.upper_rad[j] - theta;  // inf for no limit
+  if (d_lo < m) z += s.limit_gain_per_s2 * (m - d_lo);
+  if (d_hi < m) z -= s.limit_gain_per_s2 * (m - d_hi);
+  return z;
 }
 
 CoordinationModel::CoordinationModel(const model::Model& robot, const model::PointRef& ee,
@@ -62,12 +79,13 @@ EndEffectorReference endEffectorReference(const detumble::BezierPath& path,
   const Eigen::Vector3d w_T_I = path.wI(t_s);
   const Eigen::Vector3d w_dot_T_I = path.wDotI(t_s);
   const Eigen::Vector3d p_TE_I = R_IT * grasp.p_TE_T_m;
+  const detumble::ComReference c = detumble::targetComReference(path, grasp, t_s);
   EndEffectorReference r;
-  r.p_E_I_m = grasp.p_T_I_m + p_TE_I;
+  r.p_E_I_m = c.p_I_m + p_TE_I;
   r.q_IE = Eigen::Quaterniond(R_IT * grasp.R_TE);  // q(phi) (x) q_TE
-  r.v_E_I_m_s = w_T_I.cross(p_TE_I);
+  r.v_E_I_m_s = c.v_I_m_s + w_T_I.cross(p_TE_I);
   r.w_E_I_rad_s = w_T_I;
-  r.a_E_I_m_s2 = w_dot_T_I.cross(p_TE_I) + w_T_I.cross(w_T_I.cross(p_TE_I));
+  r.a_E_I_m_s2 = c.a_I_m_s2 + w_dot_T_I.cross(p_TE_I) + w_T_I.cross(w_T_I.cross(p_TE_I));
   r.w_dot_E_I_rad_s2 = w_dot_T_I;
   return r;
 }
@@ -122,10 +140,15 @@ CoordinationResult coordinationControl(const CoordinationModel& cm,
   d.A.bottomRightCorner(nj, 6) = d.J_m_pinv;
   d.b.head<6>().setZero();
   d.b.tail(nj).noalias() = -d.J_m_pinv * Jdot_v;
-  if (settings.nullspace_damping_per_s > 0.0) {
+  if (settings.lower_rad.size() != 0 && settings.lower_rad.size() != nj)
+    throw ControlError(fmt::format("coordinationControl: {} joint limits for {} joints", settings.lower_rad.size(), nj));
+  const bool limits = settings.limit_gain_per_s2 > 0.0 && settings.lower_rad.size() == nj;
+  if (settings.nullspace_damping_per_s > 0.0 || limits) {
     d.N.setIdentity();
     d.N.noalias() -= d.J_m_pinv * d.J.rightCols(nj);
     d.z = -settings.nullspace_damping_per_s * state.theta_dot_rad_s;
+    if (limits)
+      for (int j = 0; j < nj; ++j) d.z[j] += limitPush(settings, j, state.theta_rad[j]);
     d.b.tail(nj).noalias() += d.N * d.z;
   }
   // D_s psi_ddot + c_s' = u_s (eq. 35-36).

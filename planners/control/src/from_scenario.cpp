@@ -14,6 +14,10 @@ CoordinationSettings coordinationSettingsFromScenario(const scenario::Scenario& 
   // Ours (the scenario has no key): the paper's law leaves the 7-DOF self-motion undamped and the
   // joints keep drifting after the path; 1/s stops it without touching the task (docs/control.md).
   c.nullspace_damping_per_s = 1.0;
+  c.lower_rad = s.robot.lower_rad;
+  c.upper_rad = s.robot.upper_rad;
+  c.limit_margin_rad = s.control.limit_margin_rad;
+  c.limit_gain_per_s2 = s.control.limit_gain_per_s2;
   return c;
 }
 

@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "grapple/detumble/euler.hpp"
 
 namespace grapple::detumble {
 
 GraspGeometry graspFromRobot(const model::Model& model, const model::PointRef& ee,
                              const model::State& robot_at_capture, const Eigen::Vector3d& p_T_I_m,
-                             const Eigen::Vector3d& phi_s_rad) {
+                             const Eigen::Vector3d& phi_s_rad, const Eigen::Vector3d& v_T_I_m_s) {
   model::Data data(model);
   model::forwardKinematics(model, data, robot_at_capture);
   const Eigen::Isometry3d X_IE = model::pointPose(model, data, ee);
@@ -18,7 +20,21 @@ GraspGeometry graspFromRobot(const model::Model& model, const model::PointRef& e
   g.p_T_I_m = p_T_I_m;
   g.p_TE_T_m = R_IT.transpose() * (X_IE.translation() - p_T_I_m);
   g.R_TE = R_IT.transpose() * X_IE.linear();
+  g.v_T_I_m_s = v_T_I_m_s;
   return g;
+}
+
+ComReference targetComReference(const BezierPath& path, const GraspGeometry& g, double t) {
+  const int m = path.degree;
+  const double T = path.duration_s;
+  const double u = 1.0 - std::clamp(t / T, 0.0, 1.0);  // 1 - s
+  const double u_m2 = std::pow(u, m - 2);
+  ComReference r;
+  r.p_I_m = g.p_T_I_m + (T / m) * (1.0 - u_m2 * u * u) * g.v_T_I_m_s;
+  r.v_I_m_s = (u_m2 * u) * g.v_T_I_m_s;
+  r.a_I_m_s2 = (-(m - 1) / T * u_m2) * g.v_T_I_m_s;
+  if (t >= T) r.v_I_m_s.setZero(), r.a_I_m_s2.setZero();
+  return r;
 }
 
 GraspGeometry graspFromScenario(const scenario::Scenario& s, const Eigen::Vector3d& phi_s_rad) {
@@ -57,20 +73,44 @@ class IkWorkspace {
         grasp_(grasp),
         o_(options) {}
 
-  bool operator()(const BezierPath& path) {
+  bool operator()(const BezierPath& path) { return check(path, nullptr); }
+
+  bool check(const BezierPath& path, std::string* why) {
     const int n = workspaceSamples(path, o_);
     state_ = start_;
+    const bool limits = o_.lower_rad.size() == model_->nj() && o_.upper_rad.size() == model_->nj();
     for (int k = 0; k <= n; ++k) {
       const double t = path.duration_s * double(k) / double(n);
       const Eigen::Matrix3d R_IT = rotationZyx(path.phi(t));
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.linear() = R_IT * grasp_.R_TE;
-      X.translation() = grasp_.p_T_I_m + R_IT * grasp_.p_TE_T_m;
+      X.translation() = targetComReference(path, grasp_, t).p_I_m + R_IT * grasp_.p_TE_T_m;
       previous_ = state_.theta_rad;
       const model::IkResult r = model::inverseKinematicsPose(*model_, data_, state_, ee_, X, o_.ik);
-      if (!(r.error <= o_.ik_accept_error)) return false;
-      if (k > 0 && (state_.theta_rad - previous_).cwiseAbs().maxCoeff() > o_.max_joint_step_rad)
+      if (!(r.error <= o_.ik_accept_error)) {
+        if (why)
+          *why = fmt::format("at t = {:.4g} s of {:.4g} s the grasp pose is out of reach (IK error {:.3g})", t,
+                             path.duration_s, r.error);
         return false;
+      }
+      if (k > 0 && (state_.theta_rad - previous_).cwiseAbs().maxCoeff() > o_.max_joint_step_rad) {
+        if (why)
+          *why = fmt::format("at t = {:.4g} s of {:.4g} s the arm would have to jump to another IK branch", t,
+                             path.duration_s);
+        return false;
+      }
+      if (!limits) continue;
+      for (int j = 0; j < model_->nj(); ++j) {
+        const double q = state_.theta_rad[j];
+        const bool low = q < o_.lower_rad[j] + o_.limit_margin_rad, high = q > o_.upper_rad[j] - o_.limit_margin_rad;
+        if (!low && !high) continue;
+        if (why)
+          *why = fmt::format("at t = {:.4g} s of {:.4g} s joint '{}' would be at {:.4g} rad, inside the {:.3g} rad "
+                             "margin of its {} limit {:.4g} rad",
+                             t, path.duration_s, model_->jointNames()[static_cast<std::size_t>(j)], q,
+                             o_.limit_margin_rad, low ? "lower" : "upper", low ? o_.lower_rad[j] : o_.upper_rad[j]);
+        return false;
+      }
     }
     return true;
   }
@@ -86,6 +126,22 @@ class IkWorkspace {
 };
 
 }  // namespace
+
+WorkspaceOptions workspaceOptionsFromScenario(const scenario::Scenario& s) {
+  WorkspaceOptions o;
+  o.lower_rad = s.robot.lower_rad;
+  o.upper_rad = s.robot.upper_rad;
+  o.limit_margin_rad = s.control.limit_margin_rad;
+  return o;
+}
+
+std::string explainWorkspace(std::shared_ptr<const model::Model> model, model::PointRef ee,
+                             model::State robot_at_capture, GraspGeometry grasp, WorkspaceOptions options,
+                             const BezierPath& path) {
+  IkWorkspace ws(std::move(model), ee, std::move(robot_at_capture), grasp, std::move(options));
+  std::string why;
+  return ws.check(path, &why) ? std::string() : why;
+}
 
 WorkspaceCheck makeWorkspaceCheck(std::shared_ptr<const model::Model> model, model::PointRef ee,
                                   model::State robot_at_capture, GraspGeometry grasp,

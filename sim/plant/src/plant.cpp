@@ -17,6 +17,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <cstdio>
 #include <grapple/bullet/multibody.hpp>
@@ -102,18 +103,9 @@ Plant::Plant(const scenario::Scenario& s, const PlantOptions& o)
   latch_enabled_ = o.latch.value_or(s.contact.latch);
   data_ = std::make_unique<model::Data>(m);
   ee_ = s.robot.endEffector();
-  // Tip sphere: the URDF's collision sphere on the end-effector link, else the scenario's radius
-  // centred at the end-effector point. Either way the frame is the end-effector frame.
-  tip_ = ee_;
-  tip_radius_m_ = s.contact.tip_radius_m;
-  for (const model::CollisionSphere& cs : m.collisionSpheres()) {
-    if (cs.link == s.robot.end_effector_link) {
-      tip_.body = cs.body;
-      tip_.p_body_m = cs.p_body_m;
-      tip_radius_m_ = cs.radius_m;
-      break;
-    }
-  }
+  const scenario::TipSphere tip = scenario::tipSphere(s);
+  tip_ = tip.centre;
+  tip_radius_m_ = tip.radius_m;
   if (!(tip_radius_m_ > 0)) throw PlantError("plant: tip sphere radius must be > 0, got " + num(tip_radius_m_));
 
   Bt& b = *bt_;
@@ -457,19 +449,27 @@ void Plant::project(double h) {
 }
 
 void Plant::closeLatch() {
+  // The latch is rigid from this instant: first the capture impulse (the momentum exchange that
+  // makes the tip body and the target move as one, conserving the system's momentum), then a
+  // fixed constraint that keeps the relative pose of this instant.
   Bt& b = *bt_;
   const int body = tip_.body;
-  // data_ holds the kinematics of the current state (evaluateContact ran FK).
-  const Eigen::Matrix3d R_IA =
-      data_->R_I[static_cast<std::size_t>(body)] * bullet::principalFrame(model_->body(body).inertia);
-  const Eigen::Vector3d c_A = data_->c_I[static_cast<std::size_t>(body)];
-  const Eigen::Matrix3d R_IB = eigm(b.rb->getCenterOfMassTransform().getBasis());
-  const Eigen::Vector3d c_B = eig(b.rb->getCenterOfMassPosition());
-  const Eigen::Vector3d& p = contact_.point_I;
-  // Frames chosen so R_IA frameInA == R_IB frameInB now: the relative pose of this instant.
-  b.latch = std::make_unique<btMultiBodyFixedConstraint>(
-      b.mb.get(), body - 1, b.rb.get(), bt(R_IA.transpose() * (p - c_A)), bt(R_IB.transpose() * (p - c_B)),
-      btm(R_IA.transpose()), btm(R_IB.transpose()));
+  const Eigen::Vector3d p = contact_.point_I;  // the latch point (on the target surface)
+  applyLatchImpulse(p);
+  // Frames from Bullet's own transforms of this instant (style: no re-derived principal frames).
+  // btMultiBodyFixedConstraint maps frameInB of a rigid body as frameInB^T R_IB but frameInA of
+  // a link as R_IA frameInA; with frameInB = E the constrained frame is the target's, and
+  // frameInA is that frame in link A's axes, so the two coincide now and stay together.
+  const btMatrix3x3 R_IB = b.rb->getCenterOfMassTransform().getBasis();
+  btMatrix3x3 frame_A;
+  for (int k = 0; k < 3; ++k) {
+    const btVector3 col = b.mb->worldDirToLocal(body - 1, R_IB.getColumn(k));
+    for (int r = 0; r < 3; ++r) frame_A[r][k] = col[r];
+  }
+  const btVector3 pivot_A = b.mb->worldPosToLocal(body - 1, bt(p));
+  const btVector3 pivot_B = b.rb->getCenterOfMassTransform().inverse() * bt(p);
+  b.latch = std::make_unique<btMultiBodyFixedConstraint>(b.mb.get(), body - 1, b.rb.get(), pivot_A, pivot_B, frame_A,
+                                                          btMatrix3x3::getIdentity());
   b.latch->setMaxAppliedImpulse(1e12);
   b.world.addMultiBodyConstraint(b.latch.get());
   latched_ = true;
@@ -479,7 +479,58 @@ void Plant::closeLatch() {
   rec.robot = robot();
   rec.target = target();
   rec.X_EG = rec.robot.X_IE.inverse() * rec.target.X_IG;
+  rec.impulse_I = latch_impulse_I_;
   capture_ = rec;
+}
+
+// Capture impulse (rigid latch, frictionless bodies otherwise free): a wrench Lambda = [f; n] at
+// p on the tip body, its opposite on the target, such that afterwards the tip body's twist at p
+// equals the target's: (J H^-1 J^T + G M_t^-1 G^T) Lambda = -(J phi_dot - G x_t), J the tip
+// body's 6 x nv Jacobian at p (our model, base free), G = [[E, -[r]x], [0, E]] the target twist
+// at p from [v_t; w_t], r = p - c_t, M_t = diag(m_t E, I_t). An internal impulse: the system's
+// momentum is unchanged (to rounding).
+void Plant::applyLatchImpulse(const Eigen::Vector3d& p) {
+  const model::Model& m = *model_;
+  Bt& b = *bt_;
+  bullet::getMultiBodyState(*b.mb, m, state_);
+  model::crba(m, *data_, state_);
+  model::PointRef at;
+  at.body = tip_.body;
+  const std::size_t k = static_cast<std::size_t>(tip_.body);
+  at.p_body_m = data_->R_I[k].transpose() * (p - data_->p_I[k]);
+  Eigen::MatrixXd J(6, m.nv());
+  model::pointJacobian(m, *data_, at, J);
+  Eigen::VectorXd phi_dot(m.nv());
+  phi_dot << state_.v_B_I, state_.w_B_I, state_.theta_dot_rad_s;
+  const Eigen::LLT<Eigen::MatrixXd> llt(data_->H);
+  const Eigen::MatrixXd HiJt = llt.solve(J.transpose());
+  const Eigen::Vector3d c_t = eig(b.rb->getCenterOfMassPosition());
+  const Eigen::Vector3d v_t = eig(b.rb->getLinearVelocity());
+  const Eigen::Vector3d w_t = eig(b.rb->getAngularVelocity());
+  const Eigen::Matrix3d R = b.R_IT();
+  const Eigen::Matrix3d Iinv_I = R * b.I_t_T.inverse() * R.transpose();
+  const Eigen::Vector3d r = p - c_t;
+  Eigen::Matrix3d rx;
+  rx << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+  model::Matrix6d G = model::Matrix6d::Identity();
+  G.topRightCorner<3, 3>() = -rx;
+  model::Matrix6d Minv = model::Matrix6d::Zero();
+  Minv.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() / b.m_t;
+  Minv.bottomRightCorner<3, 3>() = Iinv_I;
+  model::Vector6d x_t;
+  x_t << v_t, w_t;
+  const model::Matrix6d A = J * HiJt + G * Minv * G.transpose();
+  const model::Vector6d rel = J * phi_dot - G * x_t;
+  const model::Vector6d lambda = A.ldlt().solve(-rel);
+  latch_impulse_I_ = lambda;
+  phi_dot += HiJt * lambda;
+  const model::Vector6d dx_t = -Minv * G.transpose() * lambda;
+  state_.v_B_I = phi_dot.head<3>();
+  state_.w_B_I = phi_dot.segment<3>(3);
+  state_.theta_dot_rad_s = phi_dot.tail(m.nj());
+  bullet::setMultiBodyState(*b.mb, m, state_);
+  b.rb->setLinearVelocity(bt(v_t + dx_t.head<3>()));
+  b.rb->setAngularVelocity(bt(w_t + dx_t.tail<3>()));
 }
 
 void Plant::updateLimits() {

@@ -280,6 +280,7 @@ Capture readCapture(MapReader m) {
   c.gain_rho = m.number("gain_rho", c.gain_rho, detail::nonNegative());
   c.approach_speed_m_s = m.number("approach_speed_m_s", c.approach_speed_m_s, detail::positive());
   c.plan_rate_hz = m.number("plan_rate_hz", c.plan_rate_hz, detail::positive());
+  c.sample_rate_hz = m.number("sample_rate_hz", c.sample_rate_hz, detail::positive());
   c.replan_ee_error_m = m.number("replan_ee_error_m", c.replan_ee_error_m, detail::positive());
   c.replan_target_error_m = m.number("replan_target_error_m", c.replan_target_error_m, detail::positive());
   m.finish();
@@ -360,6 +361,8 @@ Control readControl(MapReader m) {
   c.rate_hz = m.number("rate_hz", c.rate_hz, detail::positive());
   c.base = readGains(m.map("base"));
   c.ee = readGains(m.map("ee"));
+  c.limit_margin_rad = m.number("limit_margin_deg", c.limit_margin_rad * 180.0 / M_PI, detail::nonNegative()) * M_PI / 180.0;
+  c.limit_gain_per_s2 = m.number("limit_gain_per_s2", c.limit_gain_per_s2, detail::nonNegative());
   m.finish();
   return c;
 }
@@ -387,6 +390,7 @@ Scenario load(const YAML::Node& root, const std::string& file) {
   s.estimate = readEstimate(m.map("estimate"), s.target);
   s.contact = readContact(m.map("contact"));
   s.capture = readCapture(m.map("capture"));
+  s.has_detumble = m.has("detumble");
   s.detumble = readDetumble(m.map("detumble"));
   s.control = readControl(m.map("control"));
   s.sim = readSim(m.map("sim"), s.capture);
@@ -416,6 +420,21 @@ model::State Robot::initialState() const {
 }
 
 model::PointRef Robot::endEffector() const { return model->point(end_effector_link, p_tip_E_m); }
+
+TipSphere tipSphere(const Scenario& s) {
+  TipSphere t;
+  t.centre = s.robot.endEffector();
+  t.radius_m = s.contact.tip_radius_m;
+  for (const model::CollisionSphere& cs : s.robot.model->collisionSpheres()) {
+    if (cs.link == s.robot.end_effector_link) {
+      t.centre.body = cs.body;
+      t.centre.p_body_m = cs.p_body_m;
+      t.radius_m = cs.radius_m;
+      break;
+    }
+  }
+  return t;
+}
 
 Scenario loadScenarioFromString(const std::string& yaml_text, const std::string& file) {
   YAML::Node root;

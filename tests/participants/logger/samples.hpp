@@ -106,6 +106,7 @@ inline void fill(std::uint64_t k, msg::CapturePlan& s) {
   s.baseline_capture_q_rad = series(k, 7, 11);
   s.baseline_iem_kg = awkward(k, 12);
   s.baseline_fmax_N = awkward(k, 13);
+  s.predicted_contact_velocity_m_s = awkward(k, 14);
 }
 inline void fill(std::uint64_t k, msg::DetumblePlan& s) {
   s.plan_id = k + 1;
@@ -119,6 +120,7 @@ inline void fill(std::uint64_t k, msg::DetumblePlan& s) {
   s.iterations = 100;
   s.converged_iteration = static_cast<std::uint32_t>(k);
   s.solve_time_s = awkward(k, 6);
+  s.rejected_reason = k % 2 ? "" : "rejected " + std::to_string(k);
 }
 inline void fill(std::uint64_t k, msg::MissionStatus& s) {
   s.phase = static_cast<msg::Phase>(1 + k % 4);  // APPROACH..DETUMBLING: never terminal

@@ -402,6 +402,79 @@ TEST(PlantLatch, ClosesAtMaximumCompressionAndHoldsTheRelativePose) {
   EXPECT_LT(worst_R, 1e-4);
 }
 
+// The latch of a tool link whose inertia is degenerate about its axis (wang7dof's link 7,
+// diag(0.4, 0.4, 0.2): its principal frame is not unique about z). The tip sphere meets the
+// target's top face at 1 cm/s while the target spins as in the paper; the relative pose of the
+// latch instant must be the one the constraint keeps, and the capture impulse must leave the
+// pair moving as one body with the system's momentum unchanged.
+TEST(PlantLatch, KeepsTheRelativePoseOfTheLatchInstantForADegenerateInertiaLink) {
+  const scenario::Scenario s = wang();
+  Plant p(s);
+  const model::Model& m = p.model();
+  const int tool = s.robot.endEffector().body;
+  const Eigen::Vector3d I_tool = m.body(tool).inertia.I_c_kgm2.diagonal();
+  ASSERT_EQ(I_tool.x(), I_tool.y()) << "the test needs a tool link with a degenerate inertia";
+  const model::State s0 = s.robot.initialState();
+  model::Data d(m);
+  model::forwardKinematics(m, d, s0);
+  const Eigen::Vector3d p_E = model::pointPose(m, d, s.robot.endEffector()).translation();
+  const Eigen::Vector3d phi(0.1554, 0.0, 0.0), w_T(0.0, 0.0, -0.06);  // detumble.md §5
+  const Eigen::Matrix3d R_IT = (Eigen::AngleAxisd(phi.x(), Eigen::Vector3d::UnitZ())).toRotationMatrix();
+  const Eigen::Vector3d z_T = R_IT.col(2);
+  const Eigen::Vector3d p_G = p_E - (p.tipRadius_m() + 5e-4) * z_T;
+  const Eigen::Vector3d p_T = p_G - R_IT * s.target.p_TG_T_m;
+  p.setTargetState(p_T, Eigen::Quaterniond(R_IT), 0.01 * z_T - w_T.cross(p_G - p_T), w_T);
+  RobotMeasurement before;
+  TargetMeasurement t_before;
+  while (!p.latched()) {
+    ASSERT_LT(p.time_s(), 0.2) << "no latch";
+    before = p.robot();
+    t_before = p.target();
+    ASSERT_TRUE(p.step(1e-3)) << p.fault();
+  }
+  ASSERT_TRUE(p.capture().has_value());
+  const CaptureRecord c = *p.capture();
+  EXPECT_GT(c.impulse_I.head<3>().norm(), 0.0);
+  // Right after the impulse: the tip link and the target move as one rigid body.
+  const Eigen::Vector3d p_E_c = c.robot.X_IE.translation();
+  const Eigen::Vector3d v_T_at_E = c.target.v_T_I + c.target.w_T_I.cross(p_E_c - c.target.X_IT.translation());
+  EXPECT_LT((c.robot.V_E.head<3>() - v_T_at_E).norm(), 1e-9);
+  EXPECT_LT((c.robot.V_E.tail<3>() - c.target.w_T_I).norm(), 1e-9);
+  // Through the rest of the latch step and the next control steps: the relative pose of the
+  // latch instant, to 1e-6 m and 1e-6 rad.
+  auto poseError = [&](double& dp, double& dR) {
+    const Eigen::Isometry3d X_EG = p.robot().X_IE.inverse() * p.target().X_IG;
+    dp = (X_EG.translation() - c.X_EG.translation()).norm();
+    dR = Eigen::AngleAxisd(X_EG.linear() * c.X_EG.linear().transpose()).angle();
+  };
+  double dp = 0, dR = 0;
+  poseError(dp, dR);
+  std::printf("latch step: relative pose moved %.3g m, %.3g rad; impulse |f| %.4g N s, |n| %.4g N m s\n", dp, dR,
+              c.impulse_I.head<3>().norm(), c.impulse_I.tail<3>().norm());
+  EXPECT_LT(dp, 1e-6);
+  EXPECT_LT(dR, 1e-6);
+  double worst_p = 0, worst_R = 0;
+  for (int k = 0; k < 100; ++k) {
+    ASSERT_TRUE(p.step(1e-2)) << p.fault();
+    poseError(dp, dR);
+    worst_p = std::max(worst_p, dp);
+    worst_R = std::max(worst_R, dR);
+  }
+  std::printf("latched 1 s, no actuation: relative pose moved %.3g m, %.3g rad\n", worst_p, worst_R);
+  EXPECT_LT(worst_p, 1e-6);
+  EXPECT_LT(worst_R, 1e-6);
+  // The capture impulse is internal: the system's momentum is what robot + target had before.
+  const double M = m.totalMass_kg(), m_t = s.target.truth.mass_kg;
+  const Eigen::Vector3d com = (M * before.com_I + m_t * t_before.X_IT.translation()) / (M + m_t);
+  const Eigen::Matrix3d R = t_before.X_IT.linear();
+  const Eigen::Vector3d P0 = before.P_I + m_t * t_before.v_T_I;
+  const Eigen::Vector3d L0 = before.L_I + (before.com_I - com).cross(before.P_I) +
+                             R * s.target.truth.I_kgm2 * R.transpose() * t_before.w_T_I +
+                             (t_before.X_IT.translation() - com).cross(m_t * t_before.v_T_I);
+  EXPECT_LT((c.robot.P_I - P0).norm(), 1e-9 * (1.0 + P0.norm()));
+  EXPECT_LT((c.robot.L_I - L0).norm(), 1e-9 * (1.0 + L0.norm()));
+}
+
 TEST(PlantLatch, DisabledLatchLetsTheBodiesSeparate) {
   scenario::Scenario s = zhang();
   s.contact.latch = false;

@@ -151,6 +151,7 @@ struct CapturePlan {
   std::vector<double> baseline_capture_q_rad;  // unoptimized (gain 0) on the same path
   double baseline_iem_kg = 0.0;
   double baseline_fmax_N = 0.0;
+  double predicted_contact_velocity_m_s = 0.0;  // v0 of the planned touch (eq. 22)
 
   bool operator==(const CapturePlan&) const = default;
 };
@@ -168,6 +169,9 @@ struct DetumblePlan {
   std::uint32_t iterations = 0;
   std::uint32_t converged_iteration = 0;
   double solve_time_s = 0.0;
+  // "" for a plan to fly; else why the detumbler has none for this capture (no admissible
+  // path, a joint limit on the way: the controller aborts with it). The path fields are then void.
+  std::string rejected_reason;
 
   bool operator==(const DetumblePlan&) const = default;
 };

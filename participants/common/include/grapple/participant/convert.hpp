@@ -6,6 +6,7 @@
 
 #include "grapple/bus/messages.hpp"
 #include "grapple/detumble/bezier_path.hpp"
+#include "grapple/detumble/workspace.hpp"
 #include "grapple/model/model.hpp"
 
 namespace grapple::participant {
@@ -19,6 +20,13 @@ inline Eigen::Quaterniond quat(const msg::Quat& q) {
 // The floating-base state in a robot_state sample. Throws std::invalid_argument naming the
 // writer when the joint counts differ from the model's.
 model::State robotStateFromMsg(const model::Model& model, const msg::RobotState& m);
+
+// The rigid grasp of a capture (the capture event's robot and target states, just after the
+// capture impulse): the end-effector frame ee in the target frame, the target CoM's position
+// and velocity (detumble::GraspGeometry). The controller, the detumbler and the launcher all
+// take it from here.
+detumble::GraspGeometry graspFromMsg(const model::Model& model, const model::PointRef& ee, const msg::RobotState& robot,
+                                     const msg::TargetState& target);
 
 // The Bezier path of a detumble plan (control points row-major [angle][j], T). Throws
 // std::invalid_argument when the degree is outside [4, 16] or the point count does not match.

@@ -5,7 +5,8 @@
 // mass properties and the capture settings, it
 //  1. predicts the grasp frame at the capture time by propagating the target's torque-free
 //     motion (target_motion.hpp);
-//  2. builds the straight-line approach path (path.hpp) ending at the grasp point with the
+//  2. builds the straight-line approach path (path.hpp) ending at the grasp point (the tip
+//     sphere's centre one radius out along -u_n, so its surface touches there) with the
 //     grasp point's velocity plus the approach speed along the contact normal (or, by option,
 //     the approach speed alone: capture.md §5);
 //  3. resolves it with the generalized Jacobian (eq. 29) and the null-space IEM descent:
@@ -88,6 +89,10 @@ struct Problem {
   TaskRows rows = TaskRows::kAuto;
   double gain_rho = 0.03;                // [kg^-1 rad^2/s]; 0: plain pseudo-inverse
   double approach_speed_m_s = 0.2;       // relative normal speed at first touch
+  // Radius of the tip sphere centred on end_effector: the path ends with the centre one radius
+  // out of the target along -u_n, so the sphere's surface touches the grasp point at
+  // capture_time_s. 0: the end-effector point itself touches (the paper's point contact).
+  double tip_radius_m = 0.0;
   double sample_rate_hz = 1.0;           // output samples (the final approach: every step)
 };
 

@@ -14,8 +14,9 @@
 //  2. theta_ddot = J_m^+ (x_e_ddot - J_dot psi_s_dot - J_b x_b_ddot) + N z (eq. 33), so
 //     psi_s_ddot = A psi_ddot + b with A = [[E6, 0], [-J_m^+ J_b, J_m^+]]; D_s = H A,
 //     c_s' = C + H b (eq. 34-36). J_m^+ = J_m^T (J_m J_m^T + lambda^2 E)^-1 (lambda = 0: the
-//     paper's pseudo-inverse). z = -k_null theta_dot damps self-motion (0: the paper's law),
-//     N = E - J_m^+ J_m.
+//     paper's pseudo-inverse). z = -k_null theta_dot damps self-motion (0: the paper's law)
+//     plus a push away from a joint limit inside its margin (ours, CoordinationSettings),
+//     N = E - J_m^+ J_m: the task is untouched, the redundancy keeps the joints off their limits.
 //  3. u_s = [0_3; tau_b; tau_m] (eq. 37); the first three rows of D_s psi_ddot + c_s' = u_s give
 //     v_B_dot = -D11^-1 (D12 psi_bar_ddot + c1), leaving D_bar psi_bar_ddot + c_bar = tau_bar,
 //     D_bar = D22 - D21 D11^-1 D12, c_bar = c2 - D21 D11^-1 c1 (eq. 39-41),
@@ -28,11 +29,13 @@
 // With the estimate equal to the truth, the true system then has exactly psi_bar_ddot = y
 // (tests/planners/control, FeedbackLinearization).
 //
-// Reference from the detumbling path (eq. 25-26), grasp rigid and the target CoM held at its
-// capture position r_t^s = grasp.p_T_I_m:
-//   R_T(t) = R_zyx(phi(t)),  r_e_d = r_t^s + R_T p_TE_T,  R_E_d = R_T R_TE (q_e_d = q(phi) (x) q_TE),
+// Reference from the detumbling path (eq. 25-26), grasp rigid, the target CoM r_t(t) from
+// detumble::targetComReference (held at its capture position r_t^s = grasp.p_T_I_m as in the
+// paper when it was at rest; brought to rest along the path when the impact pushed it):
+//   R_T(t) = R_zyx(phi(t)),  r_e_d = r_t + R_T p_TE_T,  R_E_d = R_T R_TE (q_e_d = q(phi) (x) q_TE),
 //   w_E_d = w_T_I = J_phi phi_dot,  w_E_dot_d = J_phi_dot phi_dot + J_phi phi_ddot,
-//   r_e_dot_d = w_T x (R_T p_TE_T),  r_e_ddot_d = w_T_dot x (R_T p_TE_T) + w_T x (w_T x R_T p_TE_T).
+//   r_e_dot_d = r_t_dot + w_T x (R_T p_TE_T),
+//   r_e_ddot_d = r_t_ddot + w_T_dot x (R_T p_TE_T) + w_T x (w_T x R_T p_TE_T).
 // After T the path is at rest at its final attitude (the reference holds it).
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -56,6 +59,12 @@ struct CoordinationSettings {
   Gains ee_attitude;    // Ked, Kep
   double pinv_damping = 0.0;             // lambda of J_m^+ (0: plain pseudo-inverse, eq. 33)
   double nullspace_damping_per_s = 0.0;  // k_null (0: the paper's law, self-motion undamped)
+  // Joint-limit avoidance through the self-motion (ours): a joint within limit_margin_rad of
+  // a limit gets z_j += limit_gain_per_s2 * (margin - distance) away from it. Empty limits (or
+  // gain 0): off. Sized nj when set.
+  Eigen::VectorXd lower_rad, upper_rad;
+  double limit_margin_rad = 0.0;
+  double limit_gain_per_s2 = 0.0;
 };
 
 // What the controller believes about the captured system; built once at the latch (allocates).
@@ -148,7 +157,10 @@ CoordinationResult coordinationControl(const CoordinationModel& model,
                                        CoordinationData& data, const model::State& state,
                                        double t_s);
 
-// Throws ControlError for negative or non-finite gains or damping.
+// z_j of the joint-limit push (0 outside the margin); rad/s^2.
+double limitPush(const CoordinationSettings& settings, int joint, double theta_rad);
+
+// Throws ControlError for negative or non-finite gains or damping, or limits of a wrong size.
 void checkSettings(const CoordinationSettings& settings);
 
 }  // namespace grapple::control

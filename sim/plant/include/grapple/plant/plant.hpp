@@ -127,6 +127,10 @@ struct CaptureRecord {
   RobotMeasurement robot;     // at the latch instant
   TargetMeasurement target;
   Eigen::Isometry3d X_EG = Eigen::Isometry3d::Identity();  // grasp frame G in tip frame E
+  // Capture impulse [f; n] on the tip body at the latch point (the target gets its opposite),
+  // [N s; N m s] in I: the momentum exchange that makes the pair one rigid body. robot and
+  // target above are the states just after it.
+  model::Vector6d impulse_I = model::Vector6d::Zero();
 };
 
 class Plant {
@@ -178,6 +182,7 @@ class Plant {
   void worldStep(double h, bool with_contact);
   void updateLimits();
   void closeLatch();
+  void applyLatchImpulse(const Eigen::Vector3d& p_latch_I);
   // Invariants of one free system (robot, target, or both when latched).
   struct Invariants {
     double M = 0;
@@ -208,6 +213,7 @@ class Plant {
   ContactSample contact_;
   std::vector<ContactEpisode> episodes_;
   std::optional<CaptureRecord> capture_;
+  model::Vector6d latch_impulse_I_ = model::Vector6d::Zero();
   Eigen::Vector3d w_T_T_prev_ = Eigen::Vector3d::Zero();
   double time_s_ = 0;
   std::uint64_t internal_steps_ = 0, contact_substeps_ = 0, limit_hits_ = 0;

@@ -91,7 +91,11 @@ struct Capture {
   bool optimize = true;          // null-space IEM descent on/off (eq. 28-31)
   double gain_rho = 0.03;        // [kg^-1 rad^2 / s]
   double approach_speed_m_s = 0.2;  // end-effector speed along u_n at first touch
-  double plan_rate_hz = 1.0;
+  double plan_rate_hz = 1.0;     // re-plan at most this often
+  // Joint samples per second in a published plan (the final approach: every planner step). The
+  // controller interpolates between them (quintic Hermite), so sparse samples bend the path:
+  // at 1 Hz the wang7dof-20 touch came 34 ms early, at 10 Hz within 5 ms.
+  double sample_rate_hz = 10.0;
   double replan_ee_error_m = 0.02;      // ee off its planned path beyond this: re-plan
   double replan_target_error_m = 0.02;  // grasp point off its prediction beyond this: re-plan
 };
@@ -137,6 +141,12 @@ struct Gains {
 struct Control {
   double rate_hz = 100.0;
   Gains base, ee;
+  // Joint limits after capture (ours; the paper states none for its 7-DOF arm): coordination
+  // control pushes a joint back through the arm's self-motion when it comes within this margin
+  // of a limit, and the detumble path's workspace check rejects a path that needs a joint
+  // inside it.
+  double limit_margin_rad = 5.0 * 3.14159265358979323846 / 180.0;
+  double limit_gain_per_s2 = 4.0;  // stiffness of that push [1/s^2]
 };
 
 struct Sim {
@@ -155,9 +165,21 @@ struct Scenario {
   Contact contact;
   Capture capture;
   Detumble detumble;
+  // False when the file has no `detumble` section: the mission ends at the latch with the
+  // outcome CAPTURED (mission.md "Phases"; Zhang's planar capture study).
+  bool has_detumble = true;
   Control control;
   Sim sim;
 };
+
+// The tip sphere that touches the target: the URDF collision sphere on the end-effector link
+// if there is one, else contact.tip_radius_m centred on the end-effector point. The centre
+// carries the end-effector frame's orientation (PointRef::R_BF), so it can stand for it.
+struct TipSphere {
+  model::PointRef centre;
+  double radius_m = 0.0;
+};
+TipSphere tipSphere(const Scenario& scenario);
 
 // Loads and validates a scenario file; relative paths inside resolve against its folder.
 // Throws ScenarioError (file, line, key path, value) on any problem, including the URDF's.
