@@ -48,7 +48,10 @@ contact:
   substep_s: 1.0e-5
 
 capture:
-  duration_s: 29.02                   # ours: the paper's capture instant t*
+  duration_s: 10                      # ours, not the paper's t* = 29.02 s: the target tumbles at
+                                      # 0.07 rad/s about all three axes, and over 29 s (2 rad) the
+                                      # straight transfer line cut through its box (first touch on
+                                      # another face at 14.2 s); in 10 s it stays clear
   task: pose
   optimize: true
   gain_rho: 3.0                       # ours: 0.03 lowers the 7-DOF IEM by 42 % only; 3 by 51 % (position task)
@@ -84,5 +87,5 @@ control:
 
 sim:
   dt_s: 0.001
-  end_time_s: 100
+  end_time_s: 40
   watchdog_s: 0.5

@@ -29,6 +29,10 @@ constexpr double kNoCaptureGraceS = 3.0;
 using participant::quat;
 using participant::vec;
 
+// Length of the coasting reference between the latch and the detumble plan [s] (far longer
+// than any plan takes to come; the controller aborts after --wait-s).
+constexpr double kCoastPathS = 600.0;
+
 // First non-finite entry of a named array, as "<name>[i] is <value>".
 template <class V>
 std::string firstBad(const V& v, const char* name) {
@@ -232,6 +236,18 @@ bool Controller::onCapture(const msg::CaptureEvent& e) {
   if (sc_.has_detumble) {
     try {
       buildCoordination(e);
+      // Until the detumble plan arrives (real time: a step or two), the target coasts: its
+      // Euler angles go on at their capture rates (a degree-4 path with evenly spaced points is
+      // linear in time), so the arm neither brakes nor drags it (no torque beyond w x I w).
+      const Eigen::Vector3d phi0 = detumble::eulerZyxFromQuaternion(quat(e.target.pose_I.orientation));
+      const Eigen::Vector3d phi_dot0 = detumble::eulerRatesFromAngularVelocity(phi0, vec(e.target.twist_I.angular_rad_s));
+      detumble::BezierPath coast;
+      coast.degree = 4;
+      coast.duration_s = kCoastPathS;
+      coast.control_points.resize(3, 5);
+      for (int j = 0; j <= 4; ++j) coast.control_points.col(j) = phi0 + (j / 4.0) * kCoastPathS * phi_dot0;
+      coast_ = std::make_unique<control::CoordinationReference>(control::CoordinationReference{coast, q_hold_});
+      path_start_s_ = e.capture_time_s;
     } catch (const control::ControlError& err) {
       abort(fmt::format("capture {}: {}", e.capture_id, err.what()));
     }
@@ -402,7 +418,21 @@ bool Controller::step(const msg::RobotState& rs, const msg::TargetState& ts, msg
         }
         break;
       }
-      default:  // INIT (real time, no plan yet), CAPTURED without its plan, ABORTED, TIMEOUT
+      case msg::Phase::kCaptured:
+        if (coast_ && coord_ && !ref_ && !terminal()) {  // real time: the plan is on its way
+          const control::CoordinationResult r =
+              control::coordinationControl(*coord_, coord_set_, *coast_, *coord_data_, s, t - path_start_s_);
+          if (r.status != control::ControlStatus::kOk) {
+            abort(fmt::format("coordination control (coasting) at t = {:.3f} s: {}", t, control::toString(r.status)));
+            commandHold(s, out);
+            break;
+          }
+          fill(coord_data_->u, out);
+          break;
+        }
+        commandHold(s, out);
+        break;
+      default:  // INIT (real time, no plan yet), ABORTED, TIMEOUT
         commandHold(s, out);
         break;
     }
@@ -518,8 +548,8 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   // Blocks on one reader until ready() holds, handling every sample it takes: the vendor's own
   // wait (a sample wakes it at once), never a sleep. The wall deadline is wait_s; the stop flag
   // is looked at every 100 ms (a deadline for Ctrl-C, not a poll for data).
-  auto blockOn = [&](auto& reader, auto& sample, const auto& handle, const auto& ready) {
-    const auto deadline = Clock::now() + wait;
+  auto blockOnFor = [&](auto& reader, auto& sample, const auto& handle, const auto& ready, Clock::duration limit) {
+    const auto deadline = Clock::now() + limit;
     while (!ready() && !stop) {
       const auto now = Clock::now();
       if (now >= deadline) break;
@@ -528,6 +558,12 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     }
     return ready();
   };
+  auto blockOn = [&](auto& reader, auto& sample, const auto& handle, const auto& ready) {
+    return blockOnFor(reader, sample, handle, ready, wait);
+  };
+  // Real time: an event that belongs to a state already here (the capture event of a latched
+  // state) is waited for at most one control period.
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc.control.rate_hz));
   // States, by step. Lockstep: a re-sent state of the step already answered gets the same
   // command again (the plant re-sends step 0 until a command arrives).
   auto storeRobot = [&](const msg::RobotState& m) {
@@ -588,6 +624,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
       // (touch and latch can fall into one control step; events and states are other writers).
       if (!realtime) blockOn(contact_r, ce, handleContact, [&] { return ctl.metrics().contact_time_s >= 0.0; });
       auto have = [&] { return !captures.empty(); };
+      if (realtime) blockOnFor(capture_r, cap, storeCapture, have, period);
       if (!realtime && !blockOn(capture_r, cap, storeCapture, have) && !stop)
         ctl.abort(fmt::format("target latched at step {} but no capture event within --wait-s {} s", *step, o.wait_s));
       if (have()) ctl.onCapture(captures.begin()->second);

@@ -154,6 +154,7 @@ class Controller {
   std::unique_ptr<control::CoordinationData> coord_data_;
   std::unique_ptr<control::JointTrackingData> hold_data_;  // on the combined model
   std::unique_ptr<control::CoordinationReference> ref_;
+  std::unique_ptr<control::CoordinationReference> coast_;  // latch -> detumble plan (real time)
   bool captured_ = false;
   std::uint32_t capture_id_ = 0;
   double path_start_s_ = 0.0;

@@ -291,6 +291,8 @@ int run(const LaunchOptions& o) {
   j["predicted_fmax_n"] = opt(ob.predicted_fmax_n);
   j["measured_fmax_n"] = opt(ob.measured_fmax_n);
   j["contact_duration_s"] = opt(ob.contact_duration_s);
+  j["contact_time_s"] = opt(ob.contact_time_s);
+  j["predicted_contact_time_s"] = opt(ob.predicted_contact_time_s);
   j["contact_onset_velocity_m_s"] = opt(ob.contact_onset_velocity_m_s);
   j["predicted_contact_velocity_m_s"] = opt(ob.predicted_contact_velocity_m_s);
   j["fmax_error"] = ob.measured_fmax_n && ob.predicted_fmax_n && *ob.predicted_fmax_n > 0

@@ -51,7 +51,6 @@ void Observer::onTargetState(const msg::TargetState& s) {
   const double period = 1.0 / sc_.control.rate_hz;
   const double start = obs_.detumble_start_s.value_or(*obs_.capture_time_s);
   const bool latch = s.header.sim_time_s < start + period + 1e-9;
-  if (!latch && obs_.stabilized_time_s && s.header.sim_time_s > *obs_.stabilized_time_s) return;
   std::array<double, 3>& out = latch ? obs_.latch_peak_ee_torque_nm : obs_.max_abs_ee_torque_nm;
   for (std::size_t i = 0; i < 3; ++i) out[i] = std::max(out[i], std::abs(s.euler_torque_T_Nm[i]));
 }
@@ -66,12 +65,16 @@ bool Observer::poll() {
       obs_.predicted_iem_kg = cp.predicted_iem_kg;
       obs_.predicted_fmax_n = cp.predicted_fmax_N;
       obs_.predicted_contact_velocity_m_s = cp.predicted_contact_velocity_m_s;
+      obs_.predicted_contact_time_s = cp.capture_time_s;
     }
   }
   msg::ContactEvent ce;
   while (contact_r_->take(ce, now)) {
     if (ce.contact_id != 1) continue;  // the first touch is the capture impact
-    if (ce.in_contact && !obs_.contact_onset_velocity_m_s) obs_.contact_onset_velocity_m_s = ce.onset_velocity_m_s;
+    if (ce.in_contact && !obs_.contact_onset_velocity_m_s) {
+      obs_.contact_onset_velocity_m_s = ce.onset_velocity_m_s;
+      obs_.contact_time_s = ce.header.sim_time_s;  // the plant stamps the touch's own time
+    }
     obs_.measured_fmax_n = std::max(obs_.measured_fmax_n.value_or(0.0), ce.peak_force_N);
     obs_.contact_duration_s = std::max(obs_.contact_duration_s.value_or(0.0), ce.duration_s);
   }

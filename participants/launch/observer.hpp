@@ -37,10 +37,11 @@ struct Observations {
   std::optional<double> predicted_iem_kg, predicted_fmax_n;
   std::optional<double> measured_fmax_n, contact_duration_s;
   std::optional<double> contact_onset_velocity_m_s, predicted_contact_velocity_m_s;
+  std::optional<double> contact_time_s, predicted_contact_time_s;  // first touch; the plan's
   std::optional<double> detumble_T_s, detumble_start_s;
   std::optional<double> stabilized_time_s;
-  // While the controller detumbles: from one control period after the plan's start (the latch)
-  // to STABILIZED. The latch step itself (the plant's constraint impulse) is reported apart.
+  // Every control step from one period after the plan's start (the latch) to the end of the
+  // run. The latch step itself (the capture impulse) is reported apart.
   std::array<double, 3> max_abs_ee_torque_nm{};
   std::array<double, 3> latch_peak_ee_torque_nm{};  // from the capture to one period after
   double max_base_rate_rad_s = 0.0;              // after capture

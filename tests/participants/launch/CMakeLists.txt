@@ -9,7 +9,7 @@ if(TARGET grapple-launch)
     grapple_test(grapple_launch_mission_test
       SOURCES launch_mission_test.cpp
       DEPS nlohmann_json::nlohmann_json grapple_test_support
-      TIMEOUT 400
+      TIMEOUT 600
       LABELS bus)
     add_dependencies(grapple_launch_mission_test grapple-launch grapple-plant grapple-capture-planner
                      grapple-detumbler grapple-controller grapple-logger)

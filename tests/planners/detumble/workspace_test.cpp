@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "grapple/detumble/detumble.hpp"
 #include "grapple/detumble/euler.hpp"
@@ -131,6 +132,43 @@ TEST(Workspace, PathBeyondTheArmsReachIsRejected) {
                                                  s.robot.initialState(), g);
   EXPECT_TRUE(ok(turn(p.phi_start_rad, Eigen::Vector3d::Zero(), 5.0)));  // the start is fine
   EXPECT_FALSE(ok(far));
+}
+
+// A path whose inverse kinematics moves a joint into the margin of a limit is rejected, and the
+// reason names the joint, the limit and when. The limit is placed independently of the check:
+// from the IK solution at the path's end, a joint that moves by more than 0.05 rad gets an
+// upper limit just past its start (inside the reach of the path, beyond that of the start).
+TEST(Workspace, PathThroughAJointLimitIsRejectedWithItsReason) {
+  const gs::Scenario& s = scenario20();
+  const gd::DetumbleProblem p = gd::problemFromScenarioCaptureState(s);
+  const gd::GraspGeometry g = gd::graspFromScenario(s, p.phi_start_rad);
+  const gd::BezierPath path = turn(p.phi_start_rad, Eigen::Vector3d(-0.15, 0.05, -0.05), 5.0);
+  const gm::Model& m = *s.robot.model;
+  gm::Data d(m);
+  gm::State end = s.robot.initialState();
+  const Eigen::Matrix3d R = gd::rotationZyx(path.phi(path.duration_s));
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = R * g.R_TE;
+  X.translation() = g.p_T_I_m + R * g.p_TE_T_m;
+  ASSERT_LT(gm::inverseKinematicsPose(m, d, end, s.robot.endEffector(), X).error, 1e-6);
+  const Eigen::VectorXd q0 = s.robot.initialState().theta_rad;
+  int j = -1;
+  for (int k = 0; k < m.nj(); ++k)
+    if (end.theta_rad[k] - q0[k] > 0.05) j = k;
+  ASSERT_GE(j, 0) << "no joint moves up by 0.05 rad along this path";
+  gd::WorkspaceOptions o = gd::workspaceOptionsFromScenario(s);
+  o.limit_margin_rad = 0.01;
+  EXPECT_TRUE(gd::explainWorkspace(s.robot.model, s.robot.endEffector(), s.robot.initialState(), g, o, path).empty())
+      << "with the scenario's limits the path is fine";
+  o.upper_rad[j] = q0[j] + 0.03;  // the start keeps 0.03 > margin; the end needs > 0.05
+  const std::string why =
+      gd::explainWorkspace(s.robot.model, s.robot.endEffector(), s.robot.initialState(), g, o, path);
+  std::printf("rejected: %s\n", why.c_str());
+  EXPECT_NE(why.find(m.jointNames()[static_cast<std::size_t>(j)]), std::string::npos) << why;
+  EXPECT_NE(why.find("upper limit"), std::string::npos) << why;
+  gd::WorkspaceCheck ok = gd::makeWorkspaceCheck(s.robot.model, s.robot.endEffector(), s.robot.initialState(), g, o);
+  EXPECT_FALSE(ok(path));
+  EXPECT_TRUE(ok(turn(p.phi_start_rad, Eigen::Vector3d::Zero(), 5.0)));  // staying put is fine
 }
 
 TEST(Workspace, SolverWithTheIkHookGivesAReachableCertifiedPlan) {
