@@ -23,11 +23,16 @@ function(grapple_executable name)
   grapple_warnings(${name})
 endfunction()
 
-# grapple_test(NAME SOURCES ... DEPS ... [TIMEOUT s] [LABELS ...])
+# grapple_test(NAME SOURCES ... DEPS ... [TIMEOUT s] [LABELS ...] [SERIAL])
 # GoogleTest cases are discovered before the test run (not at build time) so a build never
-# runs DDS code. Each case is its own ctest entry.
+# runs DDS code. Each case is its own ctest entry. SERIAL: ctest runs its cases alone (real-time
+# runs that must not share the machine with the rest of the suite).
 function(grapple_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  set(serial FALSE)
+  if(ARG_SERIAL)
+    set(serial TRUE)
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
@@ -37,7 +42,7 @@ function(grapple_test name)
     GRAPPLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAPPLE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   grapple_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}" RUN_SERIAL ${serial})
 endfunction()
 
 # grapple_benchmark(NAME SOURCES ... DEPS ...)

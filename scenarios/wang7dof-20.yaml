@@ -50,6 +50,9 @@ capture:
   duration_s: 23.6                    # ours: the paper's capture instant t*
   task: pose
   optimize: true
+  base: hold_attitude                 # ours: the base's attitude is held during the approach (the
+                                      # paper gives no approach); free, it turned at 8e-3 (heavy:
+                                      # 1.8e-2) rad/s when the latch closed
   gain_rho: 3.0                       # ours: 0.03 lowers the 7-DOF IEM by 42 % only; 3 by 51 % (position task)
   approach_speed_m_s: 0.05
   plan_rate_hz: 1

@@ -172,6 +172,10 @@ Controller::Controller(const scenario::Scenario& sc)
   jref_.theta_rad = Eigen::VectorXd::Zero(nj_);
   jref_.theta_dot_rad_s = Eigen::VectorXd::Zero(nj_);
   jref_.theta_ddot_rad_s2 = Eigen::VectorXd::Zero(nj_);
+  if (sc.capture.base_attitude_held) {  // the approach holds the initial attitude (capture.base)
+    jref_.q_IB_d = q_hold_ = sc.robot.q_IB;
+    hold_set_ = true;
+  }
 }
 
 bool Controller::terminal() const {

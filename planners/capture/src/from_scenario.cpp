@@ -10,6 +10,7 @@ Problem problemFromScenario(const scenario::Scenario& s) {
   const scenario::TipSphere tip = scenario::tipSphere(s);
   p.end_effector = tip.centre;
   p.tip_radius_m = tip.radius_m;
+  p.hold_base_attitude = s.capture.base_attitude_held;
   p.lower_rad = s.robot.lower_rad;
   p.upper_rad = s.robot.upper_rad;
   p.robot = s.robot.initialState();

@@ -86,6 +86,7 @@ struct Planner::Workspace {
         pred(m.zeroState()) {
     const int nj = m.nj();
     J_f.resize(6, nj);
+    Xm.setZero(6, nj);
     grad.resize(nj);
     grad_lim.resize(nj);
     qd_task.resize(nj);
@@ -99,6 +100,7 @@ struct Planner::Workspace {
   IemWorkspace iem;
   model::State state, probe, pred;
   Eigen::MatrixXd J_f, Jt, A;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> Xm;  // base twist per joint rate (-): the motion map
   Eigen::VectorXd grad, grad_lim, qd_task, qd_null, qd, tmp_nj;
   Eigen::MatrixXd S;                 // Schur complement of H_b in H (nj x nj)
   Eigen::LLT<Eigen::MatrixXd> S_llt;
@@ -225,14 +227,24 @@ struct Resolver {
     for (int j = 0; j < nj; ++j) {  // H_b^-1 H_bm, column by column
       d.X.col(j) = hb_solver.solve(d.H.block<6, 1>(0, 6 + j));
     }
-    w.J_f.noalias() = d.J.rightCols(nj);
-    w.J_f.noalias() -= d.J.leftCols<6>().lazyProduct(d.X);          // eq. 29
     Eigen::Vector3d mc = Eigen::Vector3d::Zero();
     for (int i = 0; i < m.bodyCount(); ++i) mc += m.body(i).inertia.mass_kg * d.c_I[static_cast<std::size_t>(i)];
-    Vector6d hb;                                            // momentum about p_B
-    hb.head<3>() = su.h.P_I;
-    hb.tail<3>() = su.h.L_I + (mc / mtot - w.state.p_B_I).cross(su.h.P_I);
-    b0 = hb_solver.solve(hb);                               // base twist at theta_dot = 0
+    if (p.hold_base_attitude) {
+      // The base's attitude actuators hold w_B = 0 (angular momentum is not conserved); its
+      // translation is free: P = M v_B + H_vm theta_dot (H_vv = M E, H_vw w_B = 0).
+      w.Xm.setZero();
+      w.Xm.topRows<3>() = d.H.block(0, 6, 3, nj) / mtot;
+      b0.head<3>() = su.h.P_I / mtot;
+      b0.tail<3>().setZero();
+    } else {
+      w.Xm = d.X;                                           // H_b^-1 H_bm (eq. 29)
+      Vector6d hb;                                          // momentum about p_B
+      hb.head<3>() = su.h.P_I;
+      hb.tail<3>() = su.h.L_I + (mc / mtot - w.state.p_B_I).cross(su.h.P_I);
+      b0 = hb_solver.solve(hb);                             // base twist at theta_dot = 0
+    }
+    w.J_f.noalias() = d.J.rightCols(nj);
+    w.J_f.noalias() -= d.J.leftCols<6>().lazyProduct(w.Xm);         // eq. 29
     drift.noalias() = d.J.leftCols<6>() * b0;               // x_e_dot = J_f theta_dot + drift
 
     Xe = model::pointPose(m, d, p.end_effector);
@@ -354,7 +366,7 @@ struct Resolver {
   // long approach (3 mm at the end of the 23.6 s wang7dof approach at 100 Hz), which moved the
   // touch tens of milliseconds off the planned time. Joints: theta += qd h (qd held over h).
   void integrate(model::State& s, const Eigen::VectorXd& qd, double h) {
-    twist.noalias() = b0 - w.data.X.lazyProduct(qd);
+    twist.noalias() = b0 - w.Xm.lazyProduct(qd);
     w.pred = s;
     step(w.pred, twist, qd, h);
     const Vector6d twist_end = baseTwistAt(w.pred, qd);
@@ -372,10 +384,16 @@ struct Resolver {
     s.theta_rad += qd * h;
   }
 
-  // H_b^-1 (h_b - H_bm qd) at state s (the system momentum su.h, taken about s's base point).
+  // H_b^-1 (h_b - H_bm qd) at state s (the system momentum su.h, taken about s's base point);
+  // with the base attitude held, [(P - H_vm qd) / M; 0].
   Vector6d baseTwistAt(const model::State& s, const Eigen::VectorXd& qd) {
     model::Data& d = w.data_pred;
     model::crba(m, d, s);
+    if (p.hold_base_attitude) {
+      Vector6d tw = Vector6d::Zero();
+      tw.head<3>() = (su.h.P_I - d.H.block(0, 6, 3, m.nj()).lazyProduct(qd)) / mtot;
+      return tw;
+    }
     const BaseInertiaSolver hb_solver(d.H.topLeftCorner<6, 6>());
     Eigen::Vector3d mc = Eigen::Vector3d::Zero();
     for (int i = 0; i < m.bodyCount(); ++i) mc += m.body(i).inertia.mass_kg * d.c_I[static_cast<std::size_t>(i)];
@@ -485,7 +503,7 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
   r.resolve(p.capture_time_s, 0.0);
   w.qd = w.qd_task;
   qd_hist.col(N) = w.qd;
-  r.twist.noalias() = r.b0 - d.X * w.qd;
+  r.twist.noalias() = r.b0 - w.Xm * w.qd;
   w.state.theta_dot_rad_s = w.qd;
   w.state.v_B_I = r.twist.head<3>();
   w.state.w_B_I = r.twist.tail<3>();

@@ -25,7 +25,7 @@ JointTrackingSettings jointTrackingSettingsFromScenario(const scenario::Scenario
   JointTrackingSettings j;
   j.joints = gains(s.control.ee);
   j.base_attitude = gains(s.control.base);
-  j.base = BaseMode::kFree;
+  j.base = s.capture.base_attitude_held ? BaseMode::kHoldAttitude : BaseMode::kFree;  // as the plan assumed
   return j;
 }
 

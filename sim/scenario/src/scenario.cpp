@@ -277,6 +277,14 @@ Capture readCapture(MapReader m) {
     fail(m.file(), m.markOf("task"), m.path("task"), "must be position or pose", m.node("task"));
   }
   c.optimize = m.boolean("optimize", c.optimize);
+  const std::string base = m.string("base", "free");
+  if (base == "free") {
+    c.base_attitude_held = false;
+  } else if (base == "hold_attitude") {
+    c.base_attitude_held = true;
+  } else {
+    fail(m.file(), m.markOf("base"), m.path("base"), "must be free or hold_attitude", m.node("base"));
+  }
   c.gain_rho = m.number("gain_rho", c.gain_rho, detail::nonNegative());
   c.approach_speed_m_s = m.number("approach_speed_m_s", c.approach_speed_m_s, detail::positive());
   c.plan_rate_hz = m.number("plan_rate_hz", c.plan_rate_hz, detail::positive());

@@ -129,7 +129,9 @@ TEST(ControllerJointPlan, InterpolatesThroughTheSamplesAndHoldsAfterTheEnd) {
 }
 
 TEST(ControllerPhases, PlanContactNanAndTimeout) {
-  const grapple::scenario::Scenario& s = scenario();
+  // The free-floating approach (capture.base free); the held one is checked below.
+  grapple::scenario::Scenario s = scenario();
+  s.capture.base_attitude_held = false;
   {
     cn::Controller c(s);
     EXPECT_EQ(c.phase(), msg::Phase::kInit);

@@ -221,6 +221,7 @@ TEST(Planner, BaseMotionConservesMomentum) {
       const scenario::Scenario sc = load(file);
       Problem p = problemFromScenario(sc);
       p.task = TaskMode::kPosition;
+      p.hold_base_attitude = false;  // the free-floating base: all momentum conserved
       if (drifting) {
         p.robot.v_B_I = Eigen::Vector3d(0.002, -0.001, sc.robot.model->nj() == 3 ? 0.0 : 0.001);
         p.robot.w_B_I = Eigen::Vector3d(0.0, 0.0, 0.001);
@@ -300,4 +301,35 @@ TEST(Planner, InertialApproachVelocityGivesCaptureMdV0) {
 }
 
 }  // namespace
+// capture.base hold_attitude: the plan keeps the base attitude (its actuators hold it) and
+// only the linear momentum is conserved. Checked independently of the planner's integration:
+// the model's momentum of the planned capture state (our momentum(), body by body) has the
+// initial linear momentum, the base attitude is the initial one, the tip sphere's surface is at
+// the grasp point; and the same problem with a free base does turn the base.
+TEST(Planner, HeldBaseAttitudeKeepsTheAttitudeAndTheLinearMomentum) {
+  const scenario::Scenario sc = load("wang7dof-20.yaml");
+  ASSERT_TRUE(sc.capture.base_attitude_held);
+  Problem p = problemFromScenario(sc);
+  ASSERT_TRUE(p.hold_base_attitude);
+  const PlanResult held = plan(p);
+  print("held ", held.optimized);
+  ASSERT_EQ(held.optimized.status, Status::kOk) << held.optimized.message;
+  const model::State& c = held.optimized.capture_state;
+  EXPECT_LT(c.w_B_I.norm(), 1e-15);
+  EXPECT_LT(c.q_IB.angularDistance(p.robot.q_IB), 1e-12);
+  model::Data d(*p.model);
+  const model::Momentum h0 = model::momentum(*p.model, d, p.robot);
+  const model::Momentum h = model::momentum(*p.model, d, c);
+  EXPECT_LT((h.P_I - h0.P_I).norm(), 1e-9);
+  EXPECT_GT(h.L_I.norm(), 1e-3) << "the actuators hold the attitude: angular momentum is not conserved";
+  model::forwardKinematics(*p.model, d, c);
+  const Eigen::Vector3d centre = model::pointPose(*p.model, d, p.end_effector).translation();
+  const Eigen::Vector3d surface = centre + p.tip_radius_m * held.u_n_I;
+  EXPECT_LT((surface - held.grasp_pose_I.translation()).norm(), 1e-3);
+  p.hold_base_attitude = false;
+  const PlanResult free = plan(p);
+  ASSERT_EQ(free.optimized.status, Status::kOk) << free.optimized.message;
+  EXPECT_GT(free.optimized.capture_state.q_IB.angularDistance(p.robot.q_IB), 1e-3);
+}
+
 }  // namespace grapple::capture

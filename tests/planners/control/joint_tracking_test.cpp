@@ -122,7 +122,8 @@ TrackRun trackSine(int per_control) {
   s.w_B_I += Eigen::Vector3d(-1e-3, 0.5e-3, 1e-3);
   const gm::Momentum h0 = gm::momentum(m, d, s);
 
-  const gc::JointTrackingSettings set = gc::jointTrackingSettingsFromScenario(sc);
+  gc::JointTrackingSettings set = gc::jointTrackingSettingsFromScenario(sc);
+  set.base = gc::BaseMode::kFree;  // the free-floating law: no base force or torque, momentum kept
   gc::JointTrackingData data(m);
   gt::Rk4 rk4(m);
   TrackRun out;

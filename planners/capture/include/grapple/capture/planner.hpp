@@ -93,6 +93,11 @@ struct Problem {
   // out of the target along -u_n, so the sphere's surface touches the grasp point at
   // capture_time_s. 0: the end-effector point itself touches (the paper's point contact).
   double tip_radius_m = 0.0;
+  // The base during the approach: free (the paper's free-floating robot, eq. 29: its twist is
+  // what momentum conservation gives) or its attitude held by its own actuators (translation
+  // still free: only linear momentum is conserved). The impact itself is predicted with the
+  // base free either way (eq. 4: no actuator reacts within the ~1 ms of the impact).
+  bool hold_base_attitude = false;
   double sample_rate_hz = 1.0;           // output samples (the final approach: every step)
 };
 

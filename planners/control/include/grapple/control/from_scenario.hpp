@@ -11,7 +11,8 @@ namespace grapple::control {
 // control.base -> base attitude gains; control.ee -> end-effector position and attitude gains;
 // nullspace_damping_per_s = 1 (ours, not the paper's: docs/control.md), pinv_damping = 0.
 CoordinationSettings coordinationSettingsFromScenario(const scenario::Scenario& s);
-// control.ee gains on the joints, free base.
+// control.ee gains on the joints; the base free, or its attitude held (control.base gains)
+// when capture.base is hold_attitude.
 JointTrackingSettings jointTrackingSettingsFromScenario(const scenario::Scenario& s);
 // Scenario.estimate.mass (what the controller believes) and Scenario.target.truth (the plant).
 TargetMassProperties targetEstimate(const scenario::Scenario& s);

@@ -89,6 +89,9 @@ struct Capture {
   double duration_s = 60.0;
   TaskKind task = TaskKind::kPosition;
   bool optimize = true;          // null-space IEM descent on/off (eq. 28-31)
+  // capture.base: "free" (the paper's free-floating approach) or "hold_attitude" (the base's
+  // attitude actuators hold it during the approach; translation free). Planner and controller.
+  bool base_attitude_held = false;
   double gain_rho = 0.03;        // [kg^-1 rad^2 / s]
   double approach_speed_m_s = 0.2;  // end-effector speed along u_n at first touch
   double plan_rate_hz = 1.0;     // re-plan at most this often

@@ -1,0 +1,123 @@
+// What the mission tests check of a grapple-launch run (launch_mission_test.cpp,
+// launch_realtime_test.cpp): each run is judged on its summary and, independently, on its SQLite log (the bounds re-measured from the logged states), against the bounds of
+// issue 10 (detumble.md §5, capture.md §5):
+//  * the true target's Euler torque <= 0.6 N m per axis (+5 %) at every control step after
+//    the latch step;
+//  * base rate below 1e-3 rad/s from 0.5 s after the latch;
+//  * end-effector tracking against the detumbler's path: 2e-3 m and 1e-3 (1e-2 heavy case);
+//  * measured peak contact force within 10 % of the plan's prediction, contact onset velocity
+//    within 5 % of the planned one, first touch within one control step of the planned time;
+//  * the same state digest on every vendor pairing; every sample in the log.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "grapple/test_support/run_command.hpp"
+#include "grapple/test_support/test_ids.hpp"
+
+namespace mission_checks {
+
+inline const std::string kBin = GRAPPLE_BIN_DIR;
+inline std::string scenarioFile(const std::string& name) { return std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/" + name + ".yaml"; }
+
+struct Launched {
+  int rc = -1;
+  nlohmann::json summary;
+  std::string err, log;
+};
+
+inline Launched launch(const std::string& scenario, const std::string& tag, const std::string& extra) {
+  Launched l;
+  l.log = "/tmp/grapple_launch_mission_" + std::to_string(getpid()) + "_" + tag + ".sqlite";
+  std::remove(l.log.c_str());
+  const auto r = grapple::test_support::runCommand(
+      kBin + "/grapple-launch " + scenarioFile(scenario) + " --json --log " + l.log + " --domain " +
+      std::to_string(grapple::test_support::testDomain("mission" + tag, 10, 200)) + " --run-id " +
+      grapple::test_support::testRunId(tag, "launch-mission-") + " " + extra);
+  l.rc = r.exit_code;
+  l.err = r.err;
+  const std::size_t b = r.out.rfind("\n{");
+  if (!r.out.empty()) l.summary = nlohmann::json::parse(b == std::string::npos ? r.out : r.out.substr(b + 1), nullptr, false);
+  return l;
+}
+
+inline std::string sqlite(const std::string& db, const std::string& sql) {
+  const auto r = grapple::test_support::runCommand("sqlite3 " + db + " \"" + sql + "\"");
+  return r.exit_code == 0 ? r.out : std::string("error: ") + r.err;
+}
+inline long long sqliteCount(const std::string& db, const std::string& topic) {
+  return std::atoll(sqlite(db, "select count(*) from samples where topic = '" + topic + "'").c_str());
+}
+inline double sqliteDouble(const std::string& db, const std::string& sql) { return std::atof(sqlite(db, sql).c_str()); }
+
+// The bounds re-measured from the log alone (json_extract over the logged samples): the largest
+// |Euler torque| per axis from one control period after the latch, and the largest base rate
+// from 0.5 s after it.
+struct FromLog {
+  double torque[3] = {0, 0, 0};
+  double base_rate_settled = 0;
+  double latch_time = 0;
+};
+inline FromLog fromLog(const std::string& db, double period) {
+  FromLog f;
+  f.latch_time = sqliteDouble(db, "select json_extract(payload, '$.capture_time_s') from samples where topic = "
+                                  "'grapple/capture_event' limit 1");
+  const std::string after = std::to_string(f.latch_time + period + 1e-9);
+  for (int i = 0; i < 3; ++i)
+    f.torque[i] = sqliteDouble(db, "select max(abs(json_extract(payload, '$.euler_torque_T_Nm[" + std::to_string(i) +
+                                       "]'))) from samples where topic = 'grapple/target_state' and sim_time_s > " + after);
+  f.base_rate_settled = sqliteDouble(
+      db, "select max(sqrt(power(json_extract(payload, '$.base_twist_I.angular_rad_s[0]'), 2) + "
+          "power(json_extract(payload, '$.base_twist_I.angular_rad_s[1]'), 2) + "
+          "power(json_extract(payload, '$.base_twist_I.angular_rad_s[2]'), 2))) from samples where topic = "
+          "'grapple/robot_state' and sim_time_s >= " + std::to_string(f.latch_time + 0.5 - 1e-9));
+  return f;
+}
+
+struct Bounds {
+  double torque_nm = 0.6 * 1.05;   // + the controller's stated margin (docs/controller.md)
+  double base_rate_settled = 1e-3;
+  double ee_pos_m = 2e-3;
+  double ee_att = 1e-3;
+};
+
+inline void expectContactAsPlanned(const nlohmann::json& s, double period) {
+  EXPECT_NEAR(s["fmax_error"].get<double>(), 0.0, 0.10) << "measured vs predicted peak force";
+  EXPECT_NEAR(s["contact_onset_velocity_m_s"].get<double>() / s["predicted_contact_velocity_m_s"].get<double>(), 1.0,
+              0.05);
+  EXPECT_NEAR(s["contact_time_s"].get<double>(), s["predicted_contact_time_s"].get<double>(), period)
+      << "the tip sphere's first touch within one control step of the planned time";
+}
+
+inline void expectBounds(const Launched& l, const Bounds& b, double period, bool lockstep = true) {
+  const nlohmann::json& s = l.summary;
+  ASSERT_EQ(s["outcome"], "STABILIZED") << s.dump() << "\n" << l.err;
+  for (int i = 0; i < 3; ++i) EXPECT_LE(s["max_abs_ee_torque_nm"][i].get<double>(), b.torque_nm) << "axis " << i;
+  EXPECT_LT(s["max_base_rate_settled_rad_s"].get<double>(), b.base_rate_settled);
+  EXPECT_LT(s["max_ee_pos_err_m"].get<double>(), b.ee_pos_m);
+  EXPECT_LT(s["max_ee_att_err"].get<double>(), b.ee_att);
+  EXPECT_LT(s["final_target_rate_rad_s"].get<double>(), 1e-3);
+  expectContactAsPlanned(s, period);
+  // The log holds what the summary claims: the same figures, measured from the logged samples.
+  const FromLog f = fromLog(l.log, period);
+  EXPECT_NEAR(f.latch_time, s["capture_time_s"].get<double>(), 1e-12);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LE(f.torque[i], b.torque_nm) << "logged torque, axis " << i;
+    EXPECT_NEAR(f.torque[i], s["max_abs_ee_torque_nm"][i].get<double>(), 1e-9) << "axis " << i;
+  }
+  EXPECT_NEAR(f.base_rate_settled, s["max_base_rate_settled_rad_s"].get<double>(), 1e-12);
+  EXPECT_EQ(s["samples_lost"], 0);
+  EXPECT_EQ(sqliteCount(l.log, "grapple/capture_event"), 1);
+  if (!lockstep) return;  // real time answers the newest state, not every step
+  const long long steps = s["steps"].get<long long>();
+  for (const char* topic : {"grapple/robot_state", "grapple/target_state", "grapple/clock"})
+    EXPECT_EQ(sqliteCount(l.log, topic), steps) << topic;
+  EXPECT_EQ(sqliteCount(l.log, "grapple/actuator_command"), steps - 1);
+}
+
+}  // namespace mission_checks
