@@ -7,10 +7,12 @@ grapple_library(grapple_bus
     src/cyclone/writer_reader.cpp
     src/cyclone/convert.cpp
     src/cyclone/discovery.cpp
+    src/cyclone/waitset.cpp
     src/fastdds/participant.cpp
     src/fastdds/writer_reader.cpp
     src/fastdds/convert.cpp
     src/fastdds/discovery.cpp
+    src/fastdds/waitset.cpp
   PUBLIC_DEPS
     Threads::Threads
   PRIVATE_DEPS

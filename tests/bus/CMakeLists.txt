@@ -14,3 +14,10 @@ grapple_test(grapple_bus_conformance_test
   LABELS bus)
 add_dependencies(grapple_bus_conformance_test grapple-bus-probe)
 add_dependencies(grapple_bus_conformance_test grapple-bus-demo)
+
+# WaitSet conformance, the 4 vendor pairs, writers in-process. Counts allocations (own binary).
+grapple_test(grapple_bus_waitset_test
+  SOURCES waitset_test.cpp
+  DEPS grapple_bus_testing grapple_test_support grapple_test_alloc_counter
+  TIMEOUT 90
+  LABELS bus)

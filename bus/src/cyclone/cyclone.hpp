@@ -5,14 +5,25 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "../qos.hpp"
 #include "grapple/bus/bus.hpp"
 
 namespace grapple::bus::cyclone {
 
-// Throws BusError("<what>: <dds_strretcode>") when rc < 0; returns rc otherwise.
-dds_return_t check(dds_return_t rc, const std::string& what);
+// Throws BusError("cyclonedds: <what>: <dds_strretcode>").
+[[noreturn]] void fail(dds_return_t rc, std::string_view what);
+// fail() when rc < 0; returns rc otherwise. No allocation unless it fails (sample path).
+inline dds_return_t check(dds_return_t rc, std::string_view what) {
+  if (rc < 0) [[unlikely]] fail(rc, what);
+  return rc;
+}
+// The same for "<endpoint>: <what>", the message built only on failure.
+inline dds_return_t check(dds_return_t rc, const std::string& endpoint, const char* what) {
+  if (rc < 0) [[unlikely]] fail(rc, endpoint + ": " + what);
+  return rc;
+}
 
 struct QosDeleter {
   void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
@@ -23,6 +34,16 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 QosPtr endpointQos(const detail::QosSpec& spec, bool is_writer);
 // Partition = run id (empty run id: the default partition).
 QosPtr groupQos(const std::string& run_id);
+
+// What a Cyclone reader shows the wait-set (waitset.cpp). Implemented by every CycloneReader<T>.
+class WaitableReader {
+ public:
+  virtual ~WaitableReader() = default;
+  virtual dds_entity_t readerHandle() const = 0;
+  // True when take() would return a sample now; drops leading instance-state changes (no
+  // data) on the way. [no block] [no alloc]
+  virtual bool hasSample() = 0;
+};
 
 // The domain XML of bus.hpp's "Transport defaults" for one domain id.
 std::string domainConfigXml(int domain);
@@ -37,6 +58,7 @@ class CycloneParticipant final : public Participant {
   Vendor vendor() const override { return Vendor::kCycloneDds; }
   const ParticipantOptions& options() const override { return options_; }
   std::vector<TopicInfo> discoverTopics(std::chrono::milliseconds settle) override;
+  std::unique_ptr<WaitSet> createWaitSet() override;
 
   dds_entity_t handle() const { return participant_; }
 

@@ -11,9 +11,8 @@
 namespace grapple::bus {
 namespace cyclone {
 
-dds_return_t check(dds_return_t rc, const std::string& what) {
-  if (rc < 0) throw BusError(fmt::format("cyclonedds: {}: {}", what, dds_strretcode(rc)));
-  return rc;
+void fail(dds_return_t rc, std::string_view what) {
+  throw BusError(fmt::format("cyclonedds: {}: {}", what, dds_strretcode(rc)));
 }
 
 QosPtr endpointQos(const detail::QosSpec& spec, bool is_writer) {

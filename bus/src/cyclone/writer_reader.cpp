@@ -1,6 +1,8 @@
 // Cyclone typed writer and reader over the idlc bindings.
 #include <thread>
 
+#include <dds/ddsi/ddsi_serdata.h>
+
 #include <fmt/format.h>
 
 #include "../backend.hpp"
@@ -71,7 +73,7 @@ class CycloneWriter final : public Writer<T> {
       throw BusError(fmt::format("{}: write blocked for more than {} s (reader not keeping up)",
                                  description_, detail::kMaxBlockingWrite.count()));
     }
-    check(rc, description_ + ": write");
+    check(rc, description_, "write");
   }
 
   bool waitForMatch(int count, std::chrono::milliseconds timeout) override {
@@ -80,7 +82,7 @@ class CycloneWriter final : public Writer<T> {
 
   int matchedReaders() const override {
     dds_publication_matched_status_t st{};
-    check(dds_get_publication_matched_status(e_.endpoint, &st), description_ + ": matched status");
+    check(dds_get_publication_matched_status(e_.endpoint, &st), description_, "matched status");
     return static_cast<int>(st.current_count);
   }
 
@@ -88,7 +90,7 @@ class CycloneWriter final : public Writer<T> {
     const dds_return_t rc = dds_wait_for_acks(
         e_.endpoint, std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count());
     if (rc == DDS_RETCODE_TIMEOUT) return false;
-    check(rc, description_ + ": wait for acks");
+    check(rc, description_, "wait for acks");
     return true;
   }
 
@@ -101,7 +103,7 @@ class CycloneWriter final : public Writer<T> {
 };
 
 template <class T>
-class CycloneReader final : public Reader<T> {
+class CycloneReader final : public Reader<T>, public WaitableReader {
  public:
   using Reader<T>::take;
 
@@ -126,7 +128,7 @@ class CycloneReader final : public Reader<T> {
       void* buffer = &rx_;
       dds_sample_info_t info;
       const dds_return_t n = check(dds_take(e_.endpoint, &buffer, &info, 1, 1),
-                                   description_ + ": take");
+                                   description_, "take");
       if (n == 1 && info.valid_data) {
         get(out, rx_);
         return true;
@@ -136,7 +138,7 @@ class CycloneReader final : public Reader<T> {
       if (left <= Clock::duration::zero()) return false;
       check(dds_waitset_wait(waitset_, nullptr, 0,
                              std::chrono::duration_cast<std::chrono::nanoseconds>(left).count()),
-            description_ + ": wait");
+            description_, "wait");
     }
   }
 
@@ -147,11 +149,30 @@ class CycloneReader final : public Reader<T> {
   int matchedWriters() const override {
     dds_subscription_matched_status_t st{};
     check(dds_get_subscription_matched_status(e_.endpoint, &st),
-          description_ + ": matched status");
+          description_, "matched status");
     return static_cast<int>(st.current_count);
   }
 
   std::string describe() const override { return description_; }
+
+  dds_entity_t readerHandle() const override { return e_.endpoint; }
+
+  bool hasSample() override {
+    while (true) {
+      // The serialized sample only (a reference): no deserialization, no copy.
+      ddsi_serdata* sd = nullptr;
+      dds_sample_info_t info;
+      if (check(dds_readcdr(e_.endpoint, &sd, 1, &info, DDS_ANY_STATE), description_, "peek") == 0) {
+        return false;
+      }
+      ddsi_serdata_unref(sd);
+      if (info.valid_data) return true;
+      // An instance-state change (writer gone) heads the queue: drop it, as take() would.
+      if (check(dds_takecdr(e_.endpoint, &sd, 1, &info, DDS_ANY_STATE), description_, "drop") > 0) {
+        ddsi_serdata_unref(sd);
+      }
+    }
+  }
 
  private:
   std::string description_;

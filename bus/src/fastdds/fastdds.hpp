@@ -3,6 +3,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -11,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <string_view>
 
 #include "../qos.hpp"
 #include "grapple/bus/bus.hpp"
@@ -23,13 +25,31 @@ using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 // Name of the participant's flow controller that paces large samples.
 inline constexpr const char* kPacedFlowController = "grapple_paced";
 
-// Throws BusError("fastdds: <what>: <code>") unless rc is OK.
-void check(const ReturnCode_t& rc, const std::string& what);
+// Throws BusError("fastdds: <what>: <code>").
+[[noreturn]] void fail(const ReturnCode_t& rc, std::string_view what);
+// fail() unless rc is OK. No allocation unless it fails (sample path).
+inline void check(const ReturnCode_t& rc, std::string_view what) {
+  if (rc != ReturnCode_t::RETCODE_OK) [[unlikely]] fail(rc, what);
+}
+// The same for "<endpoint>: <what>", the message built only on failure.
+inline void check(const ReturnCode_t& rc, const std::string& endpoint, const char* what) {
+  if (rc != ReturnCode_t::RETCODE_OK) [[unlikely]] fail(rc, endpoint + ": " + what);
+}
 
 // Every policy of the profile, set explicitly (qos.hpp).
 dds::DataWriterQos writerQos(const detail::QosSpec& spec);
 dds::DataReaderQos readerQos(const detail::QosSpec& spec);
 dds::TopicQos topicQos(const detail::QosSpec& spec);
+
+// What a Fast DDS reader shows the wait-set (waitset.cpp). Implemented by every FastDdsReader<T>.
+class WaitableReader {
+ public:
+  virtual ~WaitableReader() = default;
+  virtual dds::DataReader* dataReader() const = 0;
+  // True when take() would return a sample now; drops leading instance-state changes (no
+  // data) on the way. [no block] [no alloc]
+  virtual bool hasSample() = 0;
+};
 
 // Collects remote endpoints from the participant's discovery callbacks.
 class DiscoveryListener final : public dds::DomainParticipantListener {
@@ -59,6 +79,7 @@ class FastDdsParticipant final : public Participant {
   Vendor vendor() const override { return Vendor::kFastDds; }
   const ParticipantOptions& options() const override { return options_; }
   std::vector<TopicInfo> discoverTopics(std::chrono::milliseconds settle) override;
+  std::unique_ptr<WaitSet> createWaitSet() override;
 
   dds::DomainParticipant* handle() const { return participant_; }
   // The topic of that name, created (type registered) on first use. [thread-safe]

@@ -18,10 +18,8 @@ using eprosima::fastrtps::Duration_t;
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
 
-void check(const ReturnCode_t& rc, const std::string& what) {
-  if (rc != ReturnCode_t::RETCODE_OK) {
-    throw BusError(fmt::format("fastdds: {}: return code {}", what, rc()));
-  }
+void fail(const ReturnCode_t& rc, std::string_view what) {
+  throw BusError(fmt::format("fastdds: {}: return code {}", what, rc()));
 }
 
 namespace {

@@ -74,7 +74,7 @@ class FastDdsWriter final : public Writer<T> {
       throw BusError(fmt::format("{}: write blocked for more than {} s (reader not keeping up)",
                                  description_, detail::kMaxBlockingWrite.count()));
     }
-    check(rc, description_ + ": write");
+    check(rc, description_, "write");
   }
 
   bool waitForMatch(int count, std::chrono::milliseconds timeout) override {
@@ -83,7 +83,7 @@ class FastDdsWriter final : public Writer<T> {
 
   int matchedReaders() const override {
     dds::PublicationMatchedStatus st;
-    check(writer_->get_publication_matched_status(st), description_ + ": matched status");
+    check(writer_->get_publication_matched_status(st), description_, "matched status");
     return st.current_count;
   }
 
@@ -93,7 +93,7 @@ class FastDdsWriter final : public Writer<T> {
     // Fast DDS 2.9 answers RETCODE_ERROR when a matched reader went away before acknowledging
     // (seen with a Cyclone late joiner that left): not every sample is acknowledged, no fault.
     if (rc == ReturnCode_t::RETCODE_ERROR) return false;
-    check(rc, description_ + ": wait for acknowledgments");
+    check(rc, description_, "wait for acknowledgments");
     return true;
   }
 
@@ -108,7 +108,7 @@ class FastDdsWriter final : public Writer<T> {
 };
 
 template <class T>
-class FastDdsReader final : public Reader<T> {
+class FastDdsReader final : public Reader<T>, public WaitableReader {
  public:
   using Reader<T>::take;
 
@@ -143,7 +143,7 @@ class FastDdsReader final : public Reader<T> {
         get(out, rx_);
         return true;
       }
-      if (rc != ReturnCode_t::RETCODE_NO_DATA) check(rc, description_ + ": take");
+      if (rc != ReturnCode_t::RETCODE_NO_DATA) check(rc, description_, "take");
       const Clock::duration left = deadline - Clock::now();
       if (left <= Clock::duration::zero()) return false;
       reader_->wait_for_unread_message(
@@ -157,11 +157,25 @@ class FastDdsReader final : public Reader<T> {
 
   int matchedWriters() const override {
     dds::SubscriptionMatchedStatus st;
-    check(reader_->get_subscription_matched_status(st), description_ + ": matched status");
+    check(reader_->get_subscription_matched_status(st), description_, "matched status");
     return st.current_count;
   }
 
   std::string describe() const override { return description_; }
+
+  dds::DataReader* dataReader() const override { return reader_; }
+
+  bool hasSample() override {
+    dds::SampleInfo info;
+    while (reader_->get_first_untaken_info(&info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) return true;
+      // An instance-state change (writer gone) heads the queue: drop it, as take() would.
+      const ReturnCode_t rc = reader_->take_next_sample(&rx_, &info);
+      if (rc == ReturnCode_t::RETCODE_NO_DATA) return false;
+      check(rc, description_, "drop");
+    }
+    return false;
+  }
 
  private:
   dds::DomainParticipant* participant_;

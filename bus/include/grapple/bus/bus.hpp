@@ -22,6 +22,7 @@
 //  contract of the topic table, and both sides must agree.
 #pragma once
 
+#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -119,10 +120,23 @@ class Writer {
   }
 };
 
-template <class T>
-class Reader {
+// What every Reader<T> has regardless of T; WaitSet::attach takes readers by this face.
+class ReaderBase {
  public:
-  virtual ~Reader() = default;
+  virtual ~ReaderBase() = default;
+  // Waits until at least `count` writers match. [blocks up to timeout] [no alloc]
+  virtual bool waitForMatch(int count, std::chrono::milliseconds timeout) = 0;
+  virtual int matchedWriters() const = 0;
+  virtual std::string describe() const = 0;  // as Writer::describe
+  // As Writer::requireMatch, counting matched writers.
+  void requireMatch(int count, std::chrono::milliseconds timeout) {
+    if (!waitForMatch(count, timeout)) throwNoMatch(describe(), "writer", count, matchedWriters(), timeout);
+  }
+};
+
+template <class T>
+class Reader : public ReaderBase {
+ public:
   // Takes the oldest unread sample into `out`. [blocks up to timeout; 0 = poll]
   // [allocates: in `out` only when a sequence or string must grow; the vendors allocate
   // internally per received sample] [thread-compatible]
@@ -134,13 +148,71 @@ class Reader {
     if (take(out, timeout)) return out;
     return std::nullopt;
   }
-  virtual bool waitForMatch(int count, std::chrono::milliseconds timeout) = 0;
-  virtual int matchedWriters() const = 0;
-  virtual std::string describe() const = 0;  // as Writer::describe
-  // As Writer::requireMatch, counting matched writers.
-  void requireMatch(int count, std::chrono::milliseconds timeout) {
-    if (!waitForMatch(count, timeout)) throwNoMatch(describe(), "writer", count, matchedWriters(), timeout);
+};
+
+// Which readers of a WaitSet have a sample to take: bit i is the reader attach() numbered i.
+// A plain value (no allocation), cheap to copy.
+class ReadySet {
+ public:
+  constexpr ReadySet() = default;
+  constexpr explicit ReadySet(std::uint64_t bits) : bits_(bits) {}
+  constexpr bool contains(int index) const {
+    return index >= 0 && index < 64 && ((bits_ >> index) & 1u) != 0;
   }
+  constexpr bool empty() const { return bits_ == 0; }
+  constexpr int count() const { return std::popcount(bits_); }
+  constexpr std::uint64_t bits() const { return bits_; }
+  constexpr ReadySet& insert(int index) {
+    bits_ |= std::uint64_t{1} << index;
+    return *this;
+  }
+  friend constexpr bool operator==(ReadySet, ReadySet) = default;
+
+ private:
+  std::uint64_t bits_ = 0;
+};
+
+// Waits on several readers of one participant at once, with the vendor's own wait primitive
+// (Cyclone: dds_waitset + one read condition per reader; Fast DDS: dds::WaitSet + one
+// ReadCondition per reader): no timer, no sleep, no poll; the time-out is a deadline only.
+// Level-triggered: a reader is in the ready set while it holds a sample that take() would
+// return, and leaves it once take() has drained it. So a reader that is not taken from stays
+// ready and wait() returns at once: take what wait() reports before waiting again. A pure
+// instance-state change (a writer left, no sample) never makes a reader ready; wait() drops it
+// from the reader's queue itself.
+// One vendor per wait-set: readers of the participant that created it (or of another
+// participant of the same vendor); a reader of the other vendor is refused (BusError).
+// Readers must outlive the wait-set.
+// Typical step loop (a participant needing robot_state and target_state of one step):
+//   auto ws = participant->createWaitSet();
+//   const int rs_i = ws->attach(*robot), ts_i = ws->attach(*target);
+//   bool have_rs = false, have_ts = false;
+//   while (!(have_rs && have_ts)) {
+//     const ReadySet r = ws->waitUntil(deadline);
+//     if (r.empty()) throw ...;  // deadline passed
+//     if (r.contains(rs_i) && !have_rs) have_rs = robot->take(rs, std::chrono::nanoseconds(0));
+//     if (r.contains(ts_i) && !have_ts) have_ts = target->take(ts, std::chrono::nanoseconds(0));
+//   }
+class WaitSet {
+ public:
+  using Clock = std::chrono::steady_clock;
+  static constexpr int kMaxReaders = 64;
+
+  virtual ~WaitSet() = default;
+  // Adds `reader`; returns its index in ReadySet (0, 1, ... in attach order).
+  // [no block] [allocates] [thread-compatible; not during wait()]
+  // Throws BusError for a reader of another vendor, one already attached, or more than
+  // kMaxReaders.
+  virtual int attach(ReaderBase& reader) = 0;
+  // Number of attached readers. [no block] [no alloc]
+  virtual int size() const = 0;
+  // Blocks until at least one attached reader has a sample to take, or the deadline passes;
+  // returns the readers that have one (empty on time-out; at once when one is already ready).
+  // [blocks up to the deadline; a deadline in the past = poll] [no alloc]
+  // [thread-compatible: one wait() at a time, and no take() on an attached reader from
+  // another thread during it]
+  virtual ReadySet waitUntil(Clock::time_point deadline) = 0;
+  ReadySet wait(std::chrono::nanoseconds timeout) { return waitUntil(Clock::now() + timeout); }
 };
 
 class Participant {
@@ -162,6 +234,10 @@ class Participant {
   // Everything discovery has seen on this domain (all partitions), this participant's own
   // endpoints excluded. [blocks for `settle` so discovery can run] [allocates] [thread-safe]
   virtual std::vector<TopicInfo> discoverTopics(std::chrono::milliseconds settle) = 0;
+
+  // An empty wait-set over readers of this participant's vendor. [allocates] [thread-safe]
+  // Throws BusError. Must not outlive the participant.
+  virtual std::unique_ptr<WaitSet> createWaitSet() = 0;
 };
 
 }  // namespace grapple::bus
