@@ -3,6 +3,8 @@
 //         (--profile event: grapple/mission_status answered by grapple/contact_event).
 //   ping: after a warm-up, times --count round trips (write clock, take the answer) and prints
 //         one line: median / p99 / mean [us] and round trips per second.
+// Both sides block in a bus WaitSet (--wait waitset, default: what lockstep participants use)
+// or in Reader::take(timeout) (--wait take); either way the vendor's own wait primitive.
 // Both a small Clock (~70 B) and an ActuatorCommand with no joints (~100 B) on the wire.
 #include <algorithm>
 #include <chrono>
@@ -28,7 +30,26 @@ struct Flags {
   long count = 10000;
   long warmup = 500;
   std::string profile = "state";  // state: clock -> actuator_command; event: mission_status -> contact_event
+  std::string wait = "waitset";   // waitset | take
 };
+
+// Takes the next sample of `r` within `timeout`, blocking in `ws` (r attached as 0) or in take().
+template <class T>
+bool next(bus::Reader<T>& r, bus::WaitSet* ws, T& out, std::chrono::nanoseconds timeout) {
+  if (ws == nullptr) return r.take(out, timeout);
+  const SteadyClock::time_point deadline = SteadyClock::now() + timeout;
+  while (true) {
+    if (ws->waitUntil(deadline).empty()) return false;
+    if (r.take(out, std::chrono::nanoseconds(0))) return true;
+  }
+}
+
+std::unique_ptr<bus::WaitSet> waitSetFor(const Flags& f, bus::Participant& p, bus::ReaderBase& r) {
+  if (f.wait != "waitset") return nullptr;
+  auto ws = p.createWaitSet();
+  ws->attach(r);
+  return ws;
+}
 
 std::unique_ptr<bus::Participant> open(const Flags& f, const char* name) {
   bus::ParticipantOptions o;
@@ -46,10 +67,11 @@ int pong(const Flags& f, const bus::Topic<Ping>& ping_topic, const bus::Topic<Po
   auto out = p->createWriter(pong_topic);
   in->requireMatch(1, 30s);
   out->requireMatch(1, 30s);
+  auto ws = waitSetFor(f, *p, *in);
   Ping ping;
   Pong answer;
   answer.header.writer_id = "pong";
-  while (in->take(ping, 5s)) {  // the pinger going quiet ends the pong
+  while (next(*in, ws.get(), ping, 5s)) {  // the pinger going quiet ends the pong
     answer.header.seq = ping.header.seq;
     answer.header.step = ping.header.step;
     out->write(answer);
@@ -64,6 +86,7 @@ int ping(const Flags& f, const bus::Topic<Ping>& ping_topic, const bus::Topic<Po
   auto in = p->createReader(pong_topic);
   out->requireMatch(1, 30s);
   in->requireMatch(1, 30s);
+  auto ws = waitSetFor(f, *p, *in);
   Ping sample;
   sample.header.writer_id = "ping";
   Pong answer;
@@ -72,7 +95,7 @@ int ping(const Flags& f, const bus::Topic<Ping>& ping_topic, const bus::Topic<Po
   for (long ok = 0; ok < f.warmup;) {
     sample.header.seq = ++seq;
     out->write(sample);
-    while (in->take(answer, 200ms) && answer.header.seq != seq) {
+    while (next(*in, ws.get(), answer, 200ms) && answer.header.seq != seq) {
     }
     if (answer.header.seq == seq) ++ok;
   }
@@ -84,7 +107,7 @@ int ping(const Flags& f, const bus::Topic<Ping>& ping_topic, const bus::Topic<Po
     const SteadyClock::time_point t0 = SteadyClock::now();
     out->write(sample);
     do {
-      if (!in->take(answer, 5s)) throw bus::BusError(fmt::format("no pong for ping {}", seq));
+      if (!next(*in, ws.get(), answer, 5s)) throw bus::BusError(fmt::format("no pong for ping {}", seq));
     } while (answer.header.seq != seq);
     rtt_us.push_back(std::chrono::duration<double, std::micro>(SteadyClock::now() - t0).count());
   }
@@ -94,8 +117,8 @@ int ping(const Flags& f, const bus::Topic<Ping>& ping_topic, const bus::Topic<Po
   double mean = 0;
   for (double v : rtt_us) mean += v;
   mean /= static_cast<double>(rtt_us.size());
-  std::printf("%-10s %-5s round trips %ld  median %.1f us  p99 %.1f us  mean %.1f us  rate %.0f rt/s\n",
-              f.dds.c_str(), f.profile.c_str(), f.count, pct(0.5), pct(0.99), mean,
+  std::printf("%-10s %-5s %-7s round trips %ld  median %.1f us  p99 %.1f us  mean %.1f us  rate %.0f rt/s\n",
+              f.dds.c_str(), f.profile.c_str(), f.wait.c_str(), f.count, pct(0.5), pct(0.99), mean,
               static_cast<double>(f.count) / total_s);
   return 0;
 }
@@ -122,6 +145,8 @@ int main(int argc, char** argv) {
   app.add_option("--warmup", f.warmup);
   app.add_option("--profile", f.profile, "state (synchronous) or event (paced, transient-local)")
       ->check(CLI::IsMember({"state", "event"}));
+  app.add_option("--wait", f.wait, "waitset (bus WaitSet) or take (Reader::take with time-out)")
+      ->check(CLI::IsMember({"waitset", "take"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,7 +2,10 @@
 # Round-trip latency over the bus for the 4 (ping vendor -> pong vendor) pairs, 10,000 ping-pongs
 # each (state profile, then event profile), then Cyclone's own ddsperf ping/pong on the same
 # loopback for reference. Usage: bench/bus/run_roundtrip.sh <build-dir> [count]
-# (PROFILES="state" to skip the event profile.)
+# (PROFILES="state" to skip the event profile; WAIT=take to block in Reader::take instead of
+# the bus WaitSet.)
+# ddsperf prints HALF the round trip as its latency ((t_pong_received - t_ping_sent) / 2,
+# process_pong in src/tools/ddsperf/ddsperf.c): the round trips below are twice what it prints.
 set -euo pipefail
 build="${1:?usage: run_roundtrip.sh <build-dir> [count]}"
 count="${2:-10000}"
@@ -20,10 +23,10 @@ for profile in ${PROFILES:-state event}; do
   for pair in "cyclonedds cyclonedds" "fastdds fastdds" "cyclonedds fastdds" "fastdds cyclonedds"; do
     set -- $pair
     run="rt-$$-$profile-$1-$2"
-    "$bin" pong --profile "$profile" --dds "$2" --domain "$domain" --run-id "$run" &
+    "$bin" pong --wait "${WAIT:-waitset}" --profile "$profile" --dds "$2" --domain "$domain" --run-id "$run" &
     pong_pid=$!
     printf '%-34s ' "ping $1 -> pong $2:"
-    out="$("$bin" ping --profile "$profile" --dds "$1" --domain "$domain" --run-id "$run" --count "$count" || echo "(failed)")"
+    out="$("$bin" ping --wait "${WAIT:-waitset}" --profile "$profile" --dds "$1" --domain "$domain" --run-id "$run" --count "$count" || echo "(failed)")"
     echo "$out"
     medians["$profile $1 $2"]="$(sed -nE 's/.* median ([0-9.]+) us.*/\1/p' <<<"$out")"
     kill "$pong_pid" 2>/dev/null || true
@@ -48,15 +51,19 @@ for mode in listener waitset; do
   pong_pid=""
   # One statistics line per second; take the last full second.
   line="$(grep -E ' 50% ' "$log" | tail -n 2 | head -n 1 | sed -E 's/^\[[0-9]+\] [0-9.]+ +//' || true)"
-  median="$(sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p' <<<"$line")"
-  printf '%-24s median %s us   (%s)\n' "ddsperf $mode:" "${median:-?}" "${line:-no output, see $log}"
+  half="$(sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p' <<<"$line")"
+  median="$(awk -v h="$half" 'BEGIN { if (h != "") printf "%.1f", 2 * h }')"
+  printf '%-24s round trip median %s us (2 x its printed 50%%)   (%s)\n' "ddsperf $mode:" "${median:-?}" "${line:-no output, see $log}"
   dds_median["$mode"]="$median"
 done
-# The ratio asked for: our Cyclone -> Cyclone state round trip against ddsperf's.
-ours="${medians["state cyclonedds cyclonedds"]:-}"
-for mode in listener waitset; do
-  if [[ -n "$ours" && -n "${dds_median[$mode]:-}" ]]; then
-    awk -v a="$ours" -v b="${dds_median[$mode]}" -v m="$mode" \
-      'BEGIN { printf "ratio grapple-bus cyclonedds/cyclonedds median / ddsperf %s median: %.2f\n", m, a / b }'
-  fi
+# The ratios asked for: our state round trips against ddsperf's round trip, same run. Listener
+# mode answers on Cyclone's receive thread; waitset mode on an application thread, as ours do.
+for pair in "cyclonedds cyclonedds" "fastdds fastdds" "cyclonedds fastdds" "fastdds cyclonedds"; do
+  ours="${medians["state $pair"]:-}"
+  for mode in listener waitset; do
+    if [[ -n "$ours" && -n "${dds_median[$mode]:-}" ]]; then
+      awk -v a="$ours" -v b="${dds_median[$mode]}" -v m="$mode" -v p="${pair/ /\/}" \
+        'BEGIN { printf "ratio grapple-bus %s state median / ddsperf %s round trip: %.2f\n", p, m, a / b }'
+    fi
+  done
 done
