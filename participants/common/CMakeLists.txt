@@ -3,6 +3,11 @@ grapple_library(grapple_participant_cli
   SOURCES src/cli.cpp
   PUBLIC_DEPS grapple_bus CLI11::CLI11)
 
+# The per-step wall-time profile of a participant's loop (header only).
+add_library(grapple_participant_profile INTERFACE)
+target_include_directories(grapple_participant_profile INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(grapple_participant_profile INTERFACE fmt::fmt)
+
 # Message <-> model conversions shared by the participants (robot state, vectors, quaternions).
 grapple_library(grapple_participant_convert
   SOURCES src/convert.cpp

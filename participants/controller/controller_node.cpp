@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <stdexcept>
 
@@ -549,21 +550,38 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     while (cplan_r->take(cp, std::chrono::nanoseconds(0))) acceptCapturePlan(cp);
     while (dplan_r->take(dp, std::chrono::nanoseconds(0))) storeDetumblePlan(dp);
   };
-  // Blocks on one reader until ready() holds, handling every sample it takes: the vendor's own
-  // wait (a sample wakes it at once), never a sleep. The wall deadline is wait_s; the stop flag
-  // is looked at every 100 ms (a deadline for Ctrl-C, not a poll for data).
-  auto blockOnFor = [&](auto& reader, auto& sample, const auto& handle, const auto& ready, Clock::duration limit) {
+  // Every input on one wait-set (the vendor's own wait primitive: a sample on any reader wakes
+  // it at once; never a sleep or a timed poll). waitFor blocks until ready() holds, taking and
+  // handling whatever arrives on any input meanwhile; the wall deadline is the limit (wait_s),
+  // the stop flag is looked at every 100 ms (a deadline for Ctrl-C, not a poll for data).
+  auto ws = participant->createWaitSet();
+  const int in_robot = ws->attach(*robot_r), in_target = ws->attach(*target_r), in_contact = ws->attach(*contact_r),
+            in_capture = ws->attach(*capture_r), in_cplan = ws->attach(*cplan_r), in_dplan = ws->attach(*dplan_r);
+  std::function<void(const msg::RobotState&)> onRobot;
+  std::function<void(const msg::TargetState&)> onTarget;
+  auto takeReady = [&](const bus::ReadySet& ready) {
+    const auto now = std::chrono::nanoseconds(0);
+    if (ready.contains(in_robot))
+      while (robot_r->take(rs, now)) onRobot(rs);
+    if (ready.contains(in_target))
+      while (target_r->take(ts, now)) onTarget(ts);
+    if (ready.contains(in_contact))
+      while (contact_r->take(ce, now)) handleContact(ce);
+    if (ready.contains(in_capture))
+      while (capture_r->take(cap, now)) storeCapture(cap);
+    if (ready.contains(in_cplan))
+      while (cplan_r->take(cp, now)) acceptCapturePlan(cp);
+    if (ready.contains(in_dplan))
+      while (dplan_r->take(dp, now)) storeDetumblePlan(dp);
+  };
+  auto waitFor = [&](const auto& ready, Clock::duration limit) {
     const auto deadline = Clock::now() + limit;
     while (!ready() && !stop) {
       const auto now = Clock::now();
       if (now >= deadline) break;
-      const auto chunk = std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(100));
-      if (reader->take(sample, std::chrono::duration_cast<std::chrono::nanoseconds>(chunk))) handle(sample);
+      takeReady(ws->waitUntil(std::min<Clock::time_point>(deadline, now + std::chrono::milliseconds(100))));
     }
     return ready();
-  };
-  auto blockOn = [&](auto& reader, auto& sample, const auto& handle, const auto& ready) {
-    return blockOnFor(reader, sample, handle, ready, wait);
   };
   // Real time: an event that belongs to a state already here (the capture event of a latched
   // state) is waited for at most one control period.
@@ -582,22 +600,24 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     if (m.header.step < k && (!realtime || answered_any)) return;
     targets[m.header.step] = m;
   };
+  onRobot = storeRobot;
+  onTarget = storeTarget;
   const auto no_wait = std::chrono::nanoseconds(0);
 
+  participant::StepProfile& prof = sum.profile;
   while (!stop) {
+    prof.start();
     while (robot_r->take(rs, no_wait)) storeRobot(rs);
     while (target_r->take(ts, no_wait)) storeTarget(ts);
-    // The step to answer. Lockstep: step k, both states (waiting on each reader for what is
-    // missing). Real time: the newest robot state not older than k, with its target state.
+    // The step to answer. Lockstep: step k, both states (waiting on every input at once).
+    // Real time: the newest robot state not older than k, with its target state.
     std::optional<std::uint64_t> step;
     if (!realtime) {
-      if (blockOn(robot_r, rs, storeRobot, [&] { return robots.count(k) > 0; }) &&
-          blockOn(target_r, ts, storeTarget, [&] { return targets.count(k) > 0; }))
-        step = k;
-    } else if (blockOn(robot_r, rs, storeRobot, [&] { return !robots.empty(); })) {
+      if (waitFor([&] { return robots.count(k) > 0 && targets.count(k) > 0; }, wait)) step = k;
+    } else if (waitFor([&] { return !robots.empty(); }, wait)) {
       while (robot_r->take(rs, no_wait)) storeRobot(rs);
       const std::uint64_t newest = robots.rbegin()->first;
-      if (blockOn(target_r, ts, storeTarget, [&] { return targets.count(newest) > 0; })) step = newest;
+      if (waitFor([&] { return targets.count(newest) > 0; }, wait)) step = newest;
     }
     if (stop) break;
     drainInputs();  // events and plans that came with (or before) this step's states
@@ -619,28 +639,29 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     if (bad.empty()) bad = checkTargetState(tg);
     if (!bad.empty()) ctl.abort(bad, true);
     if (!ctl.terminal() && !ctl.hasCapturePlan() && !realtime) {
-      if (!blockOn(cplan_r, cp, acceptCapturePlan, [&] { return ctl.hasCapturePlan() || ctl.terminal(); }) &&
+      if (!waitFor([&] { return ctl.hasCapturePlan() || ctl.terminal(); }, wait) &&
           !ctl.terminal() && !stop)
         ctl.abort(fmt::format("no capture plan within --wait-s {} s", o.wait_s));
     }
     if (!ctl.terminal() && tg.latched && !ctl.hasCapture()) {
       // A latch follows a touch: its contact event first, so the phases come in order
       // (touch and latch can fall into one control step; events and states are other writers).
-      if (!realtime) blockOn(contact_r, ce, handleContact, [&] { return ctl.metrics().contact_time_s >= 0.0; });
+      if (!realtime) waitFor([&] { return ctl.metrics().contact_time_s >= 0.0; }, wait);
       auto have = [&] { return !captures.empty(); };
-      if (realtime) blockOnFor(capture_r, cap, storeCapture, have, period);
-      if (!realtime && !blockOn(capture_r, cap, storeCapture, have) && !stop)
+      if (realtime) waitFor(have, period);
+      if (!realtime && !waitFor(have, wait) && !stop)
         ctl.abort(fmt::format("target latched at step {} but no capture event within --wait-s {} s", *step, o.wait_s));
       if (have()) ctl.onCapture(captures.begin()->second);
       syncStatus(*step, cur_time);
     }
     if (!ctl.terminal() && ctl.hasCapture() && !ctl.hasDetumblePlan()) {
       auto have = [&] { return dplans.count(ctl.captureId()) > 0; };
-      if (!realtime && !blockOn(dplan_r, dp, storeDetumblePlan, have) && !stop)
+      if (!realtime && !waitFor(have, wait) && !stop)
         ctl.abort(fmt::format("no detumble plan for capture {} within --wait-s {} s", ctl.captureId(), o.wait_s));
       if (have()) ctl.setDetumblePlan(dplans[ctl.captureId()]);
     }
     if (stop) break;
+    prof.lap(prof.wait_s);
     syncStatus(*step, cur_time);
     cmd = msg::ActuatorCommand{};
     ctl.step(r, tg, cmd);
@@ -659,11 +680,14 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     }
     cmd.header.writer_id = "controller";
     cmd.header.seq = seq_cmd++;
+    prof.lap(prof.compute_s);
     cmd_w->write(cmd);
     last_cmd = cmd;
     answered_any = true;
     if (!published || *published != ctl.phase() || *step % static_cast<std::uint64_t>(status_every) == 0)
       publishStatus(*step, cur_time);
+    prof.lap(prof.publish_s);
+    ++prof.steps;
     k = *step + 1;
     robots.erase(robots.begin(), robots.upper_bound(*step));
     targets.erase(targets.begin(), targets.upper_bound(*step));

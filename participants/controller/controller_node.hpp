@@ -27,6 +27,7 @@
 #include "grapple/capture/path.hpp"
 #include "grapple/control/coordination.hpp"
 #include "grapple/control/joint_tracking.hpp"
+#include "grapple/participant/profile.hpp"
 #include "grapple/scenario/scenario.hpp"
 
 namespace grapple::controller_node {
@@ -172,6 +173,9 @@ struct RunSummary {
   std::string reason;
   Metrics metrics;
   std::uint64_t ignored_replans = 0;  // lockstep: capture re-plans not used (docs/controller.md)
+  // Wall time of the step loop: wait (for a step's states and the plans/events it needs),
+  // compute (checks and the control law), publish (command and status).
+  participant::StepProfile profile;
 };
 
 // Runs until stop, or until the plant stops publishing (no state within wait_s after the first

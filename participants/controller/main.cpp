@@ -30,7 +30,10 @@ int main(int argc, char** argv) {
   std::atomic<bool>& stop = gp::installStopHandlers();
   return gp::run("grapple-controller", [&] {
     const cn::RunSummary s = cn::run(o, stop);
-    std::printf("grapple-controller: final %s\n", cn::metricsJson(s.metrics, s.phase, s.reason).c_str());
+    std::string final_json = cn::metricsJson(s.metrics, s.phase, s.reason);
+    final_json.pop_back();  // the closing brace: the loop's profile joins the metrics
+    final_json += ",\"profile\":" + s.profile.json() + "}";
+    std::printf("grapple-controller: final %s\n", final_json.c_str());
     std::fflush(stdout);
     if (s.phase == grapple::msg::Phase::kAborted) {
       std::fprintf(stderr, "grapple-controller: error: ABORTED: %s\n", s.reason.c_str());

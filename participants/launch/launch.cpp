@@ -67,6 +67,38 @@ nlohmann::json lastPrefixedJson(const std::string& out, const std::string& prefi
   }
 }
 
+// Per-step breakdown of a run from the participants' own loop profiles (docs/performance.md):
+// the plant's step period (its loop's span over its steps), the plant's and the controller's
+// compute and publish times per step, and the rest of the period: transport and hand-offs.
+nlohmann::json stepProfile(const nlohmann::json& plant, const nlohmann::json& controller) {
+  if (!plant.is_object() || !plant.contains("profile")) return nullptr;
+  const nlohmann::json& p = plant["profile"];
+  const double steps = std::max(1.0, p.value("steps", 0.0));
+  nlohmann::ordered_json out;
+  const double period = p.value("span_s", 0.0) / steps;
+  out["steps"] = p.value("steps", 0);
+  out["step_period_us"] = 1e6 * period;
+  out["steps_per_s"] = period > 0 ? 1.0 / period : 0.0;
+  out["plant_compute_us"] = 1e6 * p.value("compute_s", 0.0) / steps;
+  out["plant_publish_us"] = 1e6 * p.value("publish_s", 0.0) / steps;
+  out["plant_wait_us"] = 1e6 * p.value("wait_s", 0.0) / steps;
+  double ctl_compute = 0.0, ctl_publish = 0.0;
+  if (controller.is_object() && controller.contains("profile")) {
+    const nlohmann::json& c = controller["profile"];
+    const double cs = std::max(1.0, c.value("steps", 0.0));
+    ctl_compute = c.value("compute_s", 0.0) / cs;
+    ctl_publish = c.value("publish_s", 0.0) / cs;
+    out["controller_compute_us"] = 1e6 * ctl_compute;
+    out["controller_publish_us"] = 1e6 * ctl_publish;
+    out["controller_wait_us"] = 1e6 * c.value("wait_s", 0.0) / cs;
+  }
+  // What is neither side's computation: the writes, the wire, the wake-ups.
+  out["transport_us"] = 1e6 * (period - p.value("compute_s", 0.0) / steps - ctl_compute);
+  out["plant"] = p;
+  if (controller.is_object() && controller.contains("profile")) out["controller"] = controller["profile"];
+  return out;
+}
+
 template <class T>
 nlohmann::json opt(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
@@ -321,6 +353,7 @@ int run(const LaunchOptions& o) {
                           : nlohmann::json(nullptr);
   j["state_digest"] = plant_summary.is_object() ? plant_summary.value("state_digest", "") : "";
   j["controller"] = controller_summary;  // the controller's own figures (its summary line)
+  j["profile"] = stepProfile(plant_summary, controller_summary);
   nlohmann::ordered_json codes;
   for (auto& p : procs) codes[p->name()] = p->exitCode();
   j["exit_codes"] = codes;

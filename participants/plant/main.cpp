@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
       j["rejected_commands"] = s.rejected_commands;
       j["safe"] = s.safe;
       j["ended_by"] = s.ended_by;
+      j["profile"] = nlohmann::json::parse(s.profile.json());
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("grapple-plant: steps %llu, sim time %.6f s, digest %s, rejected commands %llu, ended by %s%s\n",

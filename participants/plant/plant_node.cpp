@@ -376,8 +376,11 @@ RunSummary run(const NodeOptions& o) {
 
   const auto stopRequested = [&] { return o.stop != nullptr && o.stop->load(); };
   std::uint64_t k = 0;
+  participant::StepProfile& prof = sum.profile;
   for (;; ++k) {
+    prof.start();
     publishState(k);
+    prof.lap(prof.publish_s);
     if (end_requested) {
       sum.ended_by = "controller";
       break;
@@ -416,9 +419,28 @@ RunSummary run(const NodeOptions& o) {
         break;
       }
     } else {
-      // Real time: newest command wins (zero-order hold); the watchdog puts the plant in SAFE.
-      while (cmd_r->take(cmd, std::chrono::nanoseconds(0))) {
-        if (applyCommand(cmd, k)) last_cmd_wall = Clock::now();
+      // Real time: the command of step k if it comes within this step's wall-clock slot (a
+      // controller that keeps up then acts without a one-step delay; the slot's last quarter is
+      // left for the step itself), else the newest one held (zero-order hold); the watchdog
+      // puts the plant in SAFE when commands stop.
+      const auto slot_end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                                        (static_cast<double>(k) + 0.75) * period / o.realtime));
+      bool have_k = false;
+      auto take = [&](std::chrono::nanoseconds timeout) {
+        if (!cmd_r->take(cmd, timeout)) return false;
+        if (applyCommand(cmd, k)) {
+          last_cmd_wall = Clock::now();
+          have_k = have_k || cmd.header.step >= k;
+        }
+        return true;
+      };
+      while (take(std::chrono::nanoseconds(0))) {
+      }
+      while (!have_k && !stopRequested()) {
+        const auto now = Clock::now();
+        if (now >= slot_end) break;
+        take(std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::min<Clock::duration>(slot_end - now, std::chrono::milliseconds(50))));
       }
       const double age = std::chrono::duration<double>(Clock::now() - last_cmd_wall).count();
       if (!safe && age > sc.sim.watchdog_s) {
@@ -426,6 +448,7 @@ RunSummary run(const NodeOptions& o) {
                                  sc.sim.watchdog_s));
       }
     }
+    prof.lap(prof.wait_s);
     if (!plant.step(period)) {
       enterSafe(k, plant.fault());
       throw std::runtime_error(plant.fault());
@@ -440,9 +463,12 @@ RunSummary run(const NodeOptions& o) {
       }
       log->warn("joint limit reached at t = {:.3f} s: {}", plant.time_s(), joints);
     }
+    prof.lap(prof.compute_s);
+    ++prof.steps;
     if (realtime) {
       std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(
                                                 std::chrono::duration<double>(static_cast<double>(k + 1) * period / o.realtime)));
+      prof.lap(prof.wait_s);
     }
   }
   sum.steps = k + 1;

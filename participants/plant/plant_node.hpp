@@ -3,6 +3,7 @@
 // docs/plant.md describes the time stepping and what is published when.
 #pragma once
 
+#include "grapple/participant/profile.hpp"
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -52,6 +53,9 @@ struct RunSummary {
   // "end_time" (sim.end_time_s or --end-time reached), "controller" (a kEnd command) or
   // "signal" (NodeOptions::stop was set).
   std::string ended_by = "end_time";
+  // Wall time of the step loop: compute (Bullet steps, measurements, events), publish (the
+  // step's states), wait (lockstep: for the step's command; real time: pacing).
+  participant::StepProfile profile;
 };
 
 // Runs the participant. Throws bus::BusError / scenario::ScenarioError / plant::PlantError on

@@ -61,6 +61,11 @@ int workspaceSamples(const BezierPath& path, const WorkspaceOptions& options) {
 
 namespace {
 
+// A joint already inside the limit margin at the capture (the capture planner's barrier lets it
+// end a little inside, and a real-time approach wanders) is not a reason to reject a path; it
+// may not come closer to its limit than it started, less this slack (IK rounding between samples).
+constexpr double kLimitSlackRad = 0.01;
+
 class IkWorkspace {
  public:
   IkWorkspace(std::shared_ptr<const model::Model> model, model::PointRef ee, model::State start,
@@ -100,9 +105,18 @@ class IkWorkspace {
         return false;
       }
       if (!limits) continue;
+      if (k == 0) {  // a joint that starts inside the margin may not go deeper (kLimitSlackRad)
+        margin_lo_.resize(model_->nj());
+        margin_hi_.resize(model_->nj());
+        for (int j = 0; j < model_->nj(); ++j) {
+          const double q = state_.theta_rad[j];
+          margin_lo_[j] = std::min(o_.limit_margin_rad, q - o_.lower_rad[j] - kLimitSlackRad);
+          margin_hi_[j] = std::min(o_.limit_margin_rad, o_.upper_rad[j] - q - kLimitSlackRad);
+        }
+      }
       for (int j = 0; j < model_->nj(); ++j) {
         const double q = state_.theta_rad[j];
-        const bool low = q < o_.lower_rad[j] + o_.limit_margin_rad, high = q > o_.upper_rad[j] - o_.limit_margin_rad;
+        const bool low = q < o_.lower_rad[j] + margin_lo_[j], high = q > o_.upper_rad[j] - margin_hi_[j];
         if (!low && !high) continue;
         if (why)
           *why = fmt::format("at t = {:.4g} s of {:.4g} s joint '{}' would be at {:.4g} rad, inside the {:.3g} rad "
@@ -123,6 +137,7 @@ class IkWorkspace {
   GraspGeometry grasp_;
   WorkspaceOptions o_;
   Eigen::VectorXd previous_;
+  Eigen::VectorXd margin_lo_, margin_hi_;  // per joint, from the start of the path
 };
 
 }  // namespace

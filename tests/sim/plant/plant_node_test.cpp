@@ -27,6 +27,14 @@
 
 namespace {
 
+// The last non-empty line of a process's stdout (the --json summary; it has nested objects).
+std::string lastLine(const std::string& out) {
+  std::size_t end = out.find_last_not_of('\n');
+  if (end == std::string::npos) return "";
+  const std::size_t b = out.rfind('\n', end);
+  return out.substr(b == std::string::npos ? 0 : b + 1, end - (b == std::string::npos ? 0 : b + 1) + 1);
+}
+
 const std::string kBin = GRAPPLE_BIN_DIR;
 const std::string kScenario = std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/wang7dof-20.yaml";
 
@@ -101,7 +109,7 @@ TEST_P(PlantNode, EndCommandEndsTheRunAfterItsStep) {
   // step 51 and exits 0; --json gives the summary on the last line.
   const RunResult r = runPair(GetParam(), {"--json"}, {"--end-step", "50"}, "end");
   ASSERT_EQ(r.plant_rc, 0) << r.plant_err;
-  const std::string last = r.plant_out.substr(r.plant_out.rfind('{'));
+  const std::string last = lastLine(r.plant_out);
   const nlohmann::json j = nlohmann::json::parse(last);
   EXPECT_EQ(j["participant"], "plant");
   EXPECT_EQ(j["steps"], 52);
@@ -131,7 +139,7 @@ TEST_P(PlantNode, SignalEndsTheRunCleanlyWithTheSummary) {
   c.waitOrKill(10s);
   const std::string out = p.out();
   ASSERT_NE(out.rfind('{'), std::string::npos) << out << p.err();
-  const nlohmann::json j = nlohmann::json::parse(out.substr(out.rfind('{')));
+  const nlohmann::json j = nlohmann::json::parse(lastLine(out));
   EXPECT_EQ(j["ended_by"], "signal");
   EXPECT_EQ(j["steps"], 31);  // states 0..30 published: 30 commands answered
 }

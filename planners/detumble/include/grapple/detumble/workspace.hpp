@@ -58,8 +58,9 @@ struct WorkspaceOptions {
   double ik_accept_error = 1e-4;  // a sample is reached when the IK's final error is below this
   int max_samples = 2000;
   // Joint limits the path must keep clear of by limit_margin_rad (the controller's, scenario
-  // control.limit_margin_deg): a sample whose solution has a joint inside the margin fails.
-  // Empty: the model's limits are only those the IK clamps to.
+  // control.limit_margin_deg): a sample whose solution has a joint inside the margin fails. A
+  // joint that starts inside it may not go deeper than it starts (less 0.01 rad). Empty: the
+  // model's limits are only those the IK clamps to.
   Eigen::VectorXd lower_rad, upper_rad;
   double limit_margin_rad = 0.0;
 };
