@@ -15,6 +15,7 @@
 #include "grapple/test_support/child_process.hpp"
 #include "grapple/test_support/test_ids.hpp"
 #include "samples.hpp"
+#include "vendor_pairs.hpp"
 
 namespace grapple::bus {
 namespace {
@@ -26,15 +27,8 @@ using testing::makeSample;
 std::string probePath() { return test_support::binPath("grapple-bus-probe"); }
 using Clock = std::chrono::steady_clock;
 
-struct Pair {
-  Vendor writer;
-  Vendor reader;
-};
-
-std::string pairName(const ::testing::TestParamInfo<Pair>& info) {
-  const auto n = [](Vendor v) { return v == Vendor::kFastDds ? std::string("FastDds") : std::string("Cyclone"); };
-  return n(info.param.writer) + "To" + n(info.param.reader);
-}
+using testing::Pair;
+using testing::pairName;
 
 // Reads lines until one starts with `prefix`; fails (with the child's transcript) otherwise.
 ::testing::AssertionResult expectLine(Child& c, const std::string& prefix,

@@ -12,6 +12,7 @@
 #include "grapple/test_support/alloc_counter.hpp"
 #include "grapple/test_support/test_ids.hpp"
 #include "samples.hpp"
+#include "vendor_pairs.hpp"
 
 namespace grapple::bus {
 namespace {
@@ -21,15 +22,8 @@ using testing::makeSample;
 using Clock = std::chrono::steady_clock;
 constexpr std::chrono::nanoseconds kPoll{0};
 
-struct Pair {
-  Vendor writer;
-  Vendor reader;
-};
-
-std::string pairName(const ::testing::TestParamInfo<Pair>& info) {
-  const auto n = [](Vendor v) { return v == Vendor::kFastDds ? std::string("FastDds") : std::string("Cyclone"); };
-  return n(info.param.writer) + "To" + n(info.param.reader);
-}
+using testing::Pair;
+using testing::pairName;
 
 ReadySet only(std::initializer_list<int> indices) {
   ReadySet r;
