@@ -32,5 +32,8 @@ std::string hexBytes(const std::uint8_t* bytes, int n);
 std::string describeEndpoint(bool is_writer, std::string_view topic, const ParticipantOptions& o);
 // Groups endpoints by topic name, counting writers and readers, sorted by name.
 std::vector<TopicInfo> groupByTopic(std::vector<EndpointInfo> endpoints);
+// The rules of WaitSet::attach that every backend keeps, with one message each: the reader is
+// of this wait-set's vendor (own_vendor), not attached yet, and there is room. Throws BusError.
+void checkAttach(std::string_view vendor, const ReaderBase& reader, bool own_vendor, bool attached, int size);
 
 }  // namespace grapple::bus::detail

@@ -92,6 +92,14 @@ std::string describeEndpoint(bool is_writer, std::string_view topic, const Parti
                      topic, vendorName(o.vendor), o.domain, o.run_id);
 }
 
+void checkAttach(std::string_view vendor, const ReaderBase& reader, bool own_vendor, bool attached, int size) {
+  if (!own_vendor)
+    throw BusError(fmt::format("{} wait-set: cannot attach {} (one vendor per wait-set)", vendor, reader.describe()));
+  if (attached) throw BusError(fmt::format("{} wait-set: {} attached twice", vendor, reader.describe()));
+  if (size >= WaitSet::kMaxReaders)
+    throw BusError(fmt::format("{} wait-set: more than {} readers ({})", vendor, WaitSet::kMaxReaders, reader.describe()));
+}
+
 std::vector<TopicInfo> groupByTopic(std::vector<EndpointInfo> endpoints) {
   std::map<std::string, TopicInfo> by_name;
   for (EndpointInfo& e : endpoints) {

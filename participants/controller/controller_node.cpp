@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <functional>
 #include <map>
 #include <stdexcept>
 
@@ -544,48 +543,6 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     ctl.onContact(e);
     syncStatus(e.header.step, e.header.sim_time_s);
   };
-  auto drainInputs = [&] {
-    while (contact_r->take(ce, std::chrono::nanoseconds(0))) handleContact(ce);
-    while (capture_r->take(cap, std::chrono::nanoseconds(0))) storeCapture(cap);
-    while (cplan_r->take(cp, std::chrono::nanoseconds(0))) acceptCapturePlan(cp);
-    while (dplan_r->take(dp, std::chrono::nanoseconds(0))) storeDetumblePlan(dp);
-  };
-  // Every input on one wait-set (the vendor's own wait primitive: a sample on any reader wakes
-  // it at once; never a sleep or a timed poll). waitFor blocks until ready() holds, taking and
-  // handling whatever arrives on any input meanwhile; the wall deadline is the limit (wait_s),
-  // the stop flag is looked at every 100 ms (a deadline for Ctrl-C, not a poll for data).
-  auto ws = participant->createWaitSet();
-  const int in_robot = ws->attach(*robot_r), in_target = ws->attach(*target_r), in_contact = ws->attach(*contact_r),
-            in_capture = ws->attach(*capture_r), in_cplan = ws->attach(*cplan_r), in_dplan = ws->attach(*dplan_r);
-  std::function<void(const msg::RobotState&)> onRobot;
-  std::function<void(const msg::TargetState&)> onTarget;
-  auto takeReady = [&](const bus::ReadySet& ready) {
-    const auto now = std::chrono::nanoseconds(0);
-    if (ready.contains(in_robot))
-      while (robot_r->take(rs, now)) onRobot(rs);
-    if (ready.contains(in_target))
-      while (target_r->take(ts, now)) onTarget(ts);
-    if (ready.contains(in_contact))
-      while (contact_r->take(ce, now)) handleContact(ce);
-    if (ready.contains(in_capture))
-      while (capture_r->take(cap, now)) storeCapture(cap);
-    if (ready.contains(in_cplan))
-      while (cplan_r->take(cp, now)) acceptCapturePlan(cp);
-    if (ready.contains(in_dplan))
-      while (dplan_r->take(dp, now)) storeDetumblePlan(dp);
-  };
-  auto waitFor = [&](const auto& ready, Clock::duration limit) {
-    const auto deadline = Clock::now() + limit;
-    while (!ready() && !stop) {
-      const auto now = Clock::now();
-      if (now >= deadline) break;
-      takeReady(ws->waitUntil(std::min<Clock::time_point>(deadline, now + std::chrono::milliseconds(100))));
-    }
-    return ready();
-  };
-  // Real time: an event that belongs to a state already here (the capture event of a latched
-  // state) is waited for at most one control period.
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc.control.rate_hz));
   // States, by step. Lockstep: a re-sent state of the step already answered gets the same
   // command again (the plant re-sends step 0 until a command arrives).
   auto storeRobot = [&](const msg::RobotState& m) {
@@ -600,22 +557,57 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     if (m.header.step < k && (!realtime || answered_any)) return;
     targets[m.header.step] = m;
   };
-  onRobot = storeRobot;
-  onTarget = storeTarget;
   const auto no_wait = std::chrono::nanoseconds(0);
+  // Takes every sample a reader holds, handing each to `handle`.
+  auto drain = [&](auto& reader, auto& sample, const auto& handle) {
+    while (reader->take(sample, no_wait)) handle(sample);
+  };
+  auto drainInputs = [&] {  // events and plans
+    drain(contact_r, ce, handleContact);
+    drain(capture_r, cap, storeCapture);
+    drain(cplan_r, cp, acceptCapturePlan);
+    drain(dplan_r, dp, storeDetumblePlan);
+  };
+  // Every input on one wait-set (the vendor's own wait primitive: a sample on any reader wakes
+  // it at once; never a sleep or a timed poll). waitFor blocks until ready() holds, taking and
+  // handling whatever arrives on any input meanwhile; the wall deadline is the limit (wait_s),
+  // the stop flag is looked at every 100 ms (a deadline for Ctrl-C, not a poll for data).
+  auto ws = participant->createWaitSet();
+  const int in_robot = ws->attach(*robot_r), in_target = ws->attach(*target_r), in_contact = ws->attach(*contact_r),
+            in_capture = ws->attach(*capture_r), in_cplan = ws->attach(*cplan_r), in_dplan = ws->attach(*dplan_r);
+  auto takeReady = [&](const bus::ReadySet& ready) {
+    if (ready.contains(in_robot)) drain(robot_r, rs, storeRobot);
+    if (ready.contains(in_target)) drain(target_r, ts, storeTarget);
+    if (ready.contains(in_contact)) drain(contact_r, ce, handleContact);
+    if (ready.contains(in_capture)) drain(capture_r, cap, storeCapture);
+    if (ready.contains(in_cplan)) drain(cplan_r, cp, acceptCapturePlan);
+    if (ready.contains(in_dplan)) drain(dplan_r, dp, storeDetumblePlan);
+  };
+  auto waitFor = [&](const auto& ready, Clock::duration limit) {
+    const auto deadline = Clock::now() + limit;
+    while (!ready() && !stop) {
+      const auto now = Clock::now();
+      if (now >= deadline) break;
+      takeReady(ws->waitUntil(std::min<Clock::time_point>(deadline, now + std::chrono::milliseconds(100))));
+    }
+    return ready();
+  };
+  // Real time: an event that belongs to a state already here (the capture event of a latched
+  // state) is waited for at most one control period.
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc.control.rate_hz));
 
   participant::StepProfile& prof = sum.profile;
   while (!stop) {
     prof.start();
-    while (robot_r->take(rs, no_wait)) storeRobot(rs);
-    while (target_r->take(ts, no_wait)) storeTarget(ts);
+    drain(robot_r, rs, storeRobot);
+    drain(target_r, ts, storeTarget);
     // The step to answer. Lockstep: step k, both states (waiting on every input at once).
     // Real time: the newest robot state not older than k, with its target state.
     std::optional<std::uint64_t> step;
     if (!realtime) {
       if (waitFor([&] { return robots.count(k) > 0 && targets.count(k) > 0; }, wait)) step = k;
     } else if (waitFor([&] { return !robots.empty(); }, wait)) {
-      while (robot_r->take(rs, no_wait)) storeRobot(rs);
+      drain(robot_r, rs, storeRobot);
       const std::uint64_t newest = robots.rbegin()->first;
       if (waitFor([&] { return targets.count(newest) > 0; }, wait)) step = newest;
     }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cyclone.hpp"
+#include "../backend.hpp"
 
 namespace grapple::bus {
 namespace cyclone {
@@ -25,17 +26,9 @@ class CycloneWaitSet final : public WaitSet {
 
   int attach(ReaderBase& reader) override {
     auto* r = dynamic_cast<WaitableReader*>(&reader);
-    if (r == nullptr) {
-      throw BusError(fmt::format("cyclonedds wait-set: cannot attach {} (one vendor per wait-set)",
-                                 reader.describe()));
-    }
-    for (const Entry& e : entries_) {
-      if (e.reader == r) throw BusError("cyclonedds wait-set: " + reader.describe() + " attached twice");
-    }
-    if (size() >= kMaxReaders) {
-      throw BusError(fmt::format("cyclonedds wait-set: more than {} readers ({})", kMaxReaders,
-                                 reader.describe()));
-    }
+    bool attached = false;
+    for (const Entry& e : entries_) attached = attached || e.reader == r;
+    detail::checkAttach("cyclonedds", reader, r != nullptr, attached, size());
     const int index = size();
     const dds_entity_t condition =
         check(dds_create_readcondition(r->readerHandle(), DDS_ANY_STATE),

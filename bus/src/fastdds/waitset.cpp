@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fastdds.hpp"
+#include "../backend.hpp"
 
 namespace grapple::bus {
 namespace fastdds {
@@ -30,17 +31,9 @@ class FastDdsWaitSet final : public WaitSet {
 
   int attach(ReaderBase& reader) override {
     auto* r = dynamic_cast<WaitableReader*>(&reader);
-    if (r == nullptr) {
-      throw BusError(fmt::format("fastdds wait-set: cannot attach {} (one vendor per wait-set)",
-                                 reader.describe()));
-    }
-    for (const Entry& e : entries_) {
-      if (e.reader == r) throw BusError("fastdds wait-set: " + reader.describe() + " attached twice");
-    }
-    if (size() >= kMaxReaders) {
-      throw BusError(fmt::format("fastdds wait-set: more than {} readers ({})", kMaxReaders,
-                                 reader.describe()));
-    }
+    bool attached = false;
+    for (const Entry& e : entries_) attached = attached || e.reader == r;
+    detail::checkAttach("fastdds", reader, r != nullptr, attached, size());
     dds::ReadCondition* condition = r->dataReader()->create_readcondition(
         dds::ANY_SAMPLE_STATE, dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);
     if (condition == nullptr) throw BusError("fastdds: " + reader.describe() + ": creating read condition failed");
