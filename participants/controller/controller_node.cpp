@@ -178,11 +178,7 @@ Controller::Controller(const scenario::Scenario& sc)
   }
 }
 
-bool Controller::terminal() const {
-  if (phase_ == msg::Phase::kCaptured && !sc_.has_detumble) return true;  // a capture-only mission
-  return phase_ == msg::Phase::kStabilized || phase_ == msg::Phase::kAborted || phase_ == msg::Phase::kTimeout ||
-         phase_ == msg::Phase::kSafe;
-}
+bool Controller::terminal() const { return msg::isTerminal(phase_, !sc_.has_detumble); }
 
 void Controller::setPhase(msg::Phase p, std::string reason) {
   if (phase_ == p) return;

@@ -114,10 +114,7 @@ bool Observer::poll() {
     obs_.phase_reason = st.reason;
     if (st.phase == msg::Phase::kStabilized && !obs_.stabilized_time_s)
       obs_.stabilized_time_s = st.header.sim_time_s;
-    if ((st.phase == msg::Phase::kStabilized || st.phase == msg::Phase::kAborted ||
-         st.phase == msg::Phase::kTimeout || st.phase == msg::Phase::kSafe ||
-         (st.phase == msg::Phase::kCaptured && !sc_.has_detumble)) &&
-        !obs_.terminal) {
+    if (msg::isTerminal(st.phase, !sc_.has_detumble) && !obs_.terminal) {
       obs_.terminal = true;
       obs_.terminal_time_s = st.header.sim_time_s;
     }

@@ -79,7 +79,9 @@ class TypedSink final : public TopicSink {
       store.append(topic_.name, sample_.header, wall, payload_, now);
       ++logged;
       if constexpr (std::is_same_v<T, msg::MissionStatus>) {
-        if (!terminal && isTerminal(sample_.phase)) {
+        // The logger reads no scenario: CAPTURED never ends it (a capture-only mission's
+        // launcher stops it after the controller's last step).
+        if (!terminal && msg::isTerminal(sample_.phase, false)) {
           terminal = true;
           terminal_phase = sample_.phase;
         }
@@ -112,11 +114,6 @@ std::string defaultLogPath(const std::string& run_id) {
   char buf[32];
   std::strftime(buf, sizeof(buf), "%Y%m%d-%H%M%S", &tm);
   return std::string("grapple-") + buf + ".sqlite";
-}
-
-bool isTerminal(msg::Phase p) {
-  return p == msg::Phase::kStabilized || p == msg::Phase::kAborted || p == msg::Phase::kSafe ||
-         p == msg::Phase::kTimeout;
 }
 
 Json summaryJson(const RunSummary& s) {

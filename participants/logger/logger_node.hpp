@@ -46,9 +46,6 @@ struct RunSummary {
 // grapple-<run-id>.sqlite, or grapple-<UTC yyyymmdd-hhmmss>.sqlite without a run id.
 std::string defaultLogPath(const std::string& run_id);
 
-// MissionStatus phases that end a mission.
-bool isTerminal(msg::Phase p);
-
 // The exit line: {"log", "samples_logged", "samples_lost", "samples_missed_at_start",
 // "stop_reason", ["terminal_phase"], "wall_time_s", "cpu_time_s", "commits", "topics": {name:
 // {"logged", "lost", "gaps", "missed_at_start", "duplicates", "restarts", "writers"}}}.

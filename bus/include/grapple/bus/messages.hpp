@@ -197,6 +197,13 @@ inline const char* phaseName(Phase p) {
   return "UNKNOWN";
 }
 
+// A phase after which the mission is over: STABILIZED, ABORTED, SAFE, TIMEOUT, and CAPTURED when
+// the scenario has no detumble phase (capture_ends_mission; mission.md "Phases").
+inline bool isTerminal(Phase p, bool capture_ends_mission) {
+  return p == Phase::kStabilized || p == Phase::kAborted || p == Phase::kSafe || p == Phase::kTimeout ||
+         (p == Phase::kCaptured && capture_ends_mission);
+}
+
 struct MissionStatus {
   Header header;
   Phase phase = Phase::kInit;
