@@ -146,41 +146,67 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     std::fflush(stdout);
   };
 
-  // Robot and target samples are paired by step (DDS orders per writer only, mission.md "Time").
+  // Robot and target samples are paired by step (DDS orders per writer only, mission.md "Time"),
+  // both readers on one wait-set (the vendor's wait primitive; the 100 ms slices are a deadline
+  // for the stop flag, not a poll for data).
+  auto ws = participant->createWaitSet();
+  const int in_robot = ws->attach(*robot_r), in_target = ws->attach(*target_r);
   std::deque<msg::TargetState> pending;
-  while (!stop) {
-    const bool got_robot = robot_r->take(rs, std::chrono::milliseconds(20));
-    while (target_r->take(ts, std::chrono::nanoseconds(0))) pending.push_back(ts);
+  std::string done;  // why no plan can follow any more ("" while one may)
+  while (!stop && done.empty()) {
+    const bus::ReadySet ready = ws->wait(std::chrono::milliseconds(100));
     if (!have_plan && wall() > o.wait_s) {
       throw std::runtime_error(fmt::format("no robot_state + target_state pair within --wait-s {} s (domain {}, run id '{}')",
                                            o.wait_s, o.domain, o.run_id));
     }
-    if (got_robot) robot = rs;
-    if (!robot) continue;
-    while (!pending.empty() && pending.front().header.step < robot->header.step) pending.pop_front();
-    if (pending.empty() || pending.front().header.step != robot->header.step) continue;
-    target = pending.front();
-    pending.pop_front();
-    if (!have_plan) {
-      if (robot->header.sim_time_s - last_plan_sim_s >= popt.replan_min_interval_s) publishPlan("first state");
-      continue;
+    if (ready.contains(in_target))
+      while (target_r->take(ts, std::chrono::nanoseconds(0))) pending.push_back(ts);
+    if (!ready.contains(in_robot)) continue;
+    while (done.empty() && robot_r->take(rs, std::chrono::nanoseconds(0))) {
+      robot = rs;
+      while (!pending.empty() && pending.front().header.step < robot->header.step) pending.pop_front();
+      if (pending.empty() || pending.front().header.step != robot->header.step) continue;
+      target = pending.front();
+      pending.pop_front();
+      if (!have_plan) {
+        if (robot->header.sim_time_s - last_plan_sim_s >= popt.replan_min_interval_s) publishPlan("first state");
+        continue;
+      }
+      // Re-plan checks, not more often than allowed, never after the latch or too close to tc.
+      if (target->latched) {
+        done = "the target is latched";
+        break;
+      }
+      const double t = robot->header.sim_time_s;
+      if (t - last_plan_sim_s < popt.replan_min_interval_s) continue;
+      const double horizon = problem.capture_time_s - t;
+      if (horizon < 2.0 * (problem.capture_time_s - current.approach_start_time_s)) {
+        done = fmt::format("too close to the capture at t = {:.3f} s to change the plan", problem.capture_time_s);
+        break;
+      }
+      ++summary.states;
+      const Checker check(problem, current);
+      last_plan_sim_s = t;  // throttle the checks too (the target check propagates the prediction)
+      const double e_ee = check.eeError(t, *robot);
+      const double e_t = check.targetError(t, *target);
+      if (e_ee > popt.replan_ee_error_m) {
+        publishPlan(fmt::format("ee off the path by {:.3g} m", e_ee));
+      } else if (e_t > popt.replan_target_error_m) {
+        publishPlan(fmt::format("target off its prediction by {:.3g} m", e_t));
+      }
     }
-    // Re-plan checks, not more often than allowed, never after the latch or too close to tc.
-    if (target->latched) continue;
-    const double t = robot->header.sim_time_s;
-    if (t - last_plan_sim_s < popt.replan_min_interval_s) continue;
-    const double horizon = problem.capture_time_s - t;
-    if (horizon < 2.0 * (problem.capture_time_s - current.approach_start_time_s)) continue;  // too late to change
-    ++summary.states;
-    const Checker check(problem, current);
-    last_plan_sim_s = t;  // throttle the checks too (the target check propagates the prediction)
-    const double e_ee = check.eeError(t, *robot);
-    const double e_t = check.targetError(t, *target);
-    if (e_ee > popt.replan_ee_error_m) {
-      publishPlan(fmt::format("ee off the path by {:.3g} m", e_ee));
-    } else if (e_t > popt.replan_target_error_m) {
-      publishPlan(fmt::format("target off its prediction by {:.3g} m", e_t));
-    }
+  }
+  if (!done.empty()) {
+    // No plan can follow: stop reading states, so the plant no longer sends every step's state
+    // here (a reader per state topic is a datagram per step; docs/performance.md). The plans
+    // stay on the bus (transient-local) until the run ends.
+    ws.reset();
+    robot_r.reset();
+    target_r.reset();
+    std::printf("grapple-capture-planner: no further plans (%s at t = %.3f s): state readers closed\n", done.c_str(),
+                robot->header.sim_time_s);
+    std::fflush(stdout);
+    while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));  // Ctrl-C deadline only
   }
   plan_w->waitForAcknowledgments(std::chrono::seconds(2));
   return summary;

@@ -3,6 +3,6 @@ grapple_library(grapple_launch
   SOURCES launch.cpp process.cpp observer.cpp
   PUBLIC_DEPS grapple_bus grapple_scenario grapple_model grapple_detumble grapple_control
               grapple_participant_cli grapple_participant_convert
-  PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json grapple_introspect SQLite::SQLite3)
 target_include_directories(grapple_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 grapple_executable(grapple-launch SOURCES main.cpp DEPS grapple_launch grapple_participant_cli)

@@ -176,9 +176,9 @@ int run(const LaunchOptions& o) {
                                std::to_string(1 + logger)});
     }
     if (n == "plant") {
-      // Every state reader must match before step 0 (states are volatile): the launcher's own,
-      // and the capture planner's, controller's and logger's when they run.
-      int readers = 1;
+      // Every state reader must match before step 0 (states are volatile): the capture
+      // planner's, controller's and logger's when they run (the launcher reads states from the log).
+      int readers = 0;
       for (const char* r : {"capture-planner", "controller", "logger"}) readers += started(r) ? 1 : 0;
       argv.insert(argv.end(), {"--json", "--readers", std::to_string(readers)});
     }
@@ -277,7 +277,12 @@ int run(const LaunchOptions& o) {
     observer.poll();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  observer.computeMeasurements();
+  // The measurements from the plant's states as logged (observer.hpp): only a log whose logger
+  // ended cleanly holds them all.
+  if (started("logger")) {
+    if (!observer.measureFromLog(log_path))
+      fmt::print(stderr, "[launch] no measurements from the log: {}\n", observer.observations().log_error);
+  }
   const Observations& ob = observer.observations();
 
   const nlohmann::json plant_summary = lastJsonLine(plant->out());
@@ -334,15 +339,17 @@ int run(const LaunchOptions& o) {
   j["detumble_time_s"] = (ob.capture_time_s && ob.stabilized_time_s)
                              ? nlohmann::json(*ob.stabilized_time_s - *ob.capture_time_s)
                              : nlohmann::json(nullptr);
-  j["max_abs_ee_torque_nm"] = ob.max_abs_ee_torque_nm;
-  j["latch_peak_ee_torque_nm"] = ob.latch_peak_ee_torque_nm;
-  j["max_base_rate_rad_s"] = ob.max_base_rate_rad_s;
-  j["max_base_rate_settled_rad_s"] = ob.max_base_rate_settled_rad_s;
-  // Tracking against the path the detumbler published, measured here from the robot states
-  // (the controller's own figures are in its summary line).
-  j["max_ee_pos_err_m"] = ob.max_ee_pos_err_m;
-  j["max_ee_att_err"] = ob.max_ee_att_err;
-  j["final_target_rate_rad_s"] = ob.final_target_rate_rad_s;
+  // Measured here from the plant's states in the log (null without one); tracking against the
+  // path the detumbler published (the controller's own figures are in its summary line).
+  const auto measured = [&](const auto& v) { return ob.states_measured ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  j["max_abs_ee_torque_nm"] = measured(ob.max_abs_ee_torque_nm);
+  j["latch_peak_ee_torque_nm"] = measured(ob.latch_peak_ee_torque_nm);
+  j["max_base_rate_rad_s"] = measured(ob.max_base_rate_rad_s);
+  j["max_base_rate_settled_rad_s"] = measured(ob.max_base_rate_settled_rad_s);
+  j["max_ee_pos_err_m"] = measured(ob.max_ee_pos_err_m);
+  j["max_ee_att_err"] = measured(ob.max_ee_att_err);
+  j["final_target_rate_rad_s"] = measured(ob.final_target_rate_rad_s);
+  j["states_measured"] = ob.states_measured ? nlohmann::json(ob.robot_states + ob.target_states) : nlohmann::json(nullptr);
   j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
   j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")
                             ? logger_summary["samples_logged"] : nlohmann::json(nullptr);

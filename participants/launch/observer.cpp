@@ -6,9 +6,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <fmt/format.h>
+#include <sqlite3.h>
+
 #include "grapple/control/coordination.hpp"
 #include "grapple/control/types.hpp"
 #include "grapple/detumble/from_scenario.hpp"
+#include "grapple/monitor/json.hpp"
 #include "grapple/participant/convert.hpp"
 
 namespace grapple::launch {
@@ -19,8 +23,6 @@ using participant::vec;
 Observer::Observer(const scenario::Scenario& scenario, const bus::ParticipantOptions& options)
     : sc_(scenario) {
   participant_ = bus::Participant::open(options);
-  robot_r_ = participant_->createReader(bus::kRobotState);
-  target_r_ = participant_->createReader(bus::kTargetState);
   contact_r_ = participant_->createReader(bus::kContactEvent);
   capture_r_ = participant_->createReader(bus::kCaptureEvent);
   capture_plan_r_ = participant_->createReader(bus::kCapturePlan);
@@ -101,6 +103,10 @@ bool Observer::poll() {
   }
   msg::MissionStatus st;
   while (status_r_->take(st, now)) {
+    if (st.header.step >= obs_.last_step) {  // progress: the controller's 1 Hz status
+      obs_.last_step = st.header.step;
+      obs_.sim_time_s = st.header.sim_time_s;
+    }
     if (st.header.writer_id.rfind("plant", 0) == 0) {
       if (st.phase == msg::Phase::kSafe && !obs_.plant_safe) {
         obs_.plant_safe = true;
@@ -119,31 +125,85 @@ bool Observer::poll() {
       obs_.terminal_time_s = st.header.sim_time_s;
     }
   }
-  msg::TargetState ts;
-  while (target_r_->take(ts, now)) {
-    // Per writer in order; the plant re-sends step 0 until a command arrives: keep it once.
-    if (target_states_.empty() || ts.header.step > target_states_.back().header.step)
-      target_states_.push_back(ts);
-  }
-  msg::RobotState rs;
-  while (robot_r_->take(rs, now)) {
-    if (robot_states_.empty() || rs.header.step > robot_states_.back().header.step) {
-      obs_.last_step = rs.header.step;
-      obs_.sim_time_s = rs.header.sim_time_s;
-      robot_states_.push_back(rs);
-    }
-  }
   return changed;
 }
 
-void Observer::computeMeasurements() {
+namespace {
+
+// One prepared statement over the log's samples; every failure names the log and what failed.
+class LogRows {
+ public:
+  explicit LogRows(const std::string& path) : path_(path) {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
+      fail("cannot open");
+    const char* sql =
+        "SELECT topic, payload FROM samples WHERE writer_id = 'plant' AND topic IN "
+        "('grapple/robot_state', 'grapple/target_state') ORDER BY id";
+    if (sqlite3_prepare_v2(db_, sql, -1, &stmt_, nullptr) != SQLITE_OK) fail("not a grapple log");
+  }
+  ~LogRows() {
+    sqlite3_finalize(stmt_);
+    sqlite3_close(db_);
+  }
+  LogRows(const LogRows&) = delete;
+  LogRows& operator=(const LogRows&) = delete;
+  // Next (topic, payload) row; false at the end.
+  bool next(std::string& topic, std::string& payload) {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_DONE) return false;
+    if (rc != SQLITE_ROW) fail("reading samples");
+    topic = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, 0));
+    payload = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, 1));
+    return true;
+  }
+
+ private:
+  [[noreturn]] void fail(const char* what) {
+    throw std::runtime_error(fmt::format("log {}: {}: {}", path_, what, db_ ? sqlite3_errmsg(db_) : "out of memory"));
+  }
+  std::string path_;
+  sqlite3* db_ = nullptr;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+}  // namespace
+
+bool Observer::measureFromLog(const std::string& path) {
   obs_.max_abs_ee_torque_nm = {};
   obs_.latch_peak_ee_torque_nm = {};
   obs_.max_base_rate_rad_s = obs_.max_base_rate_settled_rad_s = obs_.max_ee_pos_err_m = obs_.max_ee_att_err = 0.0;
-  for (const msg::RobotState& s : robot_states_) onRobotState(s);
-  for (const msg::TargetState& s : target_states_) onTargetState(s);
-  if (!target_states_.empty())
-    obs_.final_target_rate_rad_s = vec(target_states_.back().twist_I.angular_rad_s).norm();
+  obs_.robot_states = obs_.target_states = 0;
+  obs_.states_measured = false;
+  try {
+    LogRows rows(path);
+    std::string topic, payload;
+    // Per writer in order; the plant re-sends step 0 until a command arrives: judge it once.
+    std::optional<std::uint64_t> robot_step, target_step;
+    msg::RobotState rs;
+    msg::TargetState ts;
+    while (rows.next(topic, payload)) {
+      const monitor::Json j = monitor::Json::parse(payload);
+      if (topic == bus::kRobotState.name) {
+        monitor::fromJson(j, rs, topic);
+        if (robot_step && rs.header.step <= *robot_step) continue;
+        robot_step = rs.header.step;
+        ++obs_.robot_states;
+        onRobotState(rs);
+      } else {
+        monitor::fromJson(j, ts, topic);
+        if (target_step && ts.header.step <= *target_step) continue;
+        target_step = ts.header.step;
+        ++obs_.target_states;
+        onTargetState(ts);
+        obs_.final_target_rate_rad_s = vec(ts.twist_I.angular_rad_s).norm();
+      }
+    }
+  } catch (const std::exception& e) {
+    obs_.log_error = e.what();
+    return false;
+  }
+  obs_.states_measured = true;
+  return true;
 }
 
 }  // namespace grapple::launch

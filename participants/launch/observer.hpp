@@ -1,8 +1,12 @@
-// What grapple-launch reads off the bus to report a mission (mission.md "Mission summary JSON"):
-// phases, events, plans, and the states after capture, from which it computes the summary's
-// measurements itself (independently of the controller): the true target's Euler torque, the
-// base rate, and the end-effector tracking error against the detumble plan's rigid-grasp
-// reference (grapple_control's endEffectorReference, eq. 25-26).
+// What grapple-launch reads to report a mission (mission.md "Mission summary JSON"): phases,
+// events and plans off the bus while the mission runs, and after it the plant's states from the
+// SQLite log, from which it computes the summary's measurements itself (independently of the
+// controller): the true target's Euler torque, the base rate, and the end-effector tracking
+// error against the detumble plan's rigid-grasp reference (grapple_control's
+// endEffectorReference, eq. 25-26). The states are read from the log, not off the bus: a
+// launcher reading them live was a fourth reader of every state sample, a quarter of the
+// plant's publishing per step (docs/performance.md), and the summary is then by construction
+// what the log holds.
 #pragma once
 
 #include <array>
@@ -31,7 +35,7 @@ struct Observations {
   double terminal_time_s = 0.0;
   bool plant_safe = false;  // the plant reported SAFE
   std::string plant_safe_reason;
-  std::uint64_t last_step = 0;
+  std::uint64_t last_step = 0;  // progress, from the controller's 1 Hz mission status
   double sim_time_s = 0.0;
   std::optional<double> capture_time_s;
   std::optional<double> predicted_iem_kg, predicted_fmax_n;
@@ -40,6 +44,11 @@ struct Observations {
   std::optional<double> contact_time_s, predicted_contact_time_s;  // first touch; the plan's
   std::optional<double> detumble_T_s, detumble_start_s;
   std::optional<double> stabilized_time_s;
+  // The measurements below exist only once measureFromLog read the log (null in the summary
+  // otherwise: a run without a logger, or a log that could not be read; see log_error).
+  bool states_measured = false;
+  std::string log_error;
+  std::uint64_t robot_states = 0, target_states = 0;  // read from the log
   // Every control step from one period after the plan's start (the latch) to the end of the
   // run. The latch step itself (the capture impulse) is reported apart.
   std::array<double, 3> max_abs_ee_torque_nm{};
@@ -56,9 +65,10 @@ class Observer {
   // Takes every sample that has arrived (non-blocking) and updates phases, events and plans.
   // Returns true when the phase changed or an event or plan arrived (for progress output).
   bool poll();
-  // The measurements from the states kept so far (order of arrival across topics does not
-  // matter: states are judged against the capture time and the plan once everything is in).
-  void computeMeasurements();
+  // The measurements from the plant's robot and target states in the SQLite log at `path`
+  // (written and closed by grapple-logger), judged against the capture time and the plan
+  // taken off the bus. Returns false and sets log_error when the log cannot be read.
+  bool measureFromLog(const std::string& path);
   const Observations& observations() const { return obs_; }
 
  private:
@@ -66,16 +76,12 @@ class Observer {
   void onTargetState(const msg::TargetState& s);
   const scenario::Scenario& sc_;
   std::unique_ptr<bus::Participant> participant_;
-  std::unique_ptr<bus::Reader<msg::RobotState>> robot_r_;
-  std::unique_ptr<bus::Reader<msg::TargetState>> target_r_;
   std::unique_ptr<bus::Reader<msg::ContactEvent>> contact_r_;
   std::unique_ptr<bus::Reader<msg::CaptureEvent>> capture_r_;
   std::unique_ptr<bus::Reader<msg::CapturePlan>> capture_plan_r_;
   std::unique_ptr<bus::Reader<msg::DetumblePlan>> detumble_plan_r_;
   std::unique_ptr<bus::Reader<msg::MissionStatus>> status_r_;
   Observations obs_;
-  std::vector<msg::RobotState> robot_states_;
-  std::vector<msg::TargetState> target_states_;
   std::optional<detumble::GraspGeometry> grasp_;
   std::optional<detumble::BezierPath> path_;
 };

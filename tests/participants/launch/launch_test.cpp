@@ -75,6 +75,12 @@ TEST(LaunchSupervision, AFailingParticipantAbortsTheRunWithItsReason) {
                           "max_ee_pos_err_m", "max_ee_att_err", "final_target_rate_rad_s", "log",
                           "samples_logged", "samples_lost", "state_digest"})
     EXPECT_TRUE(j.contains(key)) << key;
+  // No logger, no log: the launcher measures the states from the log only, so it reports none
+  // (null, never a 0 that would read as a bound met).
+  for (const char* key : {"max_abs_ee_torque_nm", "latch_peak_ee_torque_nm", "max_base_rate_rad_s",
+                          "max_base_rate_settled_rad_s", "max_ee_pos_err_m", "max_ee_att_err",
+                          "final_target_rate_rad_s", "states_measured"})
+    EXPECT_TRUE(j[key].is_null()) << key << ": " << j[key].dump();
   // The others were stopped by the launcher, cleanly.
   EXPECT_EQ(j["exit_codes"]["detumbler"], 0);
   EXPECT_EQ(j["exit_codes"]["capture-planner"], 0);

@@ -111,6 +111,12 @@ inline void expectBounds(const Launched& l, const Bounds& b, double period, bool
     EXPECT_NEAR(f.torque[i], s["max_abs_ee_torque_nm"][i].get<double>(), 1e-9) << "axis " << i;
   }
   EXPECT_NEAR(f.base_rate_settled, s["max_base_rate_settled_rad_s"].get<double>(), 1e-12);
+  // The launcher judged every state step the log holds, once each (it reads them from the log).
+  long long logged_steps = 0;
+  for (const char* topic : {"grapple/robot_state", "grapple/target_state"})
+    logged_steps += std::atoll(sqlite(l.log, std::string("select count(distinct step) from samples where writer_id = "
+                                                         "'plant' and topic = '") + topic + "'").c_str());
+  EXPECT_EQ(s["states_measured"], logged_steps);
   EXPECT_EQ(s["samples_lost"], 0);
   EXPECT_EQ(sqliteCount(l.log, "grapple/capture_event"), 1);
   if (!lockstep) return;  // real time answers the newest state, not every step
