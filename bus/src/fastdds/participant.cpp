@@ -65,6 +65,13 @@ dds::DataWriterQos writerQos(const detail::QosSpec& spec) {
     q.publish_mode().flow_controller_name = kPacedFlowController;
   } else {
     q.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+    // Fast DDS restarts a reader proxy's NACK-suppression timer on every sample it sends; with
+    // the default duration 0 that wakes the event thread once per sample and reader, and its
+    // callback takes the writer's mutex while the next write wants it (docs/performance.md:
+    // ~25 % of the plant's publishing per step). With 10 ms the timer is still pending at the
+    // next step's write, so it neither wakes nor contends. Repair is unchanged in substance: a
+    // NACK for a sample sent less than 10 ms ago is answered at the next heartbeat (100 ms).
+    q.reliable_writer_qos().times.nackSupressionDuration = Duration_t(0, 10'000'000);
   }
   q.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
