@@ -1,4 +1,4 @@
-// grapple-analyze capture --scenario FILE [--task position|pose] [--gain RHO] [--rate-hz R]
+// grapple-analyze capture --scenario FILE [--task position|pose] [--baseline-task position|pose] [--gain RHO] [--rate-hz R]
 //   [--approach-velocity relative|inertial] [--json]
 // Runs the capture planner (planners/capture) on the scenario's initial state: the optimized
 // run (gain RHO, default the scenario's gain_rho) and the baseline (gain 0) on the same path.
@@ -24,6 +24,7 @@ constexpr double kDeg = 180.0 / M_PI;
 struct CaptureFlags {
   std::string scenario;
   std::string task;
+  std::string baseline_task;
   std::string approach = "relative";
   double gain = 0.0;
   double rate_hz = 0.0;
@@ -54,7 +55,9 @@ nlohmann::json runJson(const capture::RunResult& r) {
 void run(const CaptureFlags& f) {
   const scenario::Scenario s = scenario::loadScenario(f.scenario);
   capture::Problem p = capture::problemFromScenario(s);
-  if (!f.task.empty()) p.task = f.task == "pose" ? capture::TaskMode::kPose : capture::TaskMode::kPosition;
+  const auto taskOf = [](const std::string& t) { return t == "pose" ? capture::TaskMode::kPose : capture::TaskMode::kPosition; };
+  if (!f.task.empty()) p.task = taskOf(f.task);
+  if (!f.baseline_task.empty()) p.baseline_task = taskOf(f.baseline_task);
   if (f.gain_opt->count() > 0) {
     if (!(std::isfinite(f.gain) && f.gain >= 0.0)) throw std::invalid_argument(fmt::format("--gain must be >= 0, got {}", f.gain));
     p.gain_rho = f.gain;
@@ -76,8 +79,9 @@ void run(const CaptureFlags& f) {
     return;
   }
   fmt::print("scenario           {}\n", f.scenario);
-  fmt::print("task               {} ({} rows{}, redundancy {})\n", p.task == capture::TaskMode::kPose ? "pose" : "position",
-             r.task_rows, r.planar ? ", planar" : "", r.redundancy);
+  fmt::print("task               {} ({} rows{}, redundancy {}); baseline: {} task\n",
+             p.task == capture::TaskMode::kPose ? "pose" : "position", r.task_rows, r.planar ? ", planar" : "",
+             r.redundancy, p.baseline_task.value_or(p.task) == capture::TaskMode::kPose ? "pose" : "position");
   fmt::print("capture time       {:.6g} s, grasp point [{:.4f}, {:.4f}, {:.4f}] m\n", p.capture_time_s,
              r.grasp_pose_I.translation().x(), r.grasp_pose_I.translation().y(), r.grasp_pose_I.translation().z());
   for (const char* name : {"baseline", "optimized"}) {
@@ -106,6 +110,7 @@ nlohmann::json captureSummaryJson(const capture::Problem& p, const capture::Plan
       {"fmax_reduction", 1.0 - r.optimized.fmax_n / r.baseline.fmax_n},
       {"plan_time_s", plan_time_s},
       {"task", p.task == capture::TaskMode::kPose ? "pose" : "position"},
+      {"baseline_task", p.baseline_task.value_or(p.task) == capture::TaskMode::kPose ? "pose" : "position"},
       {"planar", r.planar},
       {"redundancy", r.redundancy},
       {"capture_time_s", p.capture_time_s},
@@ -119,6 +124,10 @@ void addCaptureCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("capture", "Plan the capture approach offline: optimized vs plain pseudo-inverse");
   cmd->add_option("--scenario", f->scenario, "Scenario YAML file")->required();
   cmd->add_option("--task", f->task, "position | pose (default: the scenario's)")->check(CLI::IsMember({"position", "pose"}));
+  cmd->add_option("--baseline-task", f->baseline_task,
+                  "task of the plain pseudo-inverse baseline: position | pose (default: the scenario's "
+                  "capture.baseline_task, else the task)")
+      ->check(CLI::IsMember({"position", "pose"}));
   f->gain_opt = cmd->add_option("--gain", f->gain, "Null-space gain rho [kg^-1 rad^2/s] (default: the scenario's gain_rho)");
   f->rate_opt = cmd->add_option("--rate-hz", f->rate_hz, "Integration rate [Hz] (default 100)")->check(CLI::PositiveNumber);
   cmd->add_option("--approach-velocity", f->approach,

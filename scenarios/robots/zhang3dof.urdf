@@ -1,10 +1,13 @@
 <?xml version="1.0"?>
 <!-- Zhang, Aerospace 9(2):69, 2022, Section 5.1 (capture.md §5). Planar: all joint axes z.
-     Base link frame at the base CoM; joint 1 at 0.6 m along base x; links are uniform rods
-     along their local x (lengths 1.4, 1.6, 0.5 m), CoM at mid-length, inertia about the CoM.
-     Joint angles are relative. Link 3 Ixx: the paper prints 0.00 (two decimals); 0.001 is used
-     so the inertia is positive definite (never excited: motion stays in the x-y plane).
-     Limits +-180 deg (the paper states none). No effort limits (effort 0 = none). -->
+     Base link frame at the base CoM; joint 1 at 0.6 m along base x; links are uniform solid
+     cylinders of radius 0.05 m along their local x (lengths 1.4, 1.6, 0.5 m), CoM at
+     mid-length, inertia about the CoM: I_axial = m r^2 / 2, I_perp = m (3 r^2 + L^2) / 12.
+     The paper's Table 2 prints these rounded (0.01/0.82/0.82, 0.01/1.28/1.28, 0.00/0.09/0.09;
+     link 3's 0.0858 printed 0.09): the exact cylinder values are what it computed with (with
+     them all of Table 3 matches within 0.15 %; with the printed ones rows are 0.3-2 % high).
+     Joint angles are relative. Limits +-180 deg (the paper states none). No effort limits
+     (effort 0 = none). -->
 <robot name="zhang3dof">
   <link name="base">
     <inertial>
@@ -24,7 +27,7 @@
     <inertial>
       <origin xyz="0.7 0 0" rpy="0 0 0"/>
       <mass value="5"/>
-      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.82" iyz="0" izz="0.82"/>
+      <inertia ixx="0.00625" ixy="0" ixz="0" iyy="0.8197916667" iyz="0" izz="0.8197916667"/>
     </inertial>
   </link>
   <joint name="joint2" type="revolute">
@@ -38,7 +41,7 @@
     <inertial>
       <origin xyz="0.8 0 0" rpy="0 0 0"/>
       <mass value="6"/>
-      <inertia ixx="0.01" ixy="0" ixz="0" iyy="1.28" iyz="0" izz="1.28"/>
+      <inertia ixx="0.0075" ixy="0" ixz="0" iyy="1.28375" iyz="0" izz="1.28375"/>
     </inertial>
   </link>
   <joint name="joint3" type="revolute">
@@ -52,7 +55,7 @@
     <inertial>
       <origin xyz="0.25 0 0" rpy="0 0 0"/>
       <mass value="4"/>
-      <inertia ixx="0.001" ixy="0" ixz="0" iyy="0.09" iyz="0" izz="0.09"/>
+      <inertia ixx="0.005" ixy="0" ixz="0" iyy="0.08583333333" iyz="0" izz="0.08583333333"/>
     </inertial>
   </link>
   <joint name="ee_joint" type="fixed">

@@ -28,6 +28,8 @@ Problem problemFromScenario(const scenario::Scenario& s) {
   p.contact_law = s.contact.law;
   p.capture_time_s = s.capture.duration_s;
   p.task = s.capture.task == scenario::TaskKind::kPose ? TaskMode::kPose : TaskMode::kPosition;
+  if (s.capture.baseline_task)
+    p.baseline_task = *s.capture.baseline_task == scenario::TaskKind::kPose ? TaskMode::kPose : TaskMode::kPosition;
   p.gain_rho = s.capture.optimize ? s.capture.gain_rho : 0.0;
   p.approach_speed_m_s = s.capture.approach_speed_m_s;
   p.sample_rate_hz = s.capture.sample_rate_hz;

@@ -599,7 +599,14 @@ PlanResult Planner::plan(const Problem& p) {
     r.approach_start_time_s = r.path->t1();
   }
   r.optimized = runWith(p, su, p.gain_rho, false, *model_, *ws_, options_);
-  r.baseline = runWith(p, su, 0.0, false, *model_, *ws_, options_);
+  if (p.baseline_task && *p.baseline_task != p.task) {
+    Problem b = p;  // the same path; only the task rows (and so the setup) differ
+    b.task = *p.baseline_task;
+    b.baseline_task.reset();
+    r.baseline = runWith(b, makeSetup(b, options_, ws_->data), 0.0, false, *model_, *ws_, options_);
+  } else {
+    r.baseline = runWith(p, su, 0.0, false, *model_, *ws_, options_);
+  }
   r.status = r.optimized.status;
   r.message = r.optimized.message;
   return r;

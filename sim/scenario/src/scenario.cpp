@@ -268,14 +268,15 @@ Contact readContact(MapReader m) {
 Capture readCapture(MapReader m) {
   Capture c;
   c.duration_s = m.number("duration_s", c.duration_s, detail::positive());
-  const std::string task = m.string("task", "position");
-  if (task == "position") {
-    c.task = TaskKind::kPosition;
-  } else if (task == "pose") {
-    c.task = TaskKind::kPose;
-  } else {
-    fail(m.file(), m.markOf("task"), m.path("task"), "must be position or pose", m.node("task"));
-  }
+  const auto readTask = [&](const char* key, TaskKind fallback) {
+    if (!m.has(key)) return fallback;
+    const std::string task = m.string(key, "");
+    if (task == "position") return TaskKind::kPosition;
+    if (task == "pose") return TaskKind::kPose;
+    fail(m.file(), m.markOf(key), m.path(key), "must be position or pose", m.node(key));
+  };
+  c.task = readTask("task", TaskKind::kPosition);
+  if (m.has("baseline_task")) c.baseline_task = readTask("baseline_task", c.task);
   c.optimize = m.boolean("optimize", c.optimize);
   const std::string base = m.string("base", "free");
   if (base == "free") {

@@ -85,3 +85,30 @@ TEST(MissionZhang3dof, CapturedAndTheOptimizationLowersThePeakForceAsInTable4) {
   EXPECT_LE(opt, 0.45 * base);
 }
 
+// Zhang's Table 7 flown by the five participants (capture.md §6, the reconstructed 7-DOF robot):
+// each case touches when and as fast as planned, its peak force within 10 % of the plan's
+// prediction, and the position task lowers the measured peak force against the pose-task
+// pseudo-inverse as the paper's does (67.0 %); the pose task a few per cent (4.8 %). Capture only
+// (no detumble section): the missions end at the latch.
+TEST(MissionZhang7dof, Table7CasesCapturedAsPlanned) {
+  std::map<std::string, nlohmann::json> s;
+  for (const char* sc : {"zhang7dof", "zhang7dof-pose", "zhang7dof-baseline"}) {
+    const Launched l = launch(sc, sc, "--dds cyclonedds");
+    std::printf("[grapple-launch %s] %s\n", sc, l.summary.dump().c_str());
+    ASSERT_EQ(l.rc, 0) << l.summary.dump() << "\n" << l.err;
+    EXPECT_EQ(l.summary["outcome"], "CAPTURED");
+    expectContactAsPlanned(l.summary, 0.01);
+    EXPECT_NEAR(l.summary["capture_time_s"].get<double>(), 157.0, 0.01);  // no early touch on the way
+    EXPECT_EQ(l.summary["samples_lost"], 0);
+    s[sc] = l.summary;
+    std::remove(l.log.c_str());
+  }
+  const double base = s["zhang7dof-baseline"]["measured_fmax_n"].get<double>();
+  const double position = s["zhang7dof"]["measured_fmax_n"].get<double>();
+  const double pose = s["zhang7dof-pose"]["measured_fmax_n"].get<double>();
+  std::printf("peak force: baseline %.1f N, pose %.1f N (%.1f %% lower, paper 4.8 %%), position %.1f N (%.1f %% lower, "
+              "paper 67.0 %%)\n", base, pose, 100.0 * (1.0 - pose / base), position, 100.0 * (1.0 - position / base));
+  EXPECT_LE(position, 0.40 * base);
+  EXPECT_NEAR(1.0 - pose / base, 0.048, 0.03);
+}
+

@@ -43,6 +43,66 @@ TEST(AnalyzeCapture, Zhang3dofJson) {
               1.0 - j["optimized"]["iem_kg"].get<double>() / j["baseline"]["iem_kg"].get<double>(), 1e-12);
 }
 
+// Zhang's Table 7 (capture.md §6) on the reconstructed 7-DOF robot: the 157 s straight line from
+// [0, 90, 90, -90, 90, 90, 0] deg, the plain pseudo-inverse of the pose task as the baseline of
+// both tasks. Paper: baseline [-0.81, 90.80, 68.96, -47.37, 67.83, 91.01, -0.92] deg, 17.24 kg,
+// 3.55 kN; pose task 15.88 kg (-7.89 %), 3.38 kN; position task 2.70 kg (-84.34 %), 1.17 kN
+// (-67.04 %). The target's position is ours (scenarios/zhang7dof.yaml says why).
+TEST(AnalyzeCapture, ReproducesZhangTable7OnTheReconstructed7Dof) {
+  const auto run = [](const std::string& scenario) {
+    const CliRun r = analyze("capture --scenario " + kScenarios + scenario + ".yaml --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const nlohmann::json position = run("zhang7dof"), pose = run("zhang7dof-pose"), baseline = run("zhang7dof-baseline");
+  const double paper_baseline[7] = {-0.81, 90.80, 68.96, -47.37, 67.83, 91.01, -0.92};
+  const double paper_position[7] = {43.84, 127.47, 69.31, -22.02, 121.81, 86.01, 0.0};
+  for (const nlohmann::json* j : {&position, &pose, &baseline}) {
+    EXPECT_EQ((*j)["baseline_task"], "pose");
+    const nlohmann::json& b = (*j)["baseline"];
+    EXPECT_EQ(b["status"], "ok");
+    EXPECT_LT(b["final_ee_error_m"].get<double>(), 1e-4);
+    for (int i = 0; i < 7; ++i)
+      EXPECT_NEAR(b["final_joints_deg"][i].get<double>(), paper_baseline[i], 2.0) << "baseline joint " << i + 1;
+    EXPECT_NEAR(b["iem_kg"].get<double>(), 17.24, 0.03 * 17.24);
+    EXPECT_NEAR(b["fmax_n"].get<double>(), 3550.0, 0.03 * 3550.0);
+  }
+  // The same baseline in all three (the same path, the same pose task, gain 0).
+  EXPECT_DOUBLE_EQ(position["baseline"]["iem_kg"].get<double>(), baseline["baseline"]["iem_kg"].get<double>());
+  EXPECT_DOUBLE_EQ(pose["baseline"]["iem_kg"].get<double>(), baseline["baseline"]["iem_kg"].get<double>());
+  EXPECT_EQ(position["task"], "position");
+  EXPECT_EQ(position["redundancy"], 4);
+  EXPECT_EQ(pose["redundancy"], 1);
+  EXPECT_GE(position["iem_reduction"].get<double>(), 0.80);   // paper 84.34 %
+  EXPECT_GE(position["fmax_reduction"].get<double>(), 0.60);  // paper 67.04 %
+  EXPECT_NEAR(position["optimized"]["iem_kg"].get<double>(), 2.70, 0.03 * 2.70);
+  for (int i = 0; i < 7; ++i)
+    EXPECT_NEAR(position["optimized"]["final_joints_deg"][i].get<double>(), paper_position[i], 6.0)
+        << "position task joint " << i + 1;
+  EXPECT_NEAR(pose["iem_reduction"].get<double>(), 0.0789, 0.03);  // within 3 points of the paper
+  EXPECT_NEAR(pose["fmax_reduction"].get<double>(), 0.0479, 0.03);
+  EXPECT_LT(pose["optimized"]["final_ee_angle_error_deg"].get<double>(), 1e-3);
+  std::printf("Table 7: baseline %.3f kg %.0f N; pose %.3f kg (%.2f %%); position %.3f kg (%.2f %%), %.0f N (%.2f %%)\n",
+              baseline["baseline"]["iem_kg"].get<double>(), baseline["baseline"]["fmax_n"].get<double>(),
+              pose["optimized"]["iem_kg"].get<double>(), 100 * pose["iem_reduction"].get<double>(),
+              position["optimized"]["iem_kg"].get<double>(), 100 * position["iem_reduction"].get<double>(),
+              position["optimized"]["fmax_n"].get<double>(), 100 * position["fmax_reduction"].get<double>());
+}
+
+TEST(AnalyzeCapture, BaselineTaskFlagAndKey) {
+  // --baseline-task overrides the scenario's capture.baseline_task; without either the
+  // baseline runs the capture task itself.
+  const CliRun r = analyze("capture --scenario " + kScenarios + "zhang7dof.yaml --baseline-task position --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["baseline_task"], "position");
+  EXPECT_LT(j["iem_reduction"].get<double>(), 0.80);  // against the position-task pseudo-inverse
+  const CliRun z = analyze("capture --scenario " + kScenarios + "zhang3dof.yaml --json");
+  ASSERT_EQ(z.exit_code, 0) << z.err;
+  EXPECT_EQ(nlohmann::json::parse(z.out)["baseline_task"], "position");
+  EXPECT_NE(analyze("capture --scenario " + kScenarios + "zhang7dof.yaml --baseline-task sideways").exit_code, 0);
+}
+
 TEST(AnalyzeCapture, GainZeroGivesNoReduction) {
   const CliRun r = analyze("capture --scenario " + kScenarios + "zhang3dof.yaml --gain 0 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

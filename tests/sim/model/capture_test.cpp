@@ -22,12 +22,13 @@ double zhangIem(const Model& m, Data& d, const Eigen::Vector3d& deg) {
 TEST(Capture, Zhang3DofIemMatchesPaperTable3) {
   const Model m = loadUrdf(robotPath("zhang3dof.urdf"));
   Data d(m);
-  // Paper Table 3 rows (capture.md §5); tolerance 2.5 % (table rounding, reconstructed geometry).
+  // Paper Table 3 rows (capture.md §5); tolerance 0.3 % (the links are the solid cylinders the
+  // paper computed with, its Table 2 prints them rounded; the table itself has 4 digits).
   const double a = zhangIem(m, d, {36, 30, -4}), b = zhangIem(m, d, {0, 90, -90}), c = zhangIem(m, d, {46, -45, 0});
   std::printf("Zhang M_ie: [36,30,-4] %.4f kg (paper 1.555), [0,90,-90] %.4f (5.817), [46,-45,0] %.4f (13.74)\n", a, b, c);
-  EXPECT_NEAR(a, 1.555, 0.025 * 1.555);
-  EXPECT_NEAR(b, 5.817, 0.025 * 5.817);
-  EXPECT_NEAR(c, 13.74, 0.025 * 13.74);
+  EXPECT_NEAR(a, 1.555, 0.003 * 1.555);
+  EXPECT_NEAR(b, 5.817, 0.003 * 5.817);
+  EXPECT_NEAR(c, 13.74, 0.003 * 13.74);
 }
 
 // Impulse P = M_ie (1 + c_r) v_rel_n u_n on the robot at the contact point (dphi_dot = H^-1 J_v^T P)

@@ -52,12 +52,41 @@ TEST(AnalyzeIem, ReproducesZhangTable3) {
     std::printf("[%s] IEM %.4f kg (paper %.4g, %+.2f %%)  F' %.1f N (paper %.0f, %+.2f %%)  F %.1f N (paper %.0f, %+.2f %%)\n",
                 row.joints, iem, row.iem_kg, 100 * (iem / row.iem_kg - 1), fc, row.f_closed_n,
                 100 * (fc / row.f_closed_n - 1), fx, row.f_numerical_n, 100 * (fx / row.f_numerical_n - 1));
-    EXPECT_NEAR(iem, row.iem_kg, 0.025 * row.iem_kg);
-    EXPECT_NEAR(fc, row.f_closed_n, 0.035 * row.f_closed_n);
-    EXPECT_NEAR(fx, row.f_numerical_n, 0.035 * row.f_numerical_n);
+    // 0.3 %: the cylinder link inertias the paper computed with (robots/zhang3dof.urdf); the
+    // model's exact peak against the paper's full-system integration within 1 %.
+    EXPECT_NEAR(iem, row.iem_kg, 0.003 * row.iem_kg);
+    EXPECT_NEAR(fc, row.f_closed_n, 0.003 * row.f_closed_n);
+    EXPECT_NEAR(fx, row.f_numerical_n, 0.01 * row.f_numerical_n);
     // IEM <= m_e: the free target only lowers the mass the arm feels (eq. 14).
     EXPECT_LT(iem, static_cast<double>(j["m_e_kg"]));
   }
+}
+
+// The paper's Table 6 (capture.md §6): ten random configurations of the 7-DOF robot, whose layout
+// is OUR RECONSTRUCTION (robots/zhang7dof.urdf; it fits these IEMs within 1.4 %). The target
+// tumbles about all three axes, so v0 = 0.2 m/s + the contact point's own normal speed.
+TEST(AnalyzeIem, ReproducesZhangTable6OnTheReconstructed7Dof) {
+  const std::string zhang7 = std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/zhang7dof.yaml";
+  const Row rows[] = {{"0,29,54,10,-10,120,32", 4.875, 1664, 1659},   {"10,-2,160,0,33,-5,80", 7.876, 2218, 2213},
+                      {"55,-22,45,11,36,-10,160", 2.848, 1205, 1202}, {"-10,30,60,-45,0,22,4", 3.061, 1258, 1255},
+                      {"23,33,-64,145,34,88,60", 3.167, 1284, 1281},  {"74,-20,2,19,112,75,-10", 5.003, 1690, 1686},
+                      {"5,100,26,-69,20,108,-66", 2.513, 1118, 1115}, {"100,23,126,-6,34,34,-1", 1.658, 871, 869},
+                      {"1,110,-90,90,14,150,45", 2.677, 1161, 1158},  {"-36,88,46,123,-110,15,0", 1.495, 819, 817}};
+  double rms = 0.0;
+  for (const Row& row : rows) {
+    SCOPED_TRACE(row.joints);
+    const auto r = analyze("iem --scenario " + zhang7 + " --joints-deg=" + row.joints + " --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    const double iem = j["iem_kg"], fc = j["fmax_closed_form_n"];
+    std::printf("[%s] IEM %.4f kg (paper %.4g, %+.2f %%)  F' %.1f N (paper %.0f, %+.2f %%)\n", row.joints, iem,
+                row.iem_kg, 100 * (iem / row.iem_kg - 1), fc, row.f_closed_n, 100 * (fc / row.f_closed_n - 1));
+    EXPECT_NEAR(iem, row.iem_kg, 0.015 * row.iem_kg);
+    EXPECT_NEAR(fc, row.f_closed_n, 0.015 * row.f_closed_n);
+    EXPECT_NEAR(static_cast<double>(j["v0_m_s"]), 0.2061, 5e-5);  // capture.md §6
+    rms += std::pow(iem / row.iem_kg - 1, 2) / 10.0;
+  }
+  EXPECT_LT(std::sqrt(rms), 0.009) << "capture.md §6: rms 0.8 %";
 }
 
 TEST(AnalyzeIem, ApproachVelocityIncludesTargetSpin) {

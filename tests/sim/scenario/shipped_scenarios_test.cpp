@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "grapple/model/model.hpp"
 #include "grapple/scenario/scenario.hpp"
 
 namespace grapple::scenario {
@@ -87,6 +88,62 @@ const WangCase kWang[] = {
      {0.9620, 0.0647, 0.2624, 0.0393}, {2.000e-3, -0.033e-3, 5.234e-3}, {-0.1124, -0.6708, 0.3707},
      {-0.0786, -0.0270, 0.0325}},
 };
+
+// The reconstructed 7-DOF layout (capture.md §6) as loaded from robots/zhang7dof.urdf: at zero
+// joint angles every joint origin and axis in the base frame as the table gives them, the link
+// CoMs mid-segment (link 7: 0.3 m from its joint), masses and cylinder inertias, and the
+// end-effector point at (2.4, 0.4, 0) m.
+TEST(ShippedScenarios, Zhang7dofUrdfIsTheReconstructedLayout) {
+  for (const char* name : {"zhang7dof", "zhang7dof-pose", "zhang7dof-baseline"}) {
+    SCOPED_TRACE(name);
+    const Scenario s = loadScenario(scenarioPath(name));
+    const model::Model& m = *s.robot.model;
+    ASSERT_EQ(m.nj(), 7);
+    model::Data d(m);
+    model::State st = m.zeroState();
+    model::forwardKinematics(m, d, st);
+    const Eigen::Vector3d origin[7] = {{0, -0.6, 0}, {0.2, -0.6, 0}, {0.2, -0.4, 0}, {1.2, -0.4, 0},
+                                       {2.2, -0.4, 0}, {2.2, -0.2, 0}, {2.4, -0.2, 0}};
+    const Eigen::Vector3d axis[7] = {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                     Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX(),
+                                     Eigen::Vector3d::UnitY()};
+    const Eigen::Vector3d com[7] = {{0.1, -0.6, 0}, {0.2, -0.5, 0}, {0.7, -0.4, 0}, {1.7, -0.4, 0},
+                                    {2.2, -0.3, 0}, {2.3, -0.2, 0}, {2.4, 0.1, 0}};
+    const double mass[7] = {5, 5, 10, 10, 5, 5, 8};
+    const double length[7] = {0.2, 0.2, 1.0, 1.0, 0.2, 0.2, 0.2};  // link 7's inertia: L = 0.2 m
+    for (int j = 0; j < 7; ++j) {
+      SCOPED_TRACE("joint " + std::to_string(j + 1));
+      const int b = j + 1;
+      EXPECT_LT((d.p_I[b] - origin[j]).norm(), 1e-12);
+      EXPECT_LT((d.R_I[b] * m.body(b).axis_B - axis[j]).norm(), 1e-12);
+      EXPECT_LT((d.c_I[b] - com[j]).norm(), 1e-12);
+      const model::Inertia& in = m.body(b).inertia;
+      EXPECT_DOUBLE_EQ(in.mass_kg, mass[j]);
+      const double r = 0.05, axial = mass[j] * r * r / 2, perp = mass[j] * (3 * r * r + length[j] * length[j]) / 12;
+      const Eigen::Vector3d diag = in.I_c_kgm2.diagonal();
+      EXPECT_NEAR(diag.minCoeff(), axial, 1e-9);
+      EXPECT_NEAR(diag.maxCoeff(), perp, 1e-9);
+    }
+    const Eigen::Isometry3d ee = model::pointPose(m, d, s.robot.endEffector());
+    EXPECT_LT((ee.translation() - Eigen::Vector3d(2.4, 0.4, 0)).norm(), 1e-12);
+    EXPECT_DOUBLE_EQ(m.body(0).inertia.mass_kg, 1000.0);
+    EXPECT_EQ(m.body(0).inertia.I_c_kgm2, Eigen::Matrix3d(500.0 * Eigen::Matrix3d::Identity()));
+    EXPECT_DOUBLE_EQ(s.target.truth.mass_kg, 200.0);
+    // The target's position is ours (the scenario says why): its grasp point at the capture time
+    // (a spherical inertia: the rate is constant) is where the paper's Table 7 baseline final
+    // configuration puts the end-effector at the start base pose, within 2 mm.
+    model::State paper = m.zeroState();
+    paper.theta_rad = Eigen::Matrix<double, 7, 1>(-0.81, 90.80, 68.96, -47.37, 67.83, 91.01, -0.92) * M_PI / 180.0;
+    model::forwardKinematics(m, d, paper);
+    const Eigen::Vector3d w = s.target.w_T_I_rad_s;
+    const Eigen::Quaterniond q_tc = Eigen::Quaterniond(Eigen::AngleAxisd(w.norm() * s.capture.duration_s, w.normalized())) * s.target.q_IT;
+    const Eigen::Vector3d grasp_tc = s.target.p_T_I_m + q_tc * s.target.p_TG_T_m;
+    EXPECT_LT((grasp_tc - model::pointPose(m, d, s.robot.endEffector()).translation()).norm(), 2e-3);
+    EXPECT_LT((s.target.w_T_I_rad_s - Eigen::Vector3d(1, -0.5, 2) * M_PI / 180.0).norm(), 1e-15);
+    EXPECT_EQ(s.target.p_TG_T_m, Eigen::Vector3d(-0.25, 0.15, 0.1));
+    EXPECT_DOUBLE_EQ(s.capture.duration_s, 157.0);
+  }
+}
 
 TEST(ShippedScenarios, Wang7dofMatchesDetumbleSpec) {
   for (const WangCase& c : kWang) {

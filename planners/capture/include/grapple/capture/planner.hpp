@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,10 @@ struct Problem {
   contact::ContactLaw contact_law;
   double capture_time_s = 0.0;           // absolute time of first touch (> start_time_s)
   TaskMode task = TaskMode::kPosition;
+  // The baseline run (gain 0, same path) with this task instead of `task` (empty: `task`): an
+  // optimized position task measured against the pose-task pseudo-inverse, as in Zhang's
+  // Table 7.
+  std::optional<TaskMode> baseline_task;
   TaskRows rows = TaskRows::kAuto;
   double gain_rho = 0.03;                // [kg^-1 rad^2/s]; 0: plain pseudo-inverse
   double approach_speed_m_s = 0.2;       // relative normal speed at first touch

@@ -88,6 +88,10 @@ enum class TaskKind { kPosition, kPose };
 struct Capture {
   double duration_s = 60.0;
   TaskKind task = TaskKind::kPosition;
+  // The task of the plain pseudo-inverse run the optimization is measured against (its IEM
+  // and force are the plan's baseline). Empty (not in the file): `task`. Zhang's Table 7
+  // measures both of its tasks against the pose-task pseudo-inverse (capture.md §6).
+  std::optional<TaskKind> baseline_task;
   bool optimize = true;          // null-space IEM descent on/off (eq. 28-31)
   // capture.base: "free" (the paper's free-floating approach) or "hold_attitude" (the base's
   // attitude actuators hold it during the approach; translation free). Planner and controller.
