@@ -71,13 +71,19 @@ print("%.6g" % statistics.median(v))' "$1"
 scenario="$repo/scenarios/wang7dof-20.yaml"
 printf '%-10s %-8s %10s %8s %10s %10s %10s %10s %10s %12s %18s\n' pairing outcome steps/s RTF period_us \
   plant_us ctl_us publish_us transport_us "transport/dp" digest
-for pairing in "cyclone:--dds cyclonedds" "fastdds:--dds fastdds" "mixed:--dds cyclonedds --dds-of plant=fastdds,logger=fastdds"; do
-  name="${pairing%%:*}"; flags="${pairing#*:}"
-  : > "$work/$name.lines"
-  for ((r = 0; r < runs; ++r)); do
+pairings=("cyclone:--dds cyclonedds" "fastdds:--dds fastdds" "mixed:--dds cyclonedds --dds-of plant=fastdds,logger=fastdds")
+# Rounds interleave the pairings (cyclone, fastdds, mixed, cyclone, ...): the load of a shared
+# machine drifts over minutes, and consecutive runs of one pairing would carry that drift.
+for pairing in "${pairings[@]}"; do : > "$work/${pairing%%:*}.lines"; done
+for ((r = 0; r < runs; ++r)); do
+  for pairing in "${pairings[@]}"; do
+    name="${pairing%%:*}"; flags="${pairing#*:}"
     # shellcheck disable=SC2086
     mission "$scenario" "$name-$r" $flags >> "$work/$name.lines"
   done
+done
+for pairing in "${pairings[@]}"; do
+  name="${pairing%%:*}"
   last="$(tail -n 1 "$work/$name.lines")"
   outcome="$(python3 -c 'import json,sys; print(json.loads(sys.argv[1])["outcome"])' "$last")"
   digest="$(python3 -c 'import json,sys; print(json.loads(sys.argv[1])["digest"])' "$last")"
