@@ -4,7 +4,8 @@
 # pseudo-inverse of the pose task (Table 7's baseline for both tasks). From the paper: robot
 # lengths and masses, target mass, inertia, pose, rates and contact point, contact law, approach speed, initial configuration,
 # task time. OURS: the robot's layout (reconstructed), the target's position (below), its
-# shape, the grasp orientation, the gain, rates and sim settings. Schema: docs/scenarios.md.
+# shape, the grasp orientation, the gain, the estimate offset, the detumble phase, rates and
+# sim settings. Schema: docs/scenarios.md.
 name: zhang7dof-baseline
 description: 7-DOF capture of a tumbling 200 kg target, plain pseudo-inverse of the pose task (capture.md §6)
 
@@ -45,7 +46,9 @@ target:
     quaternion_wxyz: [0, 0.7071067811865476, 0.7071067811865476, 0]
 
 estimate:
-  offset: 0.0                         # the paper's capture study uses the true target
+  offset: 0.2                         # ours (the paper's capture study knows the target; Wang's
+                                      # first case): the planners and the controller see 240 kg,
+                                      # 120 E. grapple-analyze capture --true-target plans as the paper
 
 contact:
   model: herbert-mcwhannell
@@ -65,10 +68,27 @@ capture:
   plan_rate_hz: 1
   sample_rate_hz: 2                   # ours: a slow 157 s approach
 
+# Wang's detumbling on Zhang's robot and target (neither paper has this chain): all OURS.
+detumble:
+  torque_limit_nm: [2.0, 2.0, 2.0]    # ours: |L| = 100 kg m^2 x 0.04 rad/s = 4 N m s to remove
+  bezier_degree: 4
+  w1: 1.0
+  w2: 1.0
+  search_box:                         # ours: +-0.2 rad about the attitude at the latch
+    final_euler_min_rad: [-0.2, -0.2, -0.2]
+    final_euler_max_rad: [0.2, 0.2, 0.2]
+    duration_min_s: 0.1
+    duration_max_s: 60
+  pso: {particles: 10, iterations: 100, c1: 1.496, c2: 1.496, w_max: 0.7298, w_min: 0.4, seed: 1}
+  stop_rate_rad_s: 1.0e-3
+  hold_time_s: 2.0
+
 control:
   rate_hz: 100
+  base: {kd_per_s: 6, kp_per_s2: 10}  # ours (Wang: 4 / 5): the base settles below 1e-3 rad/s 0.5 s after the latch of a 10x heavier target
+  ee: {kd_per_s: 4, kp_per_s2: 5}     # Wang's
 
 sim:
   dt_s: 0.001
-  end_time_s: 170
+  end_time_s: 200
   watchdog_s: 0.5

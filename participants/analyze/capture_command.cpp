@@ -1,4 +1,5 @@
-// grapple-analyze capture --scenario FILE [--task position|pose] [--baseline-task position|pose] [--gain RHO] [--rate-hz R]
+// grapple-analyze capture --scenario FILE [--task position|pose] [--baseline-task position|pose] [--true-target]
+//   [--gain RHO] [--rate-hz R]
 //   [--approach-velocity relative|inertial] [--json]
 // Runs the capture planner (planners/capture) on the scenario's initial state: the optimized
 // run (gain RHO, default the scenario's gain_rho) and the baseline (gain 0) on the same path.
@@ -31,6 +32,7 @@ struct CaptureFlags {
   CLI::Option* gain_opt = nullptr;
   CLI::Option* rate_opt = nullptr;
   bool json = false;
+  bool true_target = false;
 };
 
 nlohmann::json runJson(const capture::RunResult& r) {
@@ -58,6 +60,10 @@ void run(const CaptureFlags& f) {
   const auto taskOf = [](const std::string& t) { return t == "pose" ? capture::TaskMode::kPose : capture::TaskMode::kPosition; };
   if (!f.task.empty()) p.task = taskOf(f.task);
   if (!f.baseline_task.empty()) p.baseline_task = taskOf(f.baseline_task);
+  if (f.true_target) {  // the paper's capture studies know the target; the planner sees the estimate
+    p.target_model.mass_kg = s.target.truth.mass_kg;
+    p.target_model.I_T_kgm2 = s.target.truth.I_kgm2;
+  }
   if (f.gain_opt->count() > 0) {
     if (!(std::isfinite(f.gain) && f.gain >= 0.0)) throw std::invalid_argument(fmt::format("--gain must be >= 0, got {}", f.gain));
     p.gain_rho = f.gain;
@@ -111,6 +117,7 @@ nlohmann::json captureSummaryJson(const capture::Problem& p, const capture::Plan
       {"plan_time_s", plan_time_s},
       {"task", p.task == capture::TaskMode::kPose ? "pose" : "position"},
       {"baseline_task", p.baseline_task.value_or(p.task) == capture::TaskMode::kPose ? "pose" : "position"},
+      {"target_mass_kg", p.target_model.mass_kg},
       {"planar", r.planar},
       {"redundancy", r.redundancy},
       {"capture_time_s", p.capture_time_s},
@@ -134,6 +141,9 @@ void addCaptureCommand(CLI::App& app) {
                   "relative: touch moving with the grasp point + approach speed (v0 = speed, default); "
                   "inertial: approach speed along u_n in I (capture.md §5: v0 = speed - u_n . v_tp)")
       ->check(CLI::IsMember({"relative", "inertial"}));
+  cmd->add_flag("--true-target", f->true_target,
+                "Plan with the target's true mass properties instead of the estimate (estimate.offset), as the "
+                "papers' capture studies do");
   cmd->add_flag("--json", f->json, "Print one JSON object");
   cmd->callback([f] { run(*f); });
 }

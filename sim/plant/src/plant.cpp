@@ -110,7 +110,14 @@ Plant::Plant(const scenario::Scenario& s, const PlantOptions& o)
 
   Bt& b = *bt_;
   bullet::configureWorldForOrbit(b.world);
-  b.world.getSolverInfo().m_numIterations = 30;
+  // The constraints (joint limits, the latch) are solved by Gauss-Seidel sweeps until the
+  // squared impulse change of a sweep is below 1e-20 (N s)^2, at most 1000 sweeps. A fixed 30
+  // sweeps do not converge across a latch of a heavy target on a light tool link (Zhang's 200 kg
+  // on an 8 kg link: joint response to a torque 3 % off the rigid pair's, and the 100 Hz
+  // coordination control went unstable on it); converged, it is the rigid pair's to 1e-7
+  // (tests/sim/plant/plant_test.cpp). Bullet's MLCP solver (Dantzig) was 1.6 % off there.
+  b.world.getSolverInfo().m_numIterations = 1000;
+  b.world.getSolverInfo().m_leastSquaresResidualThreshold = 1e-20;
   b.mb = bullet::buildMultiBody(m);
   b.world.addMultiBody(b.mb.get());
   // Colliders that collide with nothing (filter group and mask 0): Bullet solves multibody

@@ -85,21 +85,24 @@ TEST(MissionZhang3dof, CapturedAndTheOptimizationLowersThePeakForceAsInTable4) {
   EXPECT_LE(opt, 0.45 * base);
 }
 
-// Zhang's Table 7 flown by the five participants (capture.md §6, the reconstructed 7-DOF robot):
-// each case touches when and as fast as planned, its peak force within 10 % of the plan's
-// prediction, and the position task lowers the measured peak force against the pose-task
-// pseudo-inverse as the paper's does (67.0 %); the pose task a few per cent (4.8 %). Capture only
-// (no detumble section): the missions end at the latch.
-TEST(MissionZhang7dof, Table7CasesCapturedAsPlanned) {
+// Both papers on Zhang's robot (issue 16): each Table 7 case flown by the five participants
+// (capture.md §6, the reconstructed 7-DOF robot), then Wang's detumbling of the 200 kg target
+// (torque limit 2 N m per axis and 20 % estimate offset, ours). Each touches at 157 s as fast
+// as planned, its peak force within 10 % of the plan's prediction, and the position task lowers
+// the measured peak force against the pose-task pseudo-inverse as the paper's does (67.0 %), the
+// pose task a few per cent (4.8 %); each ends STABILIZED within the torque limit, the base
+// settled below 1e-3 rad/s, the tracking bounds of the Wang missions, and the log agrees. The
+// position case also on mixed vendors, with the same digest.
+TEST(MissionZhang7dof, Table7CasesCapturedAsPlannedThenDetumbled) {
   std::map<std::string, nlohmann::json> s;
+  Bounds b;
+  b.torque_nm = 2.0 * 1.05;  // the scenarios' limit + the controller's stated margin
   for (const char* sc : {"zhang7dof", "zhang7dof-pose", "zhang7dof-baseline"}) {
     const Launched l = launch(sc, sc, "--dds cyclonedds");
     std::printf("[grapple-launch %s] %s\n", sc, l.summary.dump().c_str());
     ASSERT_EQ(l.rc, 0) << l.summary.dump() << "\n" << l.err;
-    EXPECT_EQ(l.summary["outcome"], "CAPTURED");
-    expectContactAsPlanned(l.summary, 0.01);
+    expectBounds(l, b, 0.01);
     EXPECT_NEAR(l.summary["capture_time_s"].get<double>(), 157.0, 0.01);  // no early touch on the way
-    EXPECT_EQ(l.summary["samples_lost"], 0);
     s[sc] = l.summary;
     std::remove(l.log.c_str());
   }
@@ -110,5 +113,10 @@ TEST(MissionZhang7dof, Table7CasesCapturedAsPlanned) {
               "paper 67.0 %%)\n", base, pose, 100.0 * (1.0 - pose / base), position, 100.0 * (1.0 - position / base));
   EXPECT_LE(position, 0.40 * base);
   EXPECT_NEAR(1.0 - pose / base, 0.048, 0.03);
+  const Launched mixed = launch("zhang7dof", "zhang7dof-mixed", "--dds cyclonedds --dds-of plant=fastdds,logger=fastdds");
+  ASSERT_EQ(mixed.rc, 0) << mixed.summary.dump() << "\n" << mixed.err;
+  expectBounds(mixed, b, 0.01);
+  EXPECT_EQ(mixed.summary["state_digest"], s["zhang7dof"]["state_digest"]) << "the vendors change nothing";
+  std::remove(mixed.log.c_str());
 }
 

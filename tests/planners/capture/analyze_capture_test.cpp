@@ -50,7 +50,9 @@ TEST(AnalyzeCapture, Zhang3dofJson) {
 // (-67.04 %). The target's position is ours (scenarios/zhang7dof.yaml says why).
 TEST(AnalyzeCapture, ReproducesZhangTable7OnTheReconstructed7Dof) {
   const auto run = [](const std::string& scenario) {
-    const CliRun r = analyze("capture --scenario " + kScenarios + scenario + ".yaml --json");
+    // --true-target: the paper plans with the true target (the scenarios' 20 % estimate offset
+    // is for the detumble phase that follows).
+    const CliRun r = analyze("capture --scenario " + kScenarios + scenario + ".yaml --true-target --json");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return nlohmann::json::parse(r.out);
   };
@@ -59,6 +61,7 @@ TEST(AnalyzeCapture, ReproducesZhangTable7OnTheReconstructed7Dof) {
   const double paper_position[7] = {43.84, 127.47, 69.31, -22.02, 121.81, 86.01, 0.0};
   for (const nlohmann::json* j : {&position, &pose, &baseline}) {
     EXPECT_EQ((*j)["baseline_task"], "pose");
+    EXPECT_DOUBLE_EQ((*j)["target_mass_kg"].get<double>(), 200.0);
     const nlohmann::json& b = (*j)["baseline"];
     EXPECT_EQ(b["status"], "ok");
     EXPECT_LT(b["final_ee_error_m"].get<double>(), 1e-4);
@@ -101,6 +104,8 @@ TEST(AnalyzeCapture, BaselineTaskFlagAndKey) {
   ASSERT_EQ(z.exit_code, 0) << z.err;
   EXPECT_EQ(nlohmann::json::parse(z.out)["baseline_task"], "position");
   EXPECT_NE(analyze("capture --scenario " + kScenarios + "zhang7dof.yaml --baseline-task sideways").exit_code, 0);
+  // Without --true-target the planner plans with the estimate (offset 0.2: 240 kg).
+  EXPECT_DOUBLE_EQ(j["target_mass_kg"].get<double>(), 240.0);
 }
 
 TEST(AnalyzeCapture, GainZeroGivesNoReduction) {

@@ -2,11 +2,14 @@
 // forces, Euler's torque-free solution, the model's forward dynamics, an elastic impact, the
 // paper's Table 3 (capture.md §5) through the full-dynamics impact experiment, the latch, bad
 // commands, joint limits and the digest.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <grapple/contact/contact_law.hpp>
+#include <grapple/control/combined_model.hpp>
+#include <grapple/detumble/workspace.hpp>
 #include <grapple/model/model.hpp>
 #include <grapple/plant/impact_experiment.hpp>
 #include <grapple/plant/plant.hpp>
@@ -407,6 +410,71 @@ TEST(PlantLatch, ClosesAtMaximumCompressionAndHoldsTheRelativePose) {
 // target's top face at 1 cm/s while the target spins as in the paper; the relative pose of the
 // latch instant must be the one the constraint keeps, and the capture impulse must leave the
 // pair moving as one body with the system's momentum unchanged.
+// Zhang's 200 kg target latched on the reconstructed 7-DOF arm, whose tool link is 8 kg with
+// 0.01-0.03 kg m^2: a mass ratio of 25 and an inertia ratio of ~3000 across the latch. The pair
+// must answer a joint torque as ONE rigid body: the joint accelerations the plant produces
+// equal those of the model with the target merged onto the tool link (control::combinedModel,
+// our own CRBA, independent of Bullet). Bullet's iterative solver (30 Gauss-Seidel sweeps) does
+// not converge at this ratio: the coupling is soft within a step, and the 100 Hz coordination
+// control went unstable on it (zhang7dof, 0.2 s after the latch). The plant solves its
+// constraints as an MLCP (Dantzig) instead.
+TEST(PlantLatch, AHeavyTargetAndALightToolLinkAnswerATorqueAsOneRigidBody) {
+  const scenario::Scenario s = scenario::loadScenario(scenarioPath("zhang7dof"));
+  // Two identical plants (the plant is deterministic), latched the same way; from the same
+  // state one gets a joint torque for one step, the other none. The difference of their joint
+  // accelerations is the pair's response to the torque alone (velocity terms and the
+  // constraint's position correction cancel): H^-1 [0; tau] of the rigid combined model.
+  const auto latched = [&](Plant& p) {
+    const model::Model& m = p.model();
+    model::Data d(m);
+    model::forwardKinematics(m, d, s.robot.initialState());
+    const Eigen::Vector3d p_E = model::pointPose(m, d, s.robot.endEffector()).translation();
+    const Eigen::Vector3d u_n = s.target.u_n_T;  // target at identity attitude: T = I
+    const Eigen::Vector3d p_G = p_E + (p.tipRadius_m() + 5e-4) * u_n;
+    p.setTargetState(p_G - s.target.p_TG_T_m, Eigen::Quaterniond::Identity(), -0.01 * u_n, Eigen::Vector3d::Zero());
+    while (!p.latched()) {
+      ASSERT_LT(p.time_s(), 0.2) << "no latch";
+      ASSERT_TRUE(p.step(1e-3)) << p.fault();
+    }
+    for (int k = 0; k < 5; ++k) ASSERT_TRUE(p.step(1e-3)) << p.fault();
+  };
+  Plant pushed(s), free(s);
+  latched(pushed);
+  latched(free);
+  const model::Model& m = pushed.model();
+  const RobotMeasurement r0 = pushed.robot();
+  ASSERT_EQ(r0.state.theta_dot_rad_s, free.robot().state.theta_dot_rad_s) << "the plants must start equal";
+  const TargetMeasurement t0 = pushed.target();
+  detumble::GraspGeometry g;
+  g.p_T_I_m = t0.X_IT.translation();
+  const Eigen::Isometry3d X_TE = t0.X_IT.inverse() * r0.X_IE;
+  g.p_TE_T_m = X_TE.translation();
+  g.R_TE = X_TE.linear();
+  const model::Model c =
+      control::combinedModel(m, s.robot.endEffector(), {s.target.truth.mass_kg, s.target.truth.I_kgm2}, g);
+  model::Data dc(c);
+  model::crba(c, dc, r0.state);
+  Actuation a;
+  a.joint_torque_Nm = Eigen::VectorXd::Zero(m.nj());
+  a.joint_torque_Nm << 4.0, -2.0, 3.0, -1.5, 1.0, 0.5, -0.8;
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(c.nv());
+  u.tail(m.nj()) = a.joint_torque_Nm;
+  const Eigen::VectorXd response_model = dc.H.ldlt().solve(u).tail(m.nj());
+  pushed.setActuation(a);
+  ASSERT_TRUE(pushed.step(1e-3)) << pushed.fault();
+  ASSERT_TRUE(free.step(1e-3)) << free.fault();
+  const Eigen::VectorXd response_plant =
+      (pushed.robot().state.theta_dot_rad_s - free.robot().state.theta_dot_rad_s) / 1e-3;
+  const auto row = [&](const Eigen::VectorXd& v) {
+    std::string t;
+    for (int j = 0; j < v.size(); ++j) t += fmt::format(" {:.6g}", v[j]);
+    return t;
+  };
+  std::printf("response to the torque, plant: [%s]\n                 rigid model: [%s] rad/s^2\n",
+              row(response_plant).c_str(), row(response_model).c_str());
+  EXPECT_LT((response_plant - response_model).norm(), 1e-3 * response_model.norm());
+}
+
 TEST(PlantLatch, KeepsTheRelativePoseOfTheLatchInstantForADegenerateInertiaLink) {
   const scenario::Scenario s = wang();
   Plant p(s);
