@@ -1,4 +1,5 @@
 #include "capture_planner_node.hpp"
+#include "grapple/participant/acks.hpp"
 #include "grapple/participant/convert.hpp"
 
 #include <fmt/core.h>
@@ -153,11 +154,20 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const int in_robot = ws->attach(*robot_r), in_target = ws->attach(*target_r);
   std::deque<msg::TargetState> pending;
   std::string done;  // why no plan can follow any more ("" while one may)
-  while (!stop && done.empty()) {
+  while (!stop) {
     const bus::ReadySet ready = ws->wait(std::chrono::milliseconds(100));
     if (!have_plan && wall() > o.wait_s) {
       throw std::runtime_error(fmt::format("no robot_state + target_state pair within --wait-s {} s (domain {}, run id '{}')",
                                            o.wait_s, o.domain, o.run_id));
+    }
+    if (!done.empty()) {
+      // No plan can follow, but the states are still taken (and dropped): a reliable keep-all
+      // reader that stops taking fills its history and stops acknowledging, and the plant's
+      // writer then blocks. (Closing the readers instead was tried: a Fast DDS plant kept a
+      // Cyclone planner's deleted reader matched at times, and blocked 1000 samples later.)
+      if (ready.contains(in_target)) while (target_r->take(ts, std::chrono::nanoseconds(0))) {}
+      if (ready.contains(in_robot)) while (robot_r->take(rs, std::chrono::nanoseconds(0))) {}
+      continue;
     }
     if (ready.contains(in_target))
       while (target_r->take(ts, std::chrono::nanoseconds(0))) pending.push_back(ts);
@@ -195,20 +205,12 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
         publishPlan(fmt::format("target off its prediction by {:.3g} m", e_t));
       }
     }
+    if (!done.empty()) {
+      std::printf("grapple-capture-planner: no further plans (%s at t = %.3f s)\n", done.c_str(), robot->header.sim_time_s);
+      std::fflush(stdout);
+    }
   }
-  if (!done.empty()) {
-    // No plan can follow: stop reading states, so the plant no longer sends every step's state
-    // here (a reader per state topic is a datagram per step; docs/performance.md). The plans
-    // stay on the bus (transient-local) until the run ends.
-    ws.reset();
-    robot_r.reset();
-    target_r.reset();
-    std::printf("grapple-capture-planner: no further plans (%s at t = %.3f s): state readers closed\n", done.c_str(),
-                robot->header.sim_time_s);
-    std::fflush(stdout);
-    while (!stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));  // Ctrl-C deadline only
-  }
-  plan_w->waitForAcknowledgments(std::chrono::seconds(2));
+  participant::waitForAcknowledgments(stop.load(), *plan_w);
   return summary;
 }
 

@@ -1,5 +1,6 @@
 // grapple-controller: the phase machine (Controller) and its loop on the bus. docs/controller.md.
 #include "controller_node.hpp"
+#include "grapple/participant/acks.hpp"
 #include "grapple/participant/convert.hpp"
 
 #include <fmt/core.h>
@@ -689,8 +690,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   sum.phase = ctl.phase();
   sum.reason = ctl.reason();
   sum.metrics = ctl.metrics();
-  cmd_w->waitForAcknowledgments(std::chrono::seconds(2));
-  status_w->waitForAcknowledgments(std::chrono::seconds(2));
+  participant::waitForAcknowledgments(stop.load(), *cmd_w, *status_w);
   return sum;
 }
 

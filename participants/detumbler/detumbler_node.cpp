@@ -1,4 +1,5 @@
 #include "detumbler_node.hpp"
+#include "grapple/participant/acks.hpp"
 #include "grapple/participant/convert.hpp"
 
 #include <fmt/core.h>
@@ -145,7 +146,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     std::fflush(stdout);
   }
   // Best effort on shutdown: the plans are transient-local and were delivered long ago.
-  if (!plan_w->waitForAcknowledgments(std::chrono::seconds(2)))
+  if (!participant::waitForAcknowledgments(stop.load(), *plan_w))
     std::fprintf(stderr, "grapple-detumbler: not every reader acknowledged the last plan\n");
   return summary;
 }

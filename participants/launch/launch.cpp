@@ -22,6 +22,16 @@
 namespace grapple::launch {
 namespace {
 
+// ": <its last error line>" for a participant that failed; for one that exited non-zero without
+// an error line, its last stderr line (its last word); nothing for one killed by a signal
+// without one (its last line is then just whatever it printed last, not a reason).
+std::string errorTail(const Process& p) {
+  if (!p.lastErrorLine().empty()) return ": " + p.lastErrorLine();
+  if (p.exitSignal() == 0 && !p.lastLine().empty()) return ": " + p.lastLine();
+  return "";
+}
+
+
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 
@@ -180,7 +190,11 @@ int run(const LaunchOptions& o) {
       // planner's, controller's and logger's when they run (the launcher reads states from the log).
       int readers = 0;
       for (const char* r : {"capture-planner", "controller", "logger"}) readers += started(r) ? 1 : 0;
-      argv.insert(argv.end(), {"--json", "--readers", std::to_string(readers)});
+      // The launcher reads the events (not the states): it must have discovered the plant too.
+      int event_readers = 1;
+      for (const char* r : {"controller", "logger"}) event_readers += started(r) ? 1 : 0;
+      argv.insert(argv.end(), {"--json", "--readers", std::to_string(std::max(1, readers)), "--event-readers",
+                               std::to_string(event_readers)});
     }
     procs.push_back(std::make_unique<Process>(n, argv));
   }
@@ -198,6 +212,9 @@ int run(const LaunchOptions& o) {
   bool stopped_plant_after_terminal = false;  // then its exit code 130 is ours, not a failure
   auto last_progress = Clock::now();
   msg::Phase shown = msg::Phase::kInit;
+  const double stall_s = o.stall_s > 0 ? o.stall_s : std::max(10.0, o.realtime > 0 ? 5.0 / o.realtime : 0.0);
+  std::optional<std::uint64_t> seen_step;  // the mission's progress (the controller's status)
+  auto last_advance = Clock::now();
   while (true) {
     for (auto& p : procs) p->pump(stderr);
     observer.poll();
@@ -215,8 +232,7 @@ int run(const LaunchOptions& o) {
     bool dead = false;
     for (auto& p : procs) {
       if (p.get() != plant && !p->running() && p->exitCode() != 0) {
-        failure = fmt::format("{} exited with code {}{}", p->name(), p->exitCode(),
-                              p->lastErrorLine().empty() ? "" : ": " + p->lastErrorLine());
+        failure = fmt::format("{} {}{}", p->name(), p->exitDescription(), errorTail(*p));
         dead = true;
         break;
       }
@@ -229,6 +245,21 @@ int run(const LaunchOptions& o) {
     }
     if (std::chrono::duration<double>(Clock::now() - t0).count() > timeout_s) {
       failure = fmt::format("wall-clock limit of {:.0f} s reached (--timeout)", timeout_s);
+      break;
+    }
+    if (ob.status_seen && (!seen_step || ob.last_step > *seen_step)) {
+      seen_step = ob.last_step;
+      last_advance = Clock::now();
+    }
+    // Stalled: no progress for stall_s (before the first status: start-up, discovery and the
+    // first plan get 20 s more). A stopped participant (SIGSTOP, a debugger) is named.
+    if (!ob.terminal &&
+        std::chrono::duration<double>(Clock::now() - last_advance).count() > stall_s + (seen_step ? 0.0 : 20.0)) {
+      std::string stopped;
+      for (auto& p : procs)
+        if (p->running() && p->isStopped()) stopped += (stopped.empty() ? "" : ", ") + p->name();
+      failure = fmt::format("no progress for {:.0f} s (step {}, t = {:.3f} s){}", stall_s, ob.last_step, ob.sim_time_s,
+                            stopped.empty() ? "" : "; stopped: " + stopped);
       break;
     }
     if (ob.terminal && !terminal_seen) terminal_seen = Clock::now();
@@ -246,7 +277,10 @@ int run(const LaunchOptions& o) {
   // Teardown: the plant first (if it still runs), then the others; the logger last so it drains.
   const auto stopAll = [&](bool include_logger) {
     for (auto& p : procs)
-      if ((include_logger || p->name() != "logger") && p->running()) p->signal(SIGINT);
+      if ((include_logger || p->name() != "logger") && p->running()) {
+        p->signal(SIGINT);
+        p->signal(SIGCONT);  // a stopped participant can only act on the SIGINT once continued
+      }
     const auto deadline = Clock::now() + std::chrono::seconds(10);
     while (Clock::now() < deadline) {
       bool any = false;
@@ -293,8 +327,7 @@ int run(const LaunchOptions& o) {
   }
   if (failure.empty() && plant->exitCode() != 0 &&
       !(stopped_plant_after_terminal && plant->exitCode() == 130))
-    failure = fmt::format("plant exited with code {}{}", plant->exitCode(),
-                          plant->lastErrorLine().empty() ? "" : ": " + plant->lastErrorLine());
+    failure = fmt::format("plant {}{}", plant->exitDescription(), errorTail(*plant));
 
   std::string outcome;
   std::string reason = failure;
@@ -363,7 +396,12 @@ int run(const LaunchOptions& o) {
   j["profile"] = stepProfile(plant_summary, controller_summary);
   nlohmann::ordered_json codes;
   for (auto& p : procs) codes[p->name()] = p->exitCode();
+  nlohmann::ordered_json signals;  // the signal that ended a participant, by name (null: it exited)
+  for (auto& p : procs)
+    signals[p->name()] = p->exitSignal() > 0 ? nlohmann::json(fmt::format("SIG{}", sigabbrev_np(p->exitSignal())))
+                                             : nlohmann::json(nullptr);
   j["exit_codes"] = codes;
+  j["exit_signals"] = signals;
 
   if (o.json) {
     std::printf("%s\n", j.dump().c_str());

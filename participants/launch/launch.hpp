@@ -25,6 +25,10 @@ struct LaunchOptions {
   std::string bin_dir;     // empty: the directory of the grapple-launch executable
   double timeout_s = 0.0;  // wall-clock limit; 0: 120 s + 30 x sim.end_time_s (lockstep) or the paced time
   std::vector<std::string> without;  // participants not started (debugging)
+  // No progress (the controller's mission status, 1 Hz in sim time, not advancing) for this
+  // wall time ends the run as ABORTED, naming a stopped participant if there is one. 0: 10 s,
+  // or 5 status periods of wall time when paced slower than that (5 / realtime s).
+  double stall_s = 0.0;
 };
 
 // Parses "plant=fastdds,logger=cyclonedds"; throws std::invalid_argument naming the bad entry.

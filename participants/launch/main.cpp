@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   app.add_option("--bin-dir", o.bin_dir, "where the participant executables are (default: beside grapple-launch)");
   app.add_option("--timeout", o.timeout_s, "wall-clock limit [s] (default: from the scenario's end time)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--stall-timeout", o.stall_s,
+                 "end the run when the mission makes no progress for this wall time [s] (default 10, or 5 / realtime)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--without", without, "participants not to start, comma-separated (debugging)");
   grapple::bus::Vendor vendor{};
   if (const auto code = grapple::participant::parse(app, argc, argv, "grapple-launch", dds, vendor)) return *code;

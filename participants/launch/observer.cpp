@@ -103,6 +103,7 @@ bool Observer::poll() {
   }
   msg::MissionStatus st;
   while (status_r_->take(st, now)) {
+    if (st.header.writer_id.rfind("controller", 0) == 0) obs_.status_seen = true;
     if (st.header.step >= obs_.last_step) {  // progress: the controller's 1 Hz status
       obs_.last_step = st.header.step;
       obs_.sim_time_s = st.header.sim_time_s;

@@ -36,6 +36,7 @@ struct Observations {
   bool plant_safe = false;  // the plant reported SAFE
   std::string plant_safe_reason;
   std::uint64_t last_step = 0;  // progress, from the controller's 1 Hz mission status
+  bool status_seen = false;     // a status from the controller has arrived
   double sim_time_s = 0.0;
   std::optional<double> capture_time_s;
   std::optional<double> predicted_iem_kg, predicted_fmax_n;

@@ -1,6 +1,7 @@
 #include "process.hpp"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,11 +28,16 @@ Process::Process(std::string name, std::vector<std::string> argv)
   std::vector<char*> args;
   for (std::string& a : argv_) args.push_back(a.data());
   args.push_back(nullptr);
+  const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error(name_ + ": fork: " + std::strerror(errno));
   if (pid_ == 0) {
-    // Child: own process group (a terminal Ctrl-C reaches the launcher, which forwards it).
+    // Child: own process group (a terminal Ctrl-C reaches the launcher, which forwards it), and
+    // SIGTERM when the launcher dies, however it dies (SIGKILL included): no participant
+    // outlives it. If it died before prctl took effect, the child is already orphaned.
     setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(128 + SIGTERM);
     dup2(out[1], STDOUT_FILENO);
     dup2(err[1], STDERR_FILENO);
     close(out[0]);
@@ -82,8 +88,29 @@ bool Process::running() {
     exit_code_ = WEXITSTATUS(status);
   } else if (WIFSIGNALED(status)) {
     exit_code_ = 128 + WTERMSIG(status);
+    signal_ = WTERMSIG(status);
   }
   return false;
+}
+
+std::string Process::exitDescription() const {
+  if (signal_ > 0) {
+    const char* abbrev = sigabbrev_np(signal_);
+    return std::string("was killed by signal ") + (abbrev ? std::string("SIG") + abbrev : std::to_string(signal_));
+  }
+  return "exited with code " + std::to_string(exit_code_);
+}
+
+bool Process::isStopped() const {
+  if (pid_ <= 0 || exited_) return false;
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid_) + "/stat").c_str(), "r");
+  if (f == nullptr) return false;
+  char buf[512] = {};
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  const std::string stat(buf, n);
+  const std::size_t paren = stat.rfind(')');  // "pid (comm) S ..."; comm may hold spaces
+  return paren != std::string::npos && paren + 2 < stat.size() && (stat[paren + 2] == 'T' || stat[paren + 2] == 't');
 }
 
 void Process::signal(int sig) {
@@ -106,6 +133,9 @@ void Process::pump(std::FILE* forward) {
       const std::string line = err_partial_.substr(0, nl);
       err_partial_.erase(0, nl + 1);
       if (!line.empty()) last_err_ = line;
+      if (line.find("error") != std::string::npos || line.find("ERROR") != std::string::npos ||
+          line.find("[critical]") != std::string::npos)
+        last_error_ = line;
       if (forward != nullptr) std::fprintf(forward, "[%s] %s\n", name_.c_str(), line.c_str());
     }
   }

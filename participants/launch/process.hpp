@@ -26,11 +26,19 @@ class Process {
   bool running();
   // Exit code once !running(): the code, or 128 + signal number.
   int exitCode() const { return exit_code_; }
+  // The signal that killed it (0 if it exited).
+  int exitSignal() const { return signal_; }
+  // "exited with code N" or "was killed by signal SIGKILL", once !running().
+  std::string exitDescription() const;
   void signal(int sig);
+  // Stopped by a signal (SIGSTOP/SIGTSTP) or a tracer: its /proc state is T or t.
+  bool isStopped() const;
   // Reads what the child has written so far (non-blocking); stderr lines go to `forward`.
   void pump(std::FILE* forward);
   const std::string& out() const { return out_; }
-  const std::string& lastErrorLine() const { return last_err_; }
+  const std::string& lastLine() const { return last_err_; }  // last stderr line
+  // The last stderr line that reports an error ("error", "ERROR", "[critical]"); "" if none.
+  const std::string& lastErrorLine() const { return last_error_; }
   std::string commandLine() const;
 
  private:
@@ -40,7 +48,8 @@ class Process {
   int out_fd_ = -1, err_fd_ = -1;
   bool exited_ = false;
   int exit_code_ = -1;
-  std::string out_, err_partial_, last_err_;
+  int signal_ = 0;
+  std::string out_, err_partial_, last_err_, last_error_;
 };
 
 }  // namespace grapple::launch

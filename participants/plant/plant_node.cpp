@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "grapple/participant/acks.hpp"
 #include "grapple/scenario/scenario.hpp"
 
 namespace grapple::plant_node {
@@ -248,6 +249,10 @@ RunSummary run(const NodeOptions& o) {
     log->warn("fewer than {} reader(s) of grapple/robot_state and grapple/target_state within {} s ({}, {}); "
               "running anyway", readers, o.wait_s, robot_w->describe(), target_w->describe());
   }
+  if (o.event_readers > 0 && !waitMatched(*contact_w, o.event_readers)) {
+    log->warn("fewer than {} reader(s) of grapple/contact_event within {} s ({}); running anyway", o.event_readers,
+              o.wait_s, contact_w->describe());
+  }
 
   RunSummary sum;
   plant::Digest digest;
@@ -474,12 +479,7 @@ RunSummary run(const NodeOptions& o) {
   sum.steps = k + 1;
   sum.sim_time_s = plant.time_s();
   sum.digest = digest.hex();
-  for (bus::Writer<msg::RobotState>* w : {robot_w.get()}) w->waitForAcknowledgments(std::chrono::seconds(2));
-  target_w->waitForAcknowledgments(std::chrono::seconds(2));
-  clock_w->waitForAcknowledgments(std::chrono::seconds(2));
-  contact_w->waitForAcknowledgments(std::chrono::seconds(2));
-  capture_w->waitForAcknowledgments(std::chrono::seconds(2));
-  status_w->waitForAcknowledgments(std::chrono::seconds(2));
+  participant::waitForAcknowledgments(stopRequested(), *robot_w, *target_w, *clock_w, *contact_w, *capture_w, *status_w);
   return sum;
 }
 

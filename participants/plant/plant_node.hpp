@@ -27,6 +27,10 @@ struct NodeOptions {
   const std::atomic<bool>* stop = nullptr;
   // Readers of robot_state and target_state to wait for (up to wait_s) before step 0.
   int state_readers = 1;
+  // Readers of contact_event to wait for too (0: none). The launcher reads the events but not
+  // the states; this makes sure it has discovered the plant before the run (a short lockstep
+  // run on mixed vendors could end before Fast DDS and Cyclone discovered each other).
+  int event_readers = 0;
 };
 
 // Robot/target state messages from the plant's measurements (header filled by the caller).

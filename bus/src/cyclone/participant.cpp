@@ -70,7 +70,11 @@ std::string domainConfigXml(int domain) {
       "<Compatibility><ExplicitlyPublishQosSetToDefault>true</ExplicitlyPublishQosSetToDefault>"
       "</Compatibility>"
       // Room for a burst of fragments of a multi-MB sample (capped by net.core.rmem_max).
-      "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/></Internal>"
+      // A deleted writer lingers at most 100 ms for acknowledgements (Cyclone's default 1 s):
+      // the participants wait for their last samples' acknowledgements themselves, within one
+      // budget (participant/acks.hpp), and a reader whose process was killed never answers.
+      "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
+      "<WriterLingerDuration>100 ms</WriterLingerDuration></Internal>"
       "</Domain></CycloneDDS>",
       kMaxParticipantIndex, peers);
 }

@@ -36,6 +36,7 @@ int run(const char* program, const std::function<int()>& body) {
 std::atomic<bool>& installStopHandlers() {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  std::signal(SIGHUP, onSignal);  // a closed terminal or a dropped ssh: end cleanly, like Ctrl-C
   return g_stop;
 }
 

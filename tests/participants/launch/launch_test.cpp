@@ -4,9 +4,14 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "grapple/test_support/child_process.hpp"
 #include "grapple/test_support/run_command.hpp"
@@ -53,6 +58,108 @@ TEST(LaunchFlags, ParseDdsOf) {
   EXPECT_EQ(m.at("plant"), "fastdds");
   EXPECT_EQ(m.at("logger"), "cyclonedds");
   EXPECT_THROW(grapple::launch::parseDdsOf("plant=fastdds,"), std::invalid_argument);
+}
+
+// How many processes carry this run id on their command line (the launcher's children do).
+int processesOfRun(const std::string& run_id) {
+  const auto r = grapple::test_support::runCommand("pgrep -f -- '--run-id " + run_id + "( |$)' | wc -l");
+  return std::atoi(r.out.c_str());
+}
+
+// Starts a paced (x1) mission, so it is still running seconds later, and waits until all five
+// participants are up.
+struct RunningMission {
+  std::string run_id, log;
+  std::unique_ptr<grapple::test_support::ChildProcess> launch;
+  explicit RunningMission(const std::string& tag, const std::vector<std::string>& extra = {}) {
+    run_id = grapple::test_support::testRunId(tag, "launch-test-");
+    log = "/tmp/grapple_launch_test_" + std::to_string(getpid()) + "_" + tag + ".sqlite";
+    std::remove(log.c_str());
+    launch = std::make_unique<grapple::test_support::ChildProcess>(
+        [&] {
+          std::vector<std::string> argv{kBin + "/grapple-launch", kScenario, "--realtime", "1", "--json", "--domain",
+                                        domainFor(tag), "--run-id", run_id, "--log", log};
+          argv.insert(argv.end(), extra.begin(), extra.end());
+          return argv;
+        }(),
+        grapple::test_support::ChildOptions{.stdout_path = log + ".out", .stderr_path = log + ".err", .env = {}, .unset_env = {}});
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (std::chrono::steady_clock::now() < deadline && processesOfRun(run_id) < 6)
+      std::this_thread::sleep_for(100ms);
+    std::this_thread::sleep_for(2s);  // the plant steps
+  }
+};
+
+// Children die with the launcher however it dies: SIGKILL gives it no chance to tear down, the
+// kernel's parent-death signal (PR_SET_PDEATHSIG) does; the logger still closes its log cleanly.
+TEST(LaunchSupervision, ChildrenDieWithTheLauncherEvenBySigkill) {
+  RunningMission m("pdeath");
+  ASSERT_EQ(processesOfRun(m.run_id), 6) << "launcher + five participants";
+  kill(m.launch->pid(), SIGKILL);
+  m.launch->wait(5s);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (processesOfRun(m.run_id) > 0 && std::chrono::steady_clock::now() - t0 < 10s) std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(processesOfRun(m.run_id), 0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3.0)
+      << "every participant gone about as fast as its own SIGTERM teardown";
+  const auto r = grapple::test_support::runCommand("sqlite3 " + m.log + " 'select clean_shutdown, stop_reason from run'");
+  EXPECT_EQ(r.out, "1|signal\n") << r.err;
+}
+
+// A closed terminal (SIGHUP) ends the run like Ctrl-C: the summary, exit 130, nobody left.
+TEST(LaunchSupervision, SighupEndsTheRunLikeCtrlC) {
+  RunningMission m("hup");
+  kill(m.launch->pid(), SIGHUP);
+  const auto rc = m.launch->wait(20s);
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 130) << m.launch->err();
+  const nlohmann::json j = lastJson(m.launch->out());
+  EXPECT_EQ(j["reason"], "interrupted");
+  EXPECT_EQ(processesOfRun(m.run_id), 0);
+}
+
+// A participant killed by a signal is named by the signal, not "code 137", and the run ends
+// promptly: the others' last acknowledgements share one budget (0.5 s when stopped) and
+// Cyclone's writer linger is 100 ms, where a dead reader used to cost 2 s per writer and 1 s of
+// linger (7.7 s in all). The bound here is loose (a shared machine); the measured is ~1.3 s.
+TEST(LaunchSupervision, AKilledParticipantIsNamedBySignalAndTheRunEndsPromptly) {
+  RunningMission m("sigkill");
+  ASSERT_EQ(grapple::test_support::runCommand("pkill -KILL -f -- 'grapple-controller.*--run-id " + m.run_id + "( |$)'").exit_code, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rc = m.launch->wait(30s);
+  const double teardown_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 1);
+  const nlohmann::json j = lastJson(m.launch->out());
+  EXPECT_EQ(j["outcome"], "ABORTED");
+  EXPECT_EQ(j["reason"], "controller was killed by signal SIGKILL") << j.dump();
+  EXPECT_EQ(j["exit_signals"]["controller"], "SIGKILL");
+  EXPECT_TRUE(j["exit_signals"]["plant"].is_null());
+  EXPECT_EQ(j["exit_codes"]["controller"], 137);
+  std::printf("teardown after the controller's death: %.2f s\n", teardown_s);
+  EXPECT_LT(teardown_s, 5.0);
+  EXPECT_EQ(processesOfRun(m.run_id), 0);
+}
+
+// A stalled participant is noticed: SIGSTOP the plant, the mission's status stops advancing,
+// and after --stall-timeout the run ends ABORTED naming the stopped plant; the teardown
+// continues it (SIGCONT) so it can act on its SIGINT, and nothing is left.
+TEST(LaunchSupervision, AStoppedPlantIsNamedAfterTheStallTimeout) {
+  RunningMission m("stall", {"--stall-timeout", "3"});
+  ASSERT_EQ(grapple::test_support::runCommand("pkill -STOP -f -- 'grapple-plant.*--run-id " + m.run_id + "( |$)'").exit_code, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rc = m.launch->wait(60s);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 1);
+  const nlohmann::json j = lastJson(m.launch->out());
+  EXPECT_EQ(j["outcome"], "ABORTED");
+  const std::string reason = j["reason"];
+  EXPECT_NE(reason.find("no progress for 3 s"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("stopped: plant"), std::string::npos) << reason;
+  std::printf("stall noticed and torn down in %.1f s\n", s);
+  EXPECT_LT(s, 15.0);
+  EXPECT_EQ(processesOfRun(m.run_id), 0);
 }
 
 TEST(LaunchSupervision, AFailingParticipantAbortsTheRunWithItsReason) {

@@ -36,7 +36,8 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv, const char* progr
 // Runs `body` (returns the exit code); an exception becomes "<program>: error: ..." and exit 1.
 int run(const char* program, const std::function<int()>& body);
 
-// SIGINT/SIGTERM set the returned flag (a participant loop polls it).
+// SIGINT/SIGTERM/SIGHUP set the returned flag (a participant loop polls it).
 std::atomic<bool>& installStopHandlers();
+
 
 }  // namespace grapple::participant
