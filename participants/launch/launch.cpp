@@ -194,7 +194,8 @@ int run(const LaunchOptions& o) {
       int event_readers = 1;
       for (const char* r : {"controller", "logger"}) event_readers += started(r) ? 1 : 0;
       argv.insert(argv.end(), {"--json", "--readers", std::to_string(std::max(1, readers)), "--event-readers",
-                               std::to_string(event_readers)});
+                               std::to_string(event_readers), "--clock-readers",
+                               std::to_string(started("logger") ? 1 : 0)});
     }
     procs.push_back(std::make_unique<Process>(n, argv));
   }

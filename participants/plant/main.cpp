@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   app.add_option("--event-readers", o.event_readers,
                  "wait (up to --wait-s) for this many readers of contact_event before step 0 (default 0)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--clock-readers", o.clock_readers,
+                 "wait (up to --wait-s) for this many readers of clock before step 0 (default 0)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "print the run summary as one JSON object on the last line of stdout");
   if (const auto code = gp::parse(app, argc, argv, "grapple-plant", dds, o.vendor)) return *code;
   o.stop = &gp::installStopHandlers();

@@ -249,6 +249,10 @@ RunSummary run(const NodeOptions& o) {
     log->warn("fewer than {} reader(s) of grapple/robot_state and grapple/target_state within {} s ({}, {}); "
               "running anyway", readers, o.wait_s, robot_w->describe(), target_w->describe());
   }
+  if (o.clock_readers > 0 && !waitMatched(*clock_w, o.clock_readers)) {
+    log->warn("fewer than {} reader(s) of grapple/clock within {} s ({}); running anyway", o.clock_readers, o.wait_s,
+              clock_w->describe());
+  }
   if (o.event_readers > 0 && !waitMatched(*contact_w, o.event_readers)) {
     log->warn("fewer than {} reader(s) of grapple/contact_event within {} s ({}); running anyway", o.event_readers,
               o.wait_s, contact_w->describe());

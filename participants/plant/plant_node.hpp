@@ -31,6 +31,10 @@ struct NodeOptions {
   // the states; this makes sure it has discovered the plant before the run (a short lockstep
   // run on mixed vendors could end before Fast DDS and Cyclone discovered each other).
   int event_readers = 0;
+  // Readers of clock to wait for too (0: none; the launcher asks for its logger): the clock is
+  // volatile like the states, and a logger whose clock reader matched after step 0 missed the
+  // first samples (seen: 35 under load).
+  int clock_readers = 0;
 };
 
 // Robot/target state messages from the plant's measurements (header filled by the caller).
