@@ -160,19 +160,17 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
       throw std::runtime_error(fmt::format("no robot_state + target_state pair within --wait-s {} s (domain {}, run id '{}')",
                                            o.wait_s, o.domain, o.run_id));
     }
-    if (!done.empty()) {
-      // No plan can follow, but the states are still taken (and dropped): a reliable keep-all
-      // reader that stops taking fills its history and stops acknowledging, and the plant's
-      // writer then blocks. (Closing the readers instead was tried: a Fast DDS plant kept a
-      // Cyclone planner's deleted reader matched at times, and blocked 1000 samples later.)
-      if (ready.contains(in_target)) while (target_r->take(ts, std::chrono::nanoseconds(0))) {}
-      if (ready.contains(in_robot)) while (robot_r->take(rs, std::chrono::nanoseconds(0))) {}
-      continue;
-    }
+    // Once no plan can follow (done) the states are still taken, and dropped: a reliable
+    // keep-all reader that stops taking fills its history and stops acknowledging, and the
+    // plant's writer then blocks. (Closing the readers instead was tried: a Fast DDS plant kept a
+    // Cyclone planner's deleted reader matched at times, and blocked 1000 samples later.)
     if (ready.contains(in_target))
-      while (target_r->take(ts, std::chrono::nanoseconds(0))) pending.push_back(ts);
+      while (target_r->take(ts, std::chrono::nanoseconds(0)))
+        if (done.empty()) pending.push_back(ts);
     if (!ready.contains(in_robot)) continue;
-    while (done.empty() && robot_r->take(rs, std::chrono::nanoseconds(0))) {
+    const bool was_done = !done.empty();
+    while (robot_r->take(rs, std::chrono::nanoseconds(0))) {
+      if (!done.empty()) continue;
       robot = rs;
       while (!pending.empty() && pending.front().header.step < robot->header.step) pending.pop_front();
       if (pending.empty() || pending.front().header.step != robot->header.step) continue;
@@ -185,14 +183,14 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
       // Re-plan checks, not more often than allowed, never after the latch or too close to tc.
       if (target->latched) {
         done = "the target is latched";
-        break;
+        continue;
       }
       const double t = robot->header.sim_time_s;
       if (t - last_plan_sim_s < popt.replan_min_interval_s) continue;
       const double horizon = problem.capture_time_s - t;
       if (horizon < 2.0 * (problem.capture_time_s - current.approach_start_time_s)) {
         done = fmt::format("too close to the capture at t = {:.3f} s to change the plan", problem.capture_time_s);
-        break;
+        continue;
       }
       ++summary.states;
       const Checker check(problem, current);
@@ -205,7 +203,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
         publishPlan(fmt::format("target off its prediction by {:.3g} m", e_t));
       }
     }
-    if (!done.empty()) {
+    if (!was_done && !done.empty()) {
       std::printf("grapple-capture-planner: no further plans (%s at t = %.3f s)\n", done.c_str(), robot->header.sim_time_s);
       std::fflush(stdout);
     }

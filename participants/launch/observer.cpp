@@ -137,10 +137,10 @@ class LogRows {
   explicit LogRows(const std::string& path) : path_(path) {
     if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK)
       fail("cannot open");
-    const char* sql =
-        "SELECT topic, payload FROM samples WHERE writer_id = 'plant' AND topic IN "
-        "('grapple/robot_state', 'grapple/target_state') ORDER BY id";
-    if (sqlite3_prepare_v2(db_, sql, -1, &stmt_, nullptr) != SQLITE_OK) fail("not a grapple log");
+    const std::string sql = fmt::format(
+        "SELECT topic, payload FROM samples WHERE writer_id = 'plant' AND topic IN ('{}', '{}') ORDER BY id",
+        bus::kRobotState.name, bus::kTargetState.name);
+    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK) fail("not a grapple log");
   }
   ~LogRows() {
     sqlite3_finalize(stmt_);
