@@ -13,3 +13,11 @@ grapple_analyze_command(iem_command.cpp grapple_scenario grapple_contact grapple
 grapple_analyze_command(impact_command.cpp grapple_plant grapple_scenario grapple_contact)
 grapple_analyze_command(detumble_command.cpp grapple_scenario grapple_detumble)
 grapple_analyze_command(capture_command.cpp grapple_capture grapple_scenario)
+
+# The report: a library (tests read a log through it) and its subcommand.
+grapple_library(grapple_report
+  SOURCES report_data.cpp report_figures.cpp report_pages.cpp
+  PUBLIC_DEPS grapple_mission_log grapple_scenario grapple_contact nlohmann_json::nlohmann_json
+  PRIVATE_DEPS fmt::fmt)
+target_include_directories(grapple_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+grapple_analyze_command(report_command.cpp grapple_report)

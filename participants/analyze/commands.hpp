@@ -10,9 +10,9 @@
 namespace grapple::analyze {
 
 void addIemCommand(CLI::App& app);       // iem_command.cpp
-void addImpactCommand(CLI::App& app);    // impact_command.cpp (not written yet)
-void addCaptureCommand(CLI::App& app);   // capture_command.cpp (not written yet)
-void addDetumbleCommand(CLI::App& app);  // detumble_command.cpp (not written yet)
-void addReportCommand(CLI::App& app);    // report_command.cpp (not written yet)
+void addImpactCommand(CLI::App& app);    // impact_command.cpp
+void addCaptureCommand(CLI::App& app);   // capture_command.cpp
+void addDetumbleCommand(CLI::App& app);  // detumble_command.cpp
+void addReportCommand(CLI::App& app);    // report_command.cpp
 
 }  // namespace grapple::analyze

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   grapple::analyze::addImpactCommand(app);
   grapple::analyze::addDetumbleCommand(app);
   grapple::analyze::addCaptureCommand(app);
+  grapple::analyze::addReportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

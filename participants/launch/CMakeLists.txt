@@ -1,7 +1,7 @@
 # grapple-launch: the launcher library (processes, bus observer, summary) and a thin main.
 grapple_library(grapple_launch
   SOURCES launch.cpp process.cpp observer.cpp
-  PUBLIC_DEPS grapple_bus grapple_scenario grapple_model grapple_detumble grapple_control
+  PUBLIC_DEPS grapple_bus grapple_mission_log grapple_scenario grapple_model grapple_detumble grapple_control
               grapple_participant_cli grapple_participant_convert
   PRIVATE_DEPS fmt::fmt nlohmann_json::nlohmann_json grapple_introspect SQLite::SQLite3)
 target_include_directories(grapple_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -16,6 +16,8 @@
 #include "grapple/bus/bus.hpp"
 #include "grapple/participant/cli.hpp"
 #include "grapple/scenario/scenario.hpp"
+#include "grapple/mission_log/log_file.hpp"
+#include "grapple/mission_log/summary_keys.hpp"
 #include "observer.hpp"
 #include "process.hpp"
 
@@ -107,11 +109,6 @@ nlohmann::json stepProfile(const nlohmann::json& plant, const nlohmann::json& co
   out["plant"] = p;
   if (controller.is_object() && controller.contains("profile")) out["controller"] = controller["profile"];
   return out;
-}
-
-template <class T>
-nlohmann::json opt(const std::optional<T>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
 }  // namespace
@@ -357,33 +354,7 @@ int run(const LaunchOptions& o) {
   j["sim_time_s"] = plant_summary.is_object() ? plant_summary.value("sim_time_s", ob.sim_time_s) : ob.sim_time_s;
   j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
   j["steps"] = plant_summary.is_object() ? plant_summary.value("steps", ob.last_step + 1) : ob.last_step + 1;
-  j["capture_time_s"] = opt(ob.capture_time_s);
-  j["predicted_iem_kg"] = opt(ob.predicted_iem_kg);
-  j["predicted_fmax_n"] = opt(ob.predicted_fmax_n);
-  j["measured_fmax_n"] = opt(ob.measured_fmax_n);
-  j["contact_duration_s"] = opt(ob.contact_duration_s);
-  j["contact_time_s"] = opt(ob.contact_time_s);
-  j["predicted_contact_time_s"] = opt(ob.predicted_contact_time_s);
-  j["contact_onset_velocity_m_s"] = opt(ob.contact_onset_velocity_m_s);
-  j["predicted_contact_velocity_m_s"] = opt(ob.predicted_contact_velocity_m_s);
-  j["fmax_error"] = ob.measured_fmax_n && ob.predicted_fmax_n && *ob.predicted_fmax_n > 0
-                        ? nlohmann::json(*ob.measured_fmax_n / *ob.predicted_fmax_n - 1.0)
-                        : nlohmann::json(nullptr);
-  j["detumble_T_s"] = opt(ob.detumble_T_s);
-  j["detumble_time_s"] = (ob.capture_time_s && ob.stabilized_time_s)
-                             ? nlohmann::json(*ob.stabilized_time_s - *ob.capture_time_s)
-                             : nlohmann::json(nullptr);
-  // Measured here from the plant's states in the log (null without one); tracking against the
-  // path the detumbler published (the controller's own figures are in its summary line).
-  const auto measured = [&](const auto& v) { return ob.states_measured ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  j["max_abs_ee_torque_nm"] = measured(ob.max_abs_ee_torque_nm);
-  j["latch_peak_ee_torque_nm"] = measured(ob.latch_peak_ee_torque_nm);
-  j["max_base_rate_rad_s"] = measured(ob.max_base_rate_rad_s);
-  j["max_base_rate_settled_rad_s"] = measured(ob.max_base_rate_settled_rad_s);
-  j["max_ee_pos_err_m"] = measured(ob.max_ee_pos_err_m);
-  j["max_ee_att_err"] = measured(ob.max_ee_att_err);
-  j["final_target_rate_rad_s"] = measured(ob.final_target_rate_rad_s);
-  j["states_measured"] = ob.states_measured ? nlohmann::json(ob.robot_states + ob.target_states) : nlohmann::json(nullptr);
+  mission_log::addMeasuredKeys(ob, j);
   j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
   j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")
                             ? logger_summary["samples_logged"] : nlohmann::json(nullptr);
@@ -404,6 +375,15 @@ int run(const LaunchOptions& o) {
   j["exit_codes"] = codes;
   j["exit_signals"] = signals;
 
+  // The summary goes into the log too (table `summary`), so a log alone tells the run
+  // (grapple-analyze report); the logger has closed it by now.
+  if (started("logger") && std::filesystem::exists(log_path)) {
+    try {
+      mission_log::LogFile::writeSummary(log_path, j.dump());
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "[launch] summary not written into the log: {}\n", e.what());
+    }
+  }
   if (o.json) {
     std::printf("%s\n", j.dump().c_str());
   } else {

@@ -1,64 +1,24 @@
 // What grapple-launch reads to report a mission (mission.md "Mission summary JSON"): phases,
 // events and plans off the bus while the mission runs, and after it the plant's states from the
-// SQLite log, from which it computes the summary's measurements itself (independently of the
-// controller): the true target's Euler torque, the base rate, and the end-effector tracking
-// error against the detumble plan's rigid-grasp reference (grapple_control's
-// endEffectorReference, eq. 25-26). The states are read from the log, not off the bus: a
-// launcher reading them live was a fourth reader of every state sample, a quarter of the
-// plant's publishing per step (docs/performance.md), and the summary is then by construction
-// what the log holds.
+// SQLite log; the mission logic that turns them into the summary's figures is
+// grapple_mission_log's MissionObserver (shared with grapple-analyze report). The states are
+// read from the log, not off the bus: a launcher reading them live was a fourth reader of every
+// state sample, a quarter of the plant's publishing per step (docs/performance.md), and the
+// summary is then by construction what the log holds.
 #pragma once
 
-#include <array>
 #include <memory>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include "grapple/bus/bus.hpp"
 #include "grapple/bus/messages.hpp"
-#include "grapple/detumble/bezier_path.hpp"
-#include "grapple/detumble/workspace.hpp"
+#include "grapple/mission_log/mission_observer.hpp"
 #include "grapple/scenario/scenario.hpp"
 
 namespace grapple::launch {
 
-// The base rate counts as settled from this long after the latch on (mission.md: the capture
-// transient itself is in max_base_rate_rad_s).
-inline constexpr double kSettleAfterLatchS = 0.5;
-
-struct Observations {
-  msg::Phase phase = msg::Phase::kInit;  // latest phase from the controller
-  std::string phase_reason;
-  bool terminal = false;  // a terminal phase (STABILIZED, ABORTED, TIMEOUT; CAPTURED in a
-                          // scenario without a detumble phase) from the controller
-  double terminal_time_s = 0.0;
-  bool plant_safe = false;  // the plant reported SAFE
-  std::string plant_safe_reason;
-  std::uint64_t last_step = 0;  // progress, from the controller's 1 Hz mission status
-  bool status_seen = false;     // a status from the controller has arrived
-  double sim_time_s = 0.0;
-  std::optional<double> capture_time_s;
-  std::optional<double> predicted_iem_kg, predicted_fmax_n;
-  std::optional<double> measured_fmax_n, contact_duration_s;
-  std::optional<double> contact_onset_velocity_m_s, predicted_contact_velocity_m_s;
-  std::optional<double> contact_time_s, predicted_contact_time_s;  // first touch; the plan's
-  std::optional<double> detumble_T_s, detumble_start_s;
-  std::optional<double> stabilized_time_s;
-  // The measurements below exist only once measureFromLog read the log (null in the summary
-  // otherwise: a run without a logger, or a log that could not be read; see log_error).
-  bool states_measured = false;
-  std::string log_error;
-  std::uint64_t robot_states = 0, target_states = 0;  // read from the log
-  // Every control step from one period after the plan's start (the latch) to the end of the
-  // run. The latch step itself (the capture impulse) is reported apart.
-  std::array<double, 3> max_abs_ee_torque_nm{};
-  std::array<double, 3> latch_peak_ee_torque_nm{};  // from the capture to one period after
-  double max_base_rate_rad_s = 0.0;              // after capture
-  double max_base_rate_settled_rad_s = 0.0;      // from kSettleAfterLatchS after the capture on
-  double max_ee_pos_err_m = 0.0, max_ee_att_err = 0.0;  // while detumbling
-  double final_target_rate_rad_s = 0.0;
-};
+using mission_log::kSettleAfterLatchS;
+using mission_log::Observations;
 
 class Observer {
  public:
@@ -69,22 +29,17 @@ class Observer {
   // The measurements from the plant's robot and target states in the SQLite log at `path`
   // (written and closed by grapple-logger), judged against the capture time and the plan
   // taken off the bus. Returns false and sets log_error when the log cannot be read.
-  bool measureFromLog(const std::string& path);
-  const Observations& observations() const { return obs_; }
+  bool measureFromLog(const std::string& path) { return mission_.measureStatesFromLog(path); }
+  const Observations& observations() const { return mission_.observations(); }
 
  private:
-  void onRobotState(const msg::RobotState& s);
-  void onTargetState(const msg::TargetState& s);
-  const scenario::Scenario& sc_;
+  mission_log::MissionObserver mission_;
   std::unique_ptr<bus::Participant> participant_;
   std::unique_ptr<bus::Reader<msg::ContactEvent>> contact_r_;
   std::unique_ptr<bus::Reader<msg::CaptureEvent>> capture_r_;
   std::unique_ptr<bus::Reader<msg::CapturePlan>> capture_plan_r_;
   std::unique_ptr<bus::Reader<msg::DetumblePlan>> detumble_plan_r_;
   std::unique_ptr<bus::Reader<msg::MissionStatus>> status_r_;
-  Observations obs_;
-  std::optional<detumble::GraspGeometry> grasp_;
-  std::optional<detumble::BezierPath> path_;
 };
 
 }  // namespace grapple::launch

@@ -42,6 +42,11 @@ CREATE TABLE samples (
   payload TEXT NOT NULL
 );
 CREATE INDEX samples_topic_step ON samples(topic, step);
+CREATE TABLE sources (
+  role TEXT NOT NULL,
+  path TEXT NOT NULL,
+  text TEXT NOT NULL
+);
 CREATE TABLE seq_gaps (
   topic TEXT NOT NULL,
   writer_id TEXT NOT NULL,
@@ -210,6 +215,17 @@ LogStore::LogStore(const std::string& path, const RunInfo& run, const StoreOptio
     const int rc = sqlite3_step(st);
     sqlite3_finalize(st);
     if (rc != SQLITE_DONE) fail("write run row");
+    for (const RunInfo::Source& src : run.sources) {
+      if (sqlite3_prepare_v2(db_, "INSERT INTO sources (role, path, text) VALUES (?1, ?2, ?3)", -1, &st, nullptr) !=
+          SQLITE_OK)
+        fail("prepare sources row");
+      sqlite3_bind_text(st, 1, src.role.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_text(st, 2, src.path.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_text(st, 3, src.text.c_str(), -1, SQLITE_TRANSIENT);
+      const int src_rc = sqlite3_step(st);
+      sqlite3_finalize(st);
+      if (src_rc != SQLITE_DONE) fail("write sources row");
+    }
     exec("COMMIT");
     if (sqlite3_prepare_v2(db_, kInsert, -1, &insert_, nullptr) != SQLITE_OK) fail("prepare insert");
     if (sqlite3_prepare_v2(db_, kInsertGap, -1, &gap_, nullptr) != SQLITE_OK) fail("prepare gap insert");

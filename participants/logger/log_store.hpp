@@ -37,6 +37,12 @@ struct RunInfo {
   std::string host;
   std::int64_t pid = 0;
   double start_wall_time = 0.0;  // Unix time [s]
+  // Files the run was made from, as they were at its start (table `sources`), so a log alone
+  // tells the run (grapple-analyze report): role "scenario" (the YAML) and "robot" (its URDF).
+  struct Source {
+    std::string role, path, text;
+  };
+  std::vector<Source> sources;
 };
 
 struct StoreOptions {

@@ -4,6 +4,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
+#include <optional>
+#include <sstream>
 #include <cstdio>
 #include <ctime>
 #include <memory>
@@ -11,6 +14,7 @@
 #include <type_traits>
 
 #include "grapple/monitor/topic_table.hpp"
+#include "grapple/scenario/scenario.hpp"
 #include "seq_tracker.hpp"
 
 #ifndef GRAPPLE_VERSION
@@ -33,6 +37,38 @@ double cpuS() {
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+std::optional<std::string> fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The scenario file and its robot's URDF as they are now (the run's sources, table `sources`).
+// A scenario that cannot be read or loaded is recorded as far as it goes, with a warning: the
+// logger logs whatever runs, the launcher has judged the scenario.
+std::vector<RunInfo::Source> runSources(const std::string& scenario_path) {
+  std::vector<RunInfo::Source> out;
+  if (scenario_path.empty()) return out;
+  const std::optional<std::string> yaml = fileText(scenario_path);
+  if (!yaml) {
+    std::fprintf(stderr, "grapple-logger: warning: cannot read scenario %s: the log records its path only\n",
+                 scenario_path.c_str());
+    return out;
+  }
+  out.push_back({"scenario", scenario_path, *yaml});
+  try {
+    const scenario::Scenario sc = scenario::loadScenarioFromString(*yaml, scenario_path);
+    if (const std::optional<std::string> urdf = fileText(sc.robot.urdf_path))
+      out.push_back({"robot", sc.robot.urdf_path, *urdf});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "grapple-logger: warning: scenario %s does not load (%s): its robot is not recorded\n",
+                 scenario_path.c_str(), e.what());
+  }
+  return out;
 }
 
 // Samples taken per topic per pass, so one busy topic cannot starve the others' readers.
@@ -170,6 +206,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   info.host = hostName();
   info.pid = getpid();
   info.start_wall_time = unixS();
+  info.sources = runSources(o.scenario);
   LogStore store(summary.log, info, o.store);  // before DDS: a bad path fails fast
 
   bus::ParticipantOptions po;

@@ -63,6 +63,8 @@ ImpactResult integrateImpact(const ContactLaw& law, double m_ie_kg, double v0_m_
   double f_prev = 0.0, f_cur = 0.0;
   double d_prev = 0.0, d_cur = 0.0;
   double impulse = 0.0;
+  const int every = options.trace_every_steps;
+  if (every > 0) out.trace.push_back({0.0, 0.0, v0_m_s, 0.0});
   long k = 0;
   for (; k < max_steps; ++k) {
     const State next = rk4(rhs, s, h);
@@ -80,11 +82,13 @@ ImpactResult integrateImpact(const ContactLaw& law, double m_ie_kg, double v0_m_
       out.separated = true;
       out.duration_s = k * h + tau;
       out.exit_velocity_m_s = at.v;
+      if (every > 0) out.trace.push_back({out.duration_s, at.d, at.v, contactForce(law, lambda, at.d, at.v)});
       s = at;
       ++k;
       break;
     }
     const double f_next = contactForce(law, lambda, next.d, next.v);
+    if (every > 0 && (k + 1) % every == 0) out.trace.push_back({(k + 1) * h, next.d, next.v, f_next});
     impulse += 0.5 * h * (f_cur + f_next);
     if (k >= 1 && f_cur >= f_prev && f_cur > f_next && f_cur > out.peak_force_n) {
       double peak = 0.0, off = 0.0;

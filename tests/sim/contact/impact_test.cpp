@@ -34,6 +34,34 @@ TEST(Impact, ExactPeakMatchesIntegrationForEveryModel) {
   }
 }
 
+// The trace the report plots (trace_every_steps): same integration, every n-th step kept, from
+// the touch (F = 0, d_dot = v0) to the separation (d = 0): its largest force is the exact peak to
+// the sampling of the trace, and its ends are the impact's.
+TEST(Impact, TraceRunsFromTouchToSeparationThroughThePeak) {
+  const ContactLaw law{DampingModel::kHuntCrossley, 1e9, 1.5, 0.9};
+  ImpactOptions opt;
+  opt.trace_every_steps = 100;
+  const ImpactResult sim = integrateImpact(law, kM, kV0, opt);
+  const ImpactResult plain = integrateImpact(law, kM, kV0);
+  ASSERT_TRUE(sim.separated);
+  EXPECT_EQ(sim.peak_force_n, plain.peak_force_n);  // tracing changes nothing
+  EXPECT_TRUE(plain.trace.empty());
+  ASSERT_GT(sim.trace.size(), 20u);
+  EXPECT_EQ(sim.trace.front().t_s, 0.0);
+  EXPECT_EQ(sim.trace.front().rate_m_s, kV0);
+  EXPECT_NEAR(sim.trace.back().t_s, sim.duration_s, 1e-15);
+  EXPECT_NEAR(sim.trace.back().deformation_m, 0.0, 1e-12 * sim.max_deformation_m);
+  double f_max = 0.0, t_prev = -1.0;
+  for (const ImpactPoint& p : sim.trace) {
+    EXPECT_GT(p.t_s, t_prev);
+    t_prev = p.t_s;
+    f_max = std::max(f_max, p.force_n);
+  }
+  const double exact = peakForceExact(law, kM, kV0).force_n;
+  EXPECT_LE(f_max, exact * (1.0 + 1e-9));
+  EXPECT_GT(f_max, exact * (1.0 - 1e-3));  // 100 steps of 20000 per time scale between samples
+}
+
 TEST(Impact, MaxDeformationClosedFormMatchesIntegration) {
   for (DampingModel model : kAllDampingModels) {
     for (double c : kRestitutions) {

@@ -4,6 +4,8 @@
 // integrated with fixed-step RK4 until separation (d back to 0). A test oracle for the
 // closed forms of contact_law.hpp, and the impact study of grapple-analyze; not for the plant.
 
+#include <vector>
+
 #include "grapple/contact/contact_law.hpp"
 
 namespace grapple::contact {
@@ -14,6 +16,16 @@ struct ImpactOptions {
   int steps_per_time_scale = 20000;
   // Give up (separated = false) after this many time scales.
   double max_time_scales = 5000.0;
+  // Keep every n-th RK4 step in ImpactResult::trace (0: no trace), plus the separation.
+  int trace_every_steps = 0;
+};
+
+// One instant of an integrated impact (time from first touch).
+struct ImpactPoint {
+  double t_s = 0.0;
+  double deformation_m = 0.0;
+  double rate_m_s = 0.0;
+  double force_n = 0.0;
 };
 
 struct ImpactResult {
@@ -26,6 +38,7 @@ struct ImpactResult {
   double exit_velocity_m_s = 0.0;  // d_dot at separation, <= 0 [m/s]
   double restitution = 0.0;        // effective c_r = -exit velocity / v0 [-]
   long steps = 0;                  // RK4 steps taken
+  std::vector<ImpactPoint> trace;  // with ImpactOptions::trace_every_steps > 0
 };
 
 // Integrates eq. 16 for one impact. Throws ContactError on bad input (see contact_law.hpp).

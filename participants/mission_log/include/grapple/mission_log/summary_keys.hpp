@@ -1,0 +1,15 @@
+// The mission summary's measured keys (mission.md "Mission summary JSON"), written from
+// Observations in one place for grapple-launch's summary and grapple-analyze report.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "grapple/mission_log/mission_observer.hpp"
+
+namespace grapple::mission_log {
+
+// capture_time_s ... detumble_time_s and the state measurements (max_abs_ee_torque_nm ...
+// states_measured), in the summary's order; null where the run or the log has no value.
+void addMeasuredKeys(const Observations& ob, nlohmann::ordered_json& j);
+
+}  // namespace grapple::mission_log

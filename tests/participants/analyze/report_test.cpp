@@ -1,0 +1,206 @@
+// grapple-analyze report on real mission logs (issue 15, docs/report.md): the table recomputed
+// from the log alone equals the launcher's summary of the same run (two paths: the launcher took
+// the events off the bus, the report reads them from the log), the HTML references only files it
+// ships, and a log that is cut off, not grapple's, not SQLite or absent gives its message. One
+// wang7dof-20 mission (~3 s wall in lockstep) is shared by the cases of a suite.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <string>
+
+#include "grapple/test_support/run_command.hpp"
+#include "grapple/test_support/test_ids.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using grapple::test_support::runCommand;
+using nlohmann::json;
+
+const std::string kBin = GRAPPLE_BIN_DIR;
+
+fs::path tmpDir() {
+  static const fs::path d = [] {
+    fs::path p = fs::temp_directory_path() / ("grapple_report_test_" + std::to_string(getpid()));
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+json lastJson(const std::string& out) {
+  const std::size_t b = out.rfind("\n{");
+  return json::parse(b == std::string::npos ? out : out.substr(b + 1), nullptr, false);
+}
+
+struct Mission {
+  std::string log;
+  json summary;
+  int rc = -1;
+  std::string err;
+};
+
+Mission launch(const std::string& scenario, const std::string& tag, const std::string& extra = "") {
+  Mission m;
+  m.log = (tmpDir() / (tag + ".sqlite")).string();
+  const auto r = runCommand(kBin + "/grapple-launch " + std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/" + scenario +
+                            ".yaml --json --log " + m.log + " --domain " +
+                            std::to_string(grapple::test_support::testDomain("report" + tag, 10, 200)) + " --run-id " +
+                            grapple::test_support::testRunId(tag, "report-") + " " + extra);
+  m.rc = r.exit_code;
+  m.err = r.err;
+  m.summary = lastJson(r.out);
+  return m;
+}
+
+struct Report {
+  int rc = -1;
+  json j;
+  std::string out, err;
+};
+
+Report report(const std::string& log, const std::string& dir, const std::string& extra = "") {
+  Report rep;
+  const auto r = runCommand(kBin + "/grapple-analyze report " + log + " --out " + dir + " --json " + extra);
+  rep.rc = r.exit_code;
+  rep.out = r.out;
+  rep.err = r.err;
+  if (r.exit_code == 0) rep.j = lastJson(r.out);
+  return rep;
+}
+
+const json* findRow(const json& table, const std::string& quantity_prefix) {
+  for (const auto& s : table["sections"])
+    for (const auto& r : s["rows"])
+      if (r.contains("quantity") && r["quantity"].get<std::string>().rfind(quantity_prefix, 0) == 0) return &r;
+  return nullptr;
+}
+
+class ReportOfAMission : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { mission_ = new Mission(launch("wang7dof-20", "full")); }
+  static void TearDownTestSuite() {
+    delete mission_;
+    mission_ = nullptr;
+  }
+  static Mission* mission_;
+};
+Mission* ReportOfAMission::mission_ = nullptr;
+
+TEST_F(ReportOfAMission, TableEqualsTheLaunchersSummaryOfTheSameRun) {
+  ASSERT_EQ(mission_->rc, 0) << mission_->err;
+  ASSERT_EQ(mission_->summary.value("outcome", ""), "STABILIZED");
+  const Report r = report(mission_->log, (tmpDir() / "full-report").string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.j["outcome"], "STABILIZED");
+  // Every measured key, recomputed from the log, equals the launcher's printed summary.
+  const json& recomputed = r.j["summary"];
+  ASSERT_GE(recomputed.size(), 20u);
+  for (auto it = recomputed.begin(); it != recomputed.end(); ++it) {
+    ASSERT_TRUE(mission_->summary.contains(it.key())) << it.key();
+    EXPECT_EQ(it.value(), mission_->summary[it.key()]) << it.key();
+  }
+  EXPECT_TRUE(r.j["summary_mismatches"].is_array() && r.j["summary_mismatches"].empty()) << r.j["summary_mismatches"];
+  // The table's rows show the same figures.
+  const json* peak = findRow(r.j, "peak contact force");
+  ASSERT_NE(peak, nullptr);
+  EXPECT_EQ((*peak)["predicted"], mission_->summary["predicted_fmax_n"]);
+  EXPECT_EQ((*peak)["measured"], mission_->summary["measured_fmax_n"]);
+  const json* tz = findRow(r.j, "max |true target torque| z");
+  ASSERT_NE(tz, nullptr);
+  EXPECT_EQ((*tz)["measured"], mission_->summary["max_abs_ee_torque_nm"][2]);
+  EXPECT_EQ((*tz)["limit"], 0.6);  // wang7dof-20's limit (detumble.md §5)
+  EXPECT_EQ((*tz)["within"], true);
+  const json* settled = findRow(r.j, "max base rate from");
+  ASSERT_NE(settled, nullptr);
+  EXPECT_EQ((*settled)["measured"], mission_->summary["max_base_rate_settled_rad_s"]);
+  EXPECT_EQ(r.j["run"]["state_digest"], mission_->summary["state_digest"]);
+  EXPECT_EQ(r.j["run"]["dds"], mission_->summary["dds"]);
+}
+
+TEST_F(ReportOfAMission, HtmlHoldsTheTableAndReferencesOnlyFilesItShips) {
+  ASSERT_EQ(mission_->rc, 0) << mission_->err;
+  const fs::path dir = tmpDir() / "html-report";
+  const Report r = report(mission_->log, dir.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::set<std::string> expected = {"contact_force", "approach",  "target_rate", "base_rate",
+                                          "target_torque", "joints", "tracking"};
+  std::set<std::string> figures;
+  for (const auto& f : r.j["figures"]) figures.insert(f.get<std::string>());
+  EXPECT_EQ(figures, expected);
+  for (const std::string& f : figures) {
+    for (const char* ext : {".svg", ".png", ".gp"}) {
+      const fs::path p = dir / (f + ext);
+      ASSERT_TRUE(fs::exists(p)) << p;
+      EXPECT_GT(fs::file_size(p), 1000u) << p;
+    }
+  }
+  std::ifstream in(r.j["page"].get<std::string>());
+  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("STABILIZED"), std::string::npos);
+  EXPECT_NE(page.find("peak contact force"), std::string::npos);
+  const std::regex ref(R"re((src|href)="([^"]*)")re");
+  int refs = 0;
+  for (std::sregex_iterator it(page.begin(), page.end(), ref), end; it != end; ++it) {
+    const std::string target = (*it)[2];
+    EXPECT_EQ(target.find("://"), std::string::npos) << target;  // opens with no network
+    EXPECT_NE(target.rfind("/", 0), 0u) << target;               // relative to the page
+    EXPECT_TRUE(fs::exists(dir / target)) << target;
+    ++refs;
+  }
+  EXPECT_GE(refs, 3 * 7);
+  // Markdown too.
+  const Report md = report(mission_->log, dir.string(), "--format md");
+  ASSERT_EQ(md.rc, 0) << md.err;
+  EXPECT_TRUE(fs::exists(dir / "report.md"));
+}
+
+TEST_F(ReportOfAMission, ATruncatedLogAndOtherFilesGiveTheirMessages) {
+  ASSERT_EQ(mission_->rc, 0) << mission_->err;
+  const fs::path cut = tmpDir() / "cut.sqlite";
+  {
+    std::ifstream in(mission_->log, std::ios::binary);
+    const std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut, std::ios::binary) << all.substr(0, all.size() * 4 / 10);
+  }
+  Report r = report(cut.string(), (tmpDir() / "cut-report").string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("truncated or damaged"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(cut.string()), std::string::npos) << r.err;
+
+  const fs::path other = tmpDir() / "other.sqlite";
+  ASSERT_EQ(runCommand("sqlite3 " + other.string() + " 'create table x(a); insert into x values (1);'").exit_code, 0);
+  r = report(other.string(), (tmpDir() / "other-report").string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("not a grapple log"), std::string::npos) << r.err;
+
+  const fs::path text = tmpDir() / "notes.txt";
+  std::ofstream(text) << "not a database\n";
+  r = report(text.string(), (tmpDir() / "text-report").string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("not an SQLite file"), std::string::npos) << r.err;
+
+  r = report((tmpDir() / "absent.sqlite").string(), (tmpDir() / "absent-report").string());
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmpDir() / "absent-report"));  // nothing written for a bad log
+}
+
+// A run cut short by its wall-time limit (mid-approach) still gets a report up to its end.
+TEST(ReportOfAnAbortedRun, CoversTheRunUpToItsEnd) {
+  const Mission m = launch("wang7dof-20", "short", "--timeout 2");
+  ASSERT_NE(m.summary.value("outcome", ""), "STABILIZED") << "the run was meant to be cut short";
+  const Report r = report(m.log, (tmpDir() / "short-report").string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(r.j["outcome"], m.summary["outcome"]);
+  std::set<std::string> figures;
+  for (const auto& f : r.j["figures"]) figures.insert(f.get<std::string>());
+  EXPECT_TRUE(figures.count("approach") && figures.count("joints") && figures.count("target_rate")) << r.j["figures"];
+}
+
+}  // namespace
