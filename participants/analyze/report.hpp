@@ -40,6 +40,7 @@ struct ReportData {
   nlohmann::ordered_json measured;          // mission_log::addMeasuredKeys of this log
   std::string outcome, reason;
   bool outcome_from_summary = false;
+  std::string state_digest_of_log;  // recomputed from the logged states (mission_log/state_digest.hpp)
   std::vector<std::string> notes;  // what the reader should know (unclean log, no summary...)
   std::optional<scenario::Scenario> scenario;
   mission_log::Observations obs;

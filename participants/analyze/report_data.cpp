@@ -11,6 +11,7 @@
 
 #include "grapple/bus/topics.hpp"
 #include "grapple/contact/impact.hpp"
+#include "grapple/mission_log/state_digest.hpp"
 #include "grapple/mission_log/summary_keys.hpp"
 #include "report.hpp"
 
@@ -235,7 +236,13 @@ ReportData readReport(const std::string& log_path) {
     throw std::runtime_error(fmt::format("log {}: holds no robot or target state of the plant: nothing to report",
                                          log_path));
   modelImpact(d);
+  d.state_digest_of_log = mission_log::stateDigestOfLog(log);
   judgeOutcome(log, d);
+  const std::string plant_digest = d.launcher_summary.is_object() ? d.launcher_summary.value("state_digest", "") : "";
+  if (!plant_digest.empty() && plant_digest != d.state_digest_of_log)
+    d.notes.push_back(fmt::format("the logged states give the digest {}, the plant reported {}: the log does not hold "
+                                  "every state the plant published, or not as published",
+                                  d.state_digest_of_log, plant_digest));
   return d;
 }
 

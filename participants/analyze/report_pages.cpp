@@ -271,7 +271,8 @@ nlohmann::ordered_json reportTable(const ReportData& d) {
   run["domain"] = d.run.domain;
   run["host"] = d.run.host;
   run["grapple_version"] = d.run.grapple_version;
-  run["state_digest"] = fromJson(d.launcher_summary, "state_digest");
+  run["state_digest"] = fromJson(d.launcher_summary, "state_digest");  // the plant's
+  run["state_digest_of_log"] = d.state_digest_of_log;                  // recomputed from the log
   run["log_closed_cleanly"] = d.run.clean_shutdown;
   t["run"] = run;
   t["notes"] = d.notes;

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "grapple/mission_log/state_digest.hpp"
 #include "grapple/participant/acks.hpp"
 #include "grapple/scenario/scenario.hpp"
 
@@ -35,24 +36,6 @@ std::shared_ptr<spdlog::logger> logger() {
   auto l = spdlog::get("grapple-plant");
   if (!l) l = spdlog::stderr_color_mt("grapple-plant");
   return l;
-}
-
-void add(plant::Digest& d, const msg::Vec3& v) {
-  for (double x : v) d.add(x);
-}
-void add(plant::Digest& d, const msg::Pose& p) {
-  add(d, p.position_m);
-  for (double x : p.orientation) d.add(x);
-}
-void add(plant::Digest& d, const msg::Twist& t) {
-  add(d, t.linear_m_s);
-  add(d, t.angular_rad_s);
-}
-void add(plant::Digest& d, const msg::Header& h) {
-  d.add(h.step);
-  d.add(h.sim_time_s);
-  d.addBytes(h.writer_id.data(), h.writer_id.size());
-  d.add(h.seq);
 }
 
 }  // namespace
@@ -172,32 +155,6 @@ std::string toActuation(const msg::ActuatorCommand& cmd, int nj, plant::Actuatio
   return "";
 }
 
-void digestRobotState(plant::Digest& d, const msg::RobotState& s) {
-  add(d, s.header);
-  add(d, s.base_pose_I);
-  add(d, s.base_twist_I);
-  for (double x : s.q_rad) d.add(x);
-  for (double x : s.qd_rad_s) d.add(x);
-  for (double x : s.tau_applied_Nm) d.add(x);
-  d.addBytes(s.at_limit.data(), s.at_limit.size());
-  add(d, s.ee_pose_I);
-  add(d, s.ee_twist_I);
-  add(d, s.system_com_I_m);
-  add(d, s.linear_momentum_I_Ns);
-  add(d, s.angular_momentum_I_Nms);
-}
-
-void digestTargetState(plant::Digest& d, const msg::TargetState& s) {
-  add(d, s.header);
-  add(d, s.pose_I);
-  add(d, s.twist_I);
-  add(d, s.grasp_pose_I);
-  add(d, s.grasp_twist_I);
-  add(d, s.euler_torque_T_Nm);
-  const std::uint8_t latched = s.latched ? 1 : 0;
-  d.addBytes(&latched, 1);
-}
-
 RunSummary run(const NodeOptions& o) {
   using Clock = std::chrono::steady_clock;
   auto log = logger();
@@ -259,7 +216,7 @@ RunSummary run(const NodeOptions& o) {
   }
 
   RunSummary sum;
-  plant::Digest digest;
+  mission_log::StateDigest digest;  // state_digest (mission_log/state_digest.hpp)
   std::uint64_t seq_clock = 0, seq_robot = 0, seq_target = 0, seq_contact = 0, seq_status = 0;
   msg::Clock clk;
   clk.dt_s = period;
@@ -310,8 +267,8 @@ RunSummary run(const NodeOptions& o) {
     header(rs.header, k, t, seq_robot);
     fillTargetState(plant, ts);
     header(ts.header, k, t, seq_target);
-    digestRobotState(digest, rs);
-    digestTargetState(digest, ts);
+    digest.add(rs);
+    digest.add(ts);
     clock_w->write(clk);
     robot_w->write(rs);
     target_w->write(ts);

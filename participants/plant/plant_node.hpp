@@ -48,10 +48,6 @@ void fillCaptureEvent(const plant::CaptureRecord& c, const plant::Plant& p, msg:
 // mode, wrong joint count, NaN/Inf naming the field and index). kZero and kSafe give zero torques.
 std::string toActuation(const msg::ActuatorCommand& cmd, int nj, plant::Actuation& out);
 
-// Adds the exact bytes of every field of a published state to the digest.
-void digestRobotState(plant::Digest& d, const msg::RobotState& s);
-void digestTargetState(plant::Digest& d, const msg::TargetState& s);
-
 struct RunSummary {
   std::uint64_t steps = 0;    // control steps published
   double sim_time_s = 0.0;

@@ -647,18 +647,5 @@ const ContactSample& Plant::contact() {
   return contact_;
 }
 
-void Digest::addBytes(const void* data, std::size_t n) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h_ ^= p[i];
-    h_ *= 0x100000001b3ULL;  // FNV-1a 64 prime
-  }
-}
-
-std::string Digest::hex() const {
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h_));
-  return buf;
-}
 
 }  // namespace grapple::plant

@@ -120,6 +120,8 @@ TEST_F(ReportOfAMission, TableEqualsTheLaunchersSummaryOfTheSameRun) {
   ASSERT_NE(settled, nullptr);
   EXPECT_EQ((*settled)["measured"], mission_->summary["max_base_rate_settled_rad_s"]);
   EXPECT_EQ(r.j["run"]["state_digest"], mission_->summary["state_digest"]);
+  // The plant's digest over what it published, recomputed from what the logger stored.
+  EXPECT_EQ(r.j["run"]["state_digest_of_log"], mission_->summary["state_digest"]);
   EXPECT_EQ(r.j["run"]["dds"], mission_->summary["dds"]);
 }
 

@@ -1,6 +1,6 @@
 grapple_test(grapple_plant_test
   SOURCES plant_test.cpp
-  DEPS grapple_plant grapple_scenario grapple_contact grapple_model grapple_control grapple_detumble fmt::fmt
+  DEPS grapple_plant grapple_mission_log grapple_scenario grapple_contact grapple_model grapple_control grapple_detumble fmt::fmt
   TIMEOUT 300)
 
 # Multi-process tests of grapple-plant on the bus, with a trivial command source.

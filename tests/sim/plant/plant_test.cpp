@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <grapple/contact/contact_law.hpp>
+#include <grapple/mission_log/state_digest.hpp>
 #include <grapple/control/combined_model.hpp>
 #include <grapple/detumble/workspace.hpp>
 #include <grapple/model/model.hpp>
@@ -604,6 +605,9 @@ TEST(PlantLimits, JointLimitIsEnforcedAndReported) {
   EXPECT_EQ(p.robot().at_limit[0], 0);
   EXPECT_GE(p.jointLimitHits(), 1u);
 }
+
+// The digest of mission.md's state_digest (the plant node's, mission_log/state_digest.hpp).
+using Digest = mission_log::StateDigest;
 
 std::string runDigest(double torque) {
   const scenario::Scenario s = wang();

@@ -227,17 +227,4 @@ class Plant {
   Corrections max_corr_;
 };
 
-// FNV-1a 64 over exact bytes: equal inputs, equal digest (the state digest of mission.md).
-class Digest {
- public:
-  void addBytes(const void* data, std::size_t n);
-  void add(double v) { addBytes(&v, sizeof v); }
-  void add(std::uint64_t v) { addBytes(&v, sizeof v); }
-  std::uint64_t value() const { return h_; }
-  std::string hex() const;
-
- private:
-  std::uint64_t h_ = 0xcbf29ce484222325ULL;  // FNV-1a 64 offset basis
-};
-
 }  // namespace grapple::plant
