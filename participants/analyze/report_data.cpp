@@ -56,9 +56,13 @@ scenario::Scenario scenarioOf(const mission_log::LogFile& log) {
   if (log.scenarioText().empty()) {
     const std::string& p = log.run().scenario_path;
     if (!p.empty() && fs::is_regular_file(p)) return scenario::loadScenario(p);
+    if (p.empty())
+      throw std::runtime_error(fmt::format("log {}: names no scenario (its logger ran without --scenario): "
+                                           "nothing to judge the run against",
+                                           log.path()));
     throw std::runtime_error(fmt::format(
-        "log {}: holds no scenario text (written by a logger before the sources table, or without "
-        "--scenario) and its scenario file '{}' is not here",
+        "log {}: holds no scenario text (written by a logger before the sources table) and its scenario file "
+        "'{}' is not here",
         log.path(), p));
   }
   TempDir tmp;

@@ -128,7 +128,7 @@ bool LogFile::hasTable(const char* name) const {
 
 void LogFile::forEachSample(const std::vector<std::string_view>& topics,
                             const std::function<void(const SampleRow&)>& f) const {
-  std::string sql = "SELECT id, topic, writer_id, step, sim_time_s, payload FROM samples";
+  std::string sql = "SELECT id, topic, writer_id, step, sim_time_s, payload, receive_wall_time FROM samples";
   if (!topics.empty()) {
     sql += " WHERE topic IN (";
     for (std::size_t i = 0; i < topics.size(); ++i) sql += (i ? ",?" : "?") + std::to_string(i + 1);
@@ -153,6 +153,7 @@ void LogFile::forEachSample(const std::vector<std::string_view>& topics,
     row.step = static_cast<unsigned long long>(sqlite3_column_int64(q.s, 3));
     row.sim_time_s = sqlite3_column_double(q.s, 4);
     row.payload = sv(5);
+    row.receive_wall_time = sqlite3_column_double(q.s, 6);
     f(row);
   }
   if (rc == SQLITE_CORRUPT)

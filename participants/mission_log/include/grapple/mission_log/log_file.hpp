@@ -37,6 +37,7 @@ struct SampleRow {
   std::string_view topic, writer_id, payload;  // valid during the callback only
   unsigned long long step = 0;
   double sim_time_s = 0.0;
+  double receive_wall_time = 0.0;  // Unix time the logger took it [s]
 };
 
 class LogFile {
