@@ -470,6 +470,7 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
   const int N = std::max(1, static_cast<int>(std::ceil(T * o.rate_hz - 1e-9)));
   const double dt = T / N;
   Eigen::MatrixXd theta_hist(nj, N + 1), qd_hist(nj, N + 1);
+  std::vector<char> cut(static_cast<std::size_t>(N) + 1, 0);  // steps the null-space motion cut
   theta_hist.col(0) = p.robot.theta_rad;
   w.state.theta_dot_rad_s.setZero();
   w.state.v_B_I.setZero();
@@ -486,7 +487,6 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
     const double t = p.start_time_s + k * dt;
     const double null_step = r.resolve(t, dt);
     if (null_step < 0.0) return fault(t);
-    qd_hist.col(k) = w.qd_task + w.qd_null;
     const int sub = std::min(o.max_substeps, std::max(1, static_cast<int>(std::ceil(null_step / o.max_null_step_rad - 1e-12))));
     if (sub == 1) {
       if (!r.advance(dt)) return fault(t);
@@ -496,8 +496,17 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
         if (r.resolve(t + i * h, h) < 0.0) return fault(t + i * h);
         if (!r.advance(h)) return fault(t + i * h);
       }
+      cut[static_cast<std::size_t>(k)] = cut[static_cast<std::size_t>(k) + 1] = 1;
     }
     theta_hist.col(k + 1) = w.state.theta_rad;
+    // The sample's rate is the rate the joints moved at over this step: the resolved rate itself
+    // when the step was one, the mean of the sub-steps' rates when it was cut. Not the rate
+    // resolved at dt: that one caps the null-space step at max_null_step_rad per dt, up to `sub`
+    // times slower than the joints then move, and a plan whose rates disagree with its angles
+    // makes the controller's Hermite interpolation swing (wang7dof-20 before this: 1.5 rad/s
+    // apart at 14.7 s, joint torques of 370 N m, the end-effector speed oscillating). Nor the
+    // first sub-step's: near a joint's guard the clamp puts a whole step's correction into it.
+    qd_hist.col(k) = (theta_hist.col(k + 1) - theta_hist.col(k)) / dt;
   }
   // At tc: the planned velocity of first touch and the impact prediction.
   r.resolve(p.capture_time_s, 0.0);
@@ -540,7 +549,9 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
   idx.reserve(static_cast<std::size_t>(N) + 1);  // one allocation, whatever N (alloc test)
   for (int k = 0; k <= N; ++k) {
     const double t = p.start_time_s + k * dt;
-    if (k % stride == 0 || t >= path.t1() - 1e-9 * T || k == N) idx.push_back(k);
+    // Every step of a fast null-space motion too: its joint accelerations are too large for
+    // the controller's Hermite interpolation over sparse samples (a ripple at the sample rate).
+    if (k % stride == 0 || t >= path.t1() - 1e-9 * T || k == N || cut[static_cast<std::size_t>(k)]) idx.push_back(k);
   }
   Trajectory& tr = out.trajectory;
   const int S = static_cast<int>(idx.size());

@@ -153,6 +153,38 @@ TEST(Planner, Wang7dofPositionTask) {
   EXPECT_GT(r.optimized.min_joint_margin_rad, 0.0);
 }
 
+// The published plan is what the controller interpolates (quintic Hermite through q, qd, qdd):
+// its rates must agree with its angles. Between two consecutive samples the mean of their rates
+// is the angles' difference quotient up to the curvature of the motion. The null-space IEM
+// descent of wang7dof-20 moves joint 1 at 1 rad/s around t = 14.7 s (sub-stepped); the plan
+// once published there the rate resolved for the whole step, 1.5 rad/s below the motion, and
+// the controller's joint torques swung to 370 N m at 10 Hz. Now every cut step is a sample and
+// its rate is the motion's.
+TEST(Planner, PublishedRatesAgreeWithTheAngles) {
+  for (const char* file : {"wang7dof-20.yaml", "zhang3dof.yaml", "zhang7dof.yaml"}) {
+    const scenario::Scenario sc = load(file);
+    const PlanResult r = plan(problemFromScenario(sc));
+    ASSERT_EQ(r.optimized.status, Status::kOk) << file << ": " << r.optimized.message;
+    const Trajectory& tr = r.optimized.trajectory;
+    double worst = 0.0, worst_t = 0.0, fastest = 0.0;
+    for (std::size_t i = 0; i + 1 < tr.t_s.size(); ++i) {
+      const double dt = tr.t_s[i + 1] - tr.t_s[i];
+      ASSERT_GT(dt, 0.0) << file;
+      const Eigen::VectorXd fd = (tr.q_rad.col(static_cast<int>(i) + 1) - tr.q_rad.col(static_cast<int>(i))) / dt;
+      const Eigen::VectorXd mean = 0.5 * (tr.qd_rad_s.col(static_cast<int>(i)) + tr.qd_rad_s.col(static_cast<int>(i) + 1));
+      fastest = std::max(fastest, fd.lpNorm<Eigen::Infinity>());
+      const double e = (fd - mean).lpNorm<Eigen::Infinity>();
+      if (e > worst) {
+        worst = e;
+        worst_t = tr.t_s[i];
+      }
+    }
+    std::printf("%s: %zu samples, fastest joint %.3f rad/s, worst |dq/dt - mean qd| %.3g rad/s at %.2f s\n", file,
+                tr.t_s.size(), fastest, worst, worst_t);
+    EXPECT_LT(worst, 0.1) << file << " at t = " << worst_t;  // was 1.5 rad/s on wang7dof-20
+  }
+}
+
 TEST(Planner, Wang7dofPoseTask) {
   const scenario::Scenario sc = load("wang7dof-20.yaml");
   for (double rho : {0.03, 3.0}) {  // the scenario's gain, and the one proposed for this robot
