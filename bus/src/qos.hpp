@@ -33,7 +33,10 @@ constexpr QosSpec qosSpec(QosProfile p) {
     case QosProfile::kPlan:
       return {true, 1, 1, 1, true};
     case QosProfile::kEvent:
-      return {true, 16, 16, 16, true};
+      // Deep enough that a logger lagging behind a lockstep run at 2,500 steps/s keeps every
+      // status (the controller's 1 Hz of sim time: ~25 a wall second): at depth 16 a reliable
+      // keep-last writer replaced 53 unacknowledged statuses of zhang3dof-baseline under load.
+      return {true, 256, 256, 256, true};
   }
   return {};
 }

@@ -83,7 +83,7 @@ std::string qosProfileDescription(bus::QosProfile q) {
     case bus::QosProfile::kState:
     case bus::QosProfile::kCommand: return "reliable, volatile, keep-all";
     case bus::QosProfile::kPlan: return "reliable, transient-local, keep-last 1";
-    case bus::QosProfile::kEvent: return "reliable, transient-local, keep-last 16";
+    case bus::QosProfile::kEvent: return "reliable, transient-local, keep-last 256";
   }
   return "unknown";
 }

@@ -127,7 +127,7 @@ TEST_P(Conformance, ReliableDeliversTenThousandInOrderToSlowReader) {
 }
 
 // Transient-local: a reader created after the writes gets the latest plan (keep-last 1) and the
-// last 16 events (keep-last 16), nothing older.
+// last 256 events (keep-last 256, bus/src/qos.hpp), nothing older.
 TEST_P(Conformance, LateJoinerGetsLatestPlanAndRecentEvents) {
   const Pair pair = GetParam();
   Child capture(probePath(), probeArgs("write", pair.writer, std::string(kCapturePlan.name), run_,
@@ -135,10 +135,10 @@ TEST_P(Conformance, LateJoinerGetsLatestPlanAndRecentEvents) {
   Child detumble(probePath(), probeArgs("write", pair.writer, std::string(kDetumblePlan.name), run_,
                                         {"--count", "3", "--wait-readers", "0"}));
   Child status(probePath(), probeArgs("write", pair.writer, std::string(kMissionStatus.name), run_,
-                                      {"--count", "20", "--wait-readers", "0"}));
+                                      {"--count", "300", "--wait-readers", "0"}));
   ASSERT_TRUE(expectLine(capture, "WROTE 3", 15s));
   ASSERT_TRUE(expectLine(detumble, "WROTE 3", 15s));
-  ASSERT_TRUE(expectLine(status, "WROTE 20", 15s));
+  ASSERT_TRUE(expectLine(status, "WROTE 300", 15s));
 
   auto p = open(pair.reader, run_);
   auto capture_r = p->createReader(kCapturePlan);
@@ -153,7 +153,7 @@ TEST_P(Conformance, LateJoinerGetsLatestPlanAndRecentEvents) {
   ASSERT_TRUE(detumble_r->take(dp, 15s));
   EXPECT_EQ(dp, makeSample<msg::DetumblePlan>(2, 7));
   msg::MissionStatus ms;
-  for (std::uint64_t i = 4; i < 20; ++i) {
+  for (std::uint64_t i = 300 - 256; i < 300; ++i) {
     ASSERT_TRUE(status_r->take(ms, 15s)) << "event " << i;
     EXPECT_EQ(ms, makeSample<msg::MissionStatus>(i, 7)) << "event " << i;
   }

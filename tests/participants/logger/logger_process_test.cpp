@@ -342,7 +342,7 @@ TEST(LoggerProcess, CountsSeqGapsAsLost) {
 // --- a late logger --------------------------------------------------------------------------------
 
 // Plans and events are written before the logger exists; the logger, started late, gets the
-// transient-local history (plans keep-last 1: the last; events keep-last 16: all five), then
+// transient-local history (plans keep-last 1: the last; events keep-last 256: all five), then
 // the terminal status ends it on its own (--until-terminal).
 class LateLogger : public ::testing::TestWithParam<Pair> {};
 TEST_P(LateLogger, GetsTransientLocalPlansAndEventsAndStopsAfterTerminalStatus) {

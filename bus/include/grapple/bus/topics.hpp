@@ -13,7 +13,7 @@ enum class QosProfile {
   kState,    // reliable, volatile, keep-all: lockstep needs every step (states, clock)
   kCommand,  // reliable, volatile, keep-all: every command answers one step
   kPlan,     // reliable, transient-local, keep-last 1: late joiners get the latest plan
-  kEvent,    // reliable, transient-local, keep-last 16: contact/capture/status history
+  kEvent,    // reliable, transient-local, keep-last 256: contact/capture/status history
 };
 
 template <class T>
