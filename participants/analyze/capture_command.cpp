@@ -1,14 +1,17 @@
-// grapple-analyze capture --scenario FILE [--task position|pose] [--baseline-task position|pose] [--true-target]
-//   [--gain RHO] [--rate-hz R]
+// grapple-analyze capture [--scenario] FILE [--task position|pose] [--baseline-task position|pose] [--true-target]
+//   [--gain RHO] [--rate-hz R] [--max-force N]
 //   [--approach-velocity relative|inertial] [--json]
 // Runs the capture planner (planners/capture) on the scenario's initial state: the optimized
 // run (gain RHO, default the scenario's gain_rho) and the baseline (gain 0) on the same path.
+// --max-force (or the scenario's capture.max_contact_force_n, which it overrides): the
+// force-limited approach, the largest approach speed whose predicted peak stays within N.
 #include "capture_command.hpp"
 
 #include <fmt/core.h>
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -29,7 +32,9 @@ struct CaptureFlags {
   std::string approach = "relative";
   double gain = 0.0;
   double rate_hz = 0.0;
+  double max_force_n = 0.0;
   CLI::Option* gain_opt = nullptr;
+  CLI::Option* max_force_opt = nullptr;
   CLI::Option* rate_opt = nullptr;
   bool json = false;
   bool true_target = false;
@@ -70,6 +75,14 @@ void run(const CaptureFlags& f) {
   } else {
     p.gain_rho = s.capture.gain_rho;  // the baseline is always computed: compare with the scenario's gain
   }
+  if (f.max_force_opt->count() > 0) {
+    if (!(std::isfinite(f.max_force_n) && f.max_force_n > 0.0))
+      throw std::invalid_argument(fmt::format("--max-force must be a positive finite force in N, got {}", f.max_force_n));
+    p.max_contact_force_n = f.max_force_n;  // overrides capture.max_contact_force_n
+    // The scenario's approach speed bounds the chosen one if the file gave it (docs/scenarios.md).
+    p.approach_speed_m_s = s.capture.approach_speed_given ? s.capture.approach_speed_m_s
+                                                          : std::numeric_limits<double>::infinity();
+  }
   capture::PlannerOptions o = capture::optionsFromScenario(s);
   if (f.rate_opt->count() > 0) o.rate_hz = f.rate_hz;
   o.approach_velocity = f.approach == "inertial" ? capture::ApproachVelocity::kInertial
@@ -100,6 +113,11 @@ void run(const CaptureFlags& f) {
                x["final_ee_error_m"].get<double>(), x["final_ee_angle_error_deg"].get<double>(),
                x["min_joint_margin_deg"].get<double>(), x["status"].get<std::string>());
   }
+  if (p.max_contact_force_n)
+    fmt::print("force limit        {:.6g} N: approach speed {:.6g} m/s ({}), predicted F_max {:.6g} N, {} runs\n",
+               *p.max_contact_force_n, r.approach_speed_m_s,
+               r.force_limited ? "the limit decides" : "the scenario's approach speed bounds it", r.optimized.fmax_n,
+               r.speed_evaluations);
   fmt::print("IEM reduction      {:.1f} %\n", 100.0 * j["iem_reduction"].get<double>());
   fmt::print("F_max reduction    {:.1f} %\n", 100.0 * j["fmax_reduction"].get<double>());
   fmt::print("plan time          {:.4f} s ({} steps per run)\n", plan_time_s, r.optimized.steps);
@@ -123,19 +141,31 @@ nlohmann::json captureSummaryJson(const capture::Problem& p, const capture::Plan
       {"capture_time_s", p.capture_time_s},
       {"capture_point_m", {g.x(), g.y(), g.z()}},
       {"steps", r.optimized.steps},
+      // The approach both runs flew (issue 15): the speed chosen under the force limit (null:
+      // none), whether the limit decided it, and the optimized run's predictions.
+      {"approach_speed_m_s", r.approach_speed_m_s},
+      {"max_contact_force_n", p.max_contact_force_n ? nlohmann::json(*p.max_contact_force_n) : nlohmann::json(nullptr)},
+      {"force_limited", r.force_limited},
+      {"speed_evaluations", r.speed_evaluations},
+      {"predicted_fmax_n", r.optimized.fmax_n},
+      {"predicted_contact_velocity_m_s", r.optimized.v0_m_s},
   };
 }
 
 void addCaptureCommand(CLI::App& app) {
   auto f = std::make_shared<CaptureFlags>();
   CLI::App* cmd = app.add_subcommand("capture", "Plan the capture approach offline: optimized vs plain pseudo-inverse");
-  cmd->add_option("--scenario", f->scenario, "Scenario YAML file")->required();
+  cmd->add_option("scenario,--scenario", f->scenario, "Scenario YAML file")->required();
   cmd->add_option("--task", f->task, "position | pose (default: the scenario's)")->check(CLI::IsMember({"position", "pose"}));
   cmd->add_option("--baseline-task", f->baseline_task,
                   "task of the plain pseudo-inverse baseline: position | pose (default: the scenario's "
                   "capture.baseline_task, else the task)")
       ->check(CLI::IsMember({"position", "pose"}));
   f->gain_opt = cmd->add_option("--gain", f->gain, "Null-space gain rho [kg^-1 rad^2/s] (default: the scenario's gain_rho)");
+  f->max_force_opt = cmd->add_option("--max-force", f->max_force_n,
+                                     "Contact force limit [N] (> 0; overrides capture.max_contact_force_n): plan the "
+                                     "largest approach speed whose predicted peak force stays within it, the "
+                                     "scenario's approach_speed_m_s (if given) as its upper bound");
   f->rate_opt = cmd->add_option("--rate-hz", f->rate_hz, "Integration rate [Hz] (default 100)")->check(CLI::PositiveNumber);
   cmd->add_option("--approach-velocity", f->approach,
                   "relative: touch moving with the grasp point + approach speed (v0 = speed, default); "

@@ -140,9 +140,14 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     summary.last_status = capture::statusName(current.optimized.status);
     plan_w->write(planToMsg(problem, current, summary.plans, robot->header));
     std::printf("grapple-capture-planner: plan %llu (%s) at t = %.3f s: capture at %.3f s, M_ie %.4f kg "
-                "(baseline %.4f), F_max %.1f N, status %s, %.3f s\n",
+                "(baseline %.4f), F_max %.1f N, approach %.6g m/s%s, status %s, %.3f s\n",
                 static_cast<unsigned long long>(summary.plans), why.c_str(), problem.start_time_s,
                 problem.capture_time_s, current.optimized.iem_kg, current.baseline.iem_kg, current.optimized.fmax_n,
+                current.approach_speed_m_s,
+                problem.max_contact_force_n
+                    ? fmt::format(" (force limit {:.6g} N{}, {} runs)", *problem.max_contact_force_n,
+                                  current.force_limited ? "" : " not reached", current.speed_evaluations).c_str()
+                    : "",
                 summary.last_status.c_str(), dt_s);
     std::fflush(stdout);
   };

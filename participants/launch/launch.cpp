@@ -360,6 +360,7 @@ int run(const LaunchOptions& o) {
   j["capture_time_s"] = opt(ob.capture_time_s);
   j["predicted_iem_kg"] = opt(ob.predicted_iem_kg);
   j["predicted_fmax_n"] = opt(ob.predicted_fmax_n);
+  j["max_contact_force_n"] = opt(sc.capture.max_contact_force_n);  // the scenario's limit (issue 15), null: none
   j["measured_fmax_n"] = opt(ob.measured_fmax_n);
   j["contact_duration_s"] = opt(ob.contact_duration_s);
   j["contact_time_s"] = opt(ob.contact_time_s);

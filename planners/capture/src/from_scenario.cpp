@@ -1,5 +1,7 @@
 #include "grapple/capture/from_scenario.hpp"
 
+#include <limits>
+
 namespace grapple::capture {
 
 Problem problemFromScenario(const scenario::Scenario& s) {
@@ -32,6 +34,11 @@ Problem problemFromScenario(const scenario::Scenario& s) {
     p.baseline_task = *s.capture.baseline_task == scenario::TaskKind::kPose ? TaskMode::kPose : TaskMode::kPosition;
   p.gain_rho = s.capture.optimize ? s.capture.gain_rho : 0.0;
   p.approach_speed_m_s = s.capture.approach_speed_m_s;
+  // With a force limit the planner chooses the speed; the file's approach speed, if it gave one,
+  // bounds it from above (docs/scenarios.md).
+  p.max_contact_force_n = s.capture.max_contact_force_n;
+  if (s.capture.max_contact_force_n && !s.capture.approach_speed_given)
+    p.approach_speed_m_s = std::numeric_limits<double>::infinity();
   p.sample_rate_hz = s.capture.sample_rate_hz;
   return p;
 }

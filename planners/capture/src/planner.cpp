@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <optional>
 
 #include "grapple/capture/iem_gradient.hpp"
 #include "grapple/capture/path.hpp"
@@ -571,8 +572,9 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
 
 }  // namespace
 
-PlanResult Planner::plan(const Problem& p) {
+PlanResult Planner::planAt(const Problem& p, RunResult* optimized) {
   PlanResult r;
+  r.approach_speed_m_s = p.approach_speed_m_s;
   const std::string bad = checkProblem(p, options_);
   if (!bad.empty()) {
     r.status = Status::kBadProblem;
@@ -598,7 +600,7 @@ PlanResult Planner::plan(const Problem& p) {
     r.pre_contact_point_I_m = r.path->preContactPoint();
     r.approach_start_time_s = r.path->t1();
   }
-  r.optimized = runWith(p, su, p.gain_rho, false, *model_, *ws_, options_);
+  r.optimized = optimized ? std::move(*optimized) : runWith(p, su, p.gain_rho, false, *model_, *ws_, options_);
   if (p.baseline_task && *p.baseline_task != p.task) {
     Problem b = p;  // the same path; only the task rows (and so the setup) differ
     b.task = *p.baseline_task;
@@ -610,6 +612,147 @@ PlanResult Planner::plan(const Problem& p) {
   r.status = r.optimized.status;
   r.message = r.optimized.message;
   return r;
+}
+
+// The force-limited approach (issue 15): the largest approach speed s <= problem.approach_speed_m_s
+// whose optimized run predicts a peak force fmax_n(s) <= F_lim. fmax_n is the exact peak of the
+// reduced model (contact::peakForceExact) with the IEM at the run's capture configuration and
+// v0 from its planned velocity at tc. That IEM depends on s too: the approach path ends with the
+// velocity s u_n (+ v_G), so the resolved joint trajectory, its null-space descent and so the
+// capture configuration change with s. Each evaluation here is therefore a whole optimized run
+// at s: the root of fmax_n(s) = F_lim found so is the fixed point s = s_lim(M_ie(s)) itself
+// (no separate outer iteration on the IEM).
+// The peak grows smoothly and monotonically with v0, Hertz-like F ~ v0^(2a/(a+1)) (capture.md
+// §3, eq. 23; damping only bends it), so the search works on y = ln(F / F_lim) against x = ln s:
+// a first step from the scaling law, then the Illinois variant of regula falsi on the bracket,
+// until a feasible point (y <= 0) is within 1e-10 of the limit (relative) or the bracket is
+// 1e-9 wide in ln s. The plan's own prediction is not smooth below ~1e-5 relative on every
+// scenario: on wang7dof-20 a 1e-17 change of s moves fmax_n by up to 3e-5 (the null-space descent
+// near its optimum and the feedback on a nm tracking error at tc decide v0 and M_ie at that
+// level), so the search then ends on the bracket width (about 15 runs there, 5 on zhang3dof), and
+// returns the feasible point with the largest prediction it met (all within ~1e-8 of one speed):
+// within the noise of the limit, not 1e-10. A run without impact (v0 <= 0,
+// possible for an inertial approach to a closing target) counts as zero force.
+PlanResult Planner::plan(const Problem& p) {
+  if (!p.max_contact_force_n) return planAt(p, nullptr);
+  const std::string bad = checkProblem(p, options_);
+  const double f_lim = *p.max_contact_force_n;
+  if (!bad.empty() || !(std::isfinite(f_lim) && f_lim > 0.0)) {
+    PlanResult r;
+    r.status = Status::kBadProblem;
+    r.message = !bad.empty() ? bad : fmt::format("contact force limit {:.6g} N is not positive and finite", f_lim);
+    return r;
+  }
+  constexpr double kStartSpeed = 0.2;    // m/s, first guess when the speed has no upper bound
+  constexpr double kMaxSpeed = 100.0;    // m/s, the search's own bound then
+  constexpr double kMinSpeed = 1e-9;     // m/s, below it the limit is deemed out of reach
+  constexpr double kForceTol = 1e-10;    // relative, on the feasible end
+  constexpr double kSpeedTol = 1e-9;     // bracket width in ln s (F moves ~1.2e-9 across it)
+  constexpr int kMaxEvaluations = 40;
+  const double s_max = std::min(p.approach_speed_m_s, kMaxSpeed);
+  const double x_max = std::log(s_max);
+  const double a = p.contact_law.exponent;
+  const double law_slope = 2.0 * a / (a + 1.0);  // d ln F / d ln v0 of the undamped law
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  const Setup su = makeSetup(p, options_, ws_->data);  // the speed changes the path only
+  Problem q = p;
+  q.max_contact_force_n.reset();
+  struct Point {
+    double s = 0.0, x = 0.0, y = 0.0;  // speed, ln s, ln(F / F_lim)
+    RunResult run;
+  };
+  int evaluations = 0;
+  std::optional<RunResult> fault;
+  std::optional<Point> best;  // the feasible point with the largest y
+  auto eval = [&](double s) {
+    Point pt;
+    pt.s = s;
+    pt.x = std::log(s);
+    q.approach_speed_m_s = s;
+    pt.run = runWith(q, su, p.gain_rho, false, *model_, *ws_, options_);
+    ++evaluations;
+    const bool no_impact = pt.run.status == Status::kBadProblem && !(pt.run.v0_m_s > 0.0);
+    pt.y = no_impact ? -kInf : std::log(pt.run.fmax_n / f_lim);
+    if (pt.run.status == Status::kNumerical || std::isnan(pt.y)) fault = pt.run;
+    if (!fault && pt.y <= 0.0 && (!best || pt.y > best->y)) best = pt;
+    return pt;
+  };
+  auto finish = [&](bool limited) {
+    q.approach_speed_m_s = best->s;
+    PlanResult r = planAt(q, &best->run);
+    r.force_limited = limited;
+    r.speed_evaluations = evaluations;
+    return r;
+  };
+  auto failed = [&](Status st, const std::string& why) {
+    PlanResult r;
+    r.status = st;
+    r.message = why;
+    r.speed_evaluations = evaluations;
+    if (fault) r.optimized = *fault;
+    return r;
+  };
+  auto faultMessage = [&] { return "force-limited approach: " + fault->message; };
+
+  std::optional<Point> lo, hi;  // y <= 0 and y > 0
+  {
+    Point pt = eval(std::isfinite(p.approach_speed_m_s) ? s_max : kStartSpeed);
+    if (fault) return failed(Status::kNumerical, faultMessage());
+    if (pt.y <= 0.0 && pt.s >= s_max) return finish(false);  // the upper bound decides
+    (pt.y <= 0.0 ? lo : hi) = std::move(pt);
+  }
+  // Bracket the root: steps of the scaling law (or the secant through the last two points).
+  double last_x = 0.0, last_y = 0.0;
+  bool have_last = false;
+  while (!(lo && hi)) {
+    if (evaluations >= kMaxEvaluations)
+      return failed(Status::kBadProblem, fmt::format("force-limited approach: no speed bracket in {} runs", evaluations));
+    const Point& cur = lo ? *lo : *hi;
+    double slope = law_slope;
+    if (have_last && std::isfinite(cur.y) && std::isfinite(last_y) && cur.x != last_x) {
+      const double sec = (cur.y - last_y) / (cur.x - last_x);
+      if (sec > 0.1 * law_slope) slope = sec;
+    }
+    double x = std::isfinite(cur.y) ? cur.x - cur.y / slope : cur.x + 1.0;
+    // At least 1 % and at most a factor e per step, inside the bounds.
+    x = lo ? std::clamp(x, cur.x + 0.01, cur.x + 1.0) : std::clamp(x, cur.x - 1.0, cur.x - 0.01);
+    if (x < std::log(kMinSpeed))
+      return failed(Status::kBadProblem,
+                    fmt::format("contact force limit {:.6g} N cannot be met: {:.6g} N at approach speed {:.3g} m/s",
+                                f_lim, cur.run.fmax_n, cur.s));
+    last_x = cur.x;
+    last_y = cur.y;
+    have_last = true;
+    Point pt = eval(x >= x_max ? s_max : std::exp(x));
+    if (fault) return failed(Status::kNumerical, faultMessage());
+    if (pt.y <= 0.0 && pt.s >= s_max) return finish(false);
+    (pt.y <= 0.0 ? lo : hi) = std::move(pt);
+  }
+  // Illinois: regula falsi on (x, y), halving the y of an end kept twice in a row.
+  double ylo = lo->y, yhi = hi->y;
+  int side = 0;  // which end moved last: -1 lo, +1 hi
+  while (best->y < -kForceTol && hi->x - lo->x > kSpeedTol && evaluations < kMaxEvaluations) {
+    double x = 0.5 * (lo->x + hi->x);
+    if (std::isfinite(ylo) && std::isfinite(yhi)) {
+      const double xf = lo->x - ylo * (hi->x - lo->x) / (yhi - ylo);
+      if (xf > lo->x && xf < hi->x) x = xf;
+    }
+    Point pt = eval(std::exp(x));
+    if (fault) return failed(Status::kNumerical, faultMessage());
+    if (pt.y <= 0.0) {
+      lo = std::move(pt);
+      ylo = lo->y;
+      if (side == -1) yhi *= 0.5;
+      side = -1;
+    } else {
+      hi = std::move(pt);
+      yhi = hi->y;
+      if (side == +1) ylo *= 0.5;
+      side = +1;
+    }
+  }
+  return finish(true);
 }
 
 PlanResult plan(const Problem& problem, const PlannerOptions& options) {

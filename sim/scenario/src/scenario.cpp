@@ -287,7 +287,9 @@ Capture readCapture(MapReader m) {
     fail(m.file(), m.markOf("base"), m.path("base"), "must be free or hold_attitude", m.node("base"));
   }
   c.gain_rho = m.number("gain_rho", c.gain_rho, detail::nonNegative());
+  c.approach_speed_given = m.has("approach_speed_m_s");
   c.approach_speed_m_s = m.number("approach_speed_m_s", c.approach_speed_m_s, detail::positive());
+  if (m.has("max_contact_force_n")) c.max_contact_force_n = m.number("max_contact_force_n", std::nullopt, detail::positive());
   c.plan_rate_hz = m.number("plan_rate_hz", c.plan_rate_hz, detail::positive());
   c.sample_rate_hz = m.number("sample_rate_hz", c.sample_rate_hz, detail::positive());
   c.replan_ee_error_m = m.number("replan_ee_error_m", c.replan_ee_error_m, detail::positive());

@@ -13,6 +13,13 @@ if(TARGET grapple-launch)
       LABELS bus)
     add_dependencies(grapple_launch_mission_test grapple-launch grapple-plant grapple-capture-planner
                      grapple-detumbler grapple-controller grapple-logger)
+    grapple_test(grapple_launch_force_limit_test
+      SOURCES launch_force_limit_test.cpp
+      DEPS grapple_capture grapple_scenario nlohmann_json::nlohmann_json grapple_test_support
+      TIMEOUT 600
+      LABELS bus)
+    add_dependencies(grapple_launch_force_limit_test grapple-launch grapple-plant grapple-capture-planner
+                     grapple-controller grapple-logger)
     grapple_test(grapple_launch_realtime_test
       SOURCES launch_realtime_test.cpp
       DEPS nlohmann_json::nlohmann_json grapple_test_support

@@ -31,12 +31,13 @@ struct Launched {
   std::string err, log;
 };
 
-inline Launched launch(const std::string& scenario, const std::string& tag, const std::string& extra) {
+// scenario_file: a path (launch() below takes a shipped scenario's name).
+inline Launched launchFile(const std::string& scenario_file, const std::string& tag, const std::string& extra) {
   Launched l;
   l.log = "/tmp/grapple_launch_mission_" + std::to_string(getpid()) + "_" + tag + ".sqlite";
   std::remove(l.log.c_str());
   const auto r = grapple::test_support::runCommand(
-      kBin + "/grapple-launch " + scenarioFile(scenario) + " --json --log " + l.log + " --domain " +
+      kBin + "/grapple-launch " + scenario_file + " --json --log " + l.log + " --domain " +
       std::to_string(grapple::test_support::testDomain("mission" + tag, 10, 200)) + " --run-id " +
       grapple::test_support::testRunId(tag, "launch-mission-") + " " + extra);
   l.rc = r.exit_code;
@@ -44,6 +45,9 @@ inline Launched launch(const std::string& scenario, const std::string& tag, cons
   const std::size_t b = r.out.rfind("\n{");
   if (!r.out.empty()) l.summary = nlohmann::json::parse(b == std::string::npos ? r.out : r.out.substr(b + 1), nullptr, false);
   return l;
+}
+inline Launched launch(const std::string& scenario, const std::string& tag, const std::string& extra) {
+  return launchFile(scenarioFile(scenario), tag, extra);
 }
 
 inline std::string sqlite(const std::string& db, const std::string& sql) {

@@ -6,6 +6,10 @@ grapple_test(grapple_capture_test
     planner_test.cpp
   DEPS grapple_capture grapple_scenario
   TIMEOUT 300)
+grapple_test(grapple_capture_force_limit_test
+  SOURCES force_limit_test.cpp
+  DEPS grapple_capture grapple_scenario grapple_contact
+  TIMEOUT 300)
 # Its own binary: it interposes malloc.
 grapple_test(grapple_capture_alloc_test
   SOURCES alloc_test.cpp

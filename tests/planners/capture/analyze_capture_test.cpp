@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "grapple/test_support/run_command.hpp"
+#include "grapple/test_support/scenario_copy.hpp"
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -113,6 +115,57 @@ TEST(AnalyzeCapture, GainZeroGivesNoReduction) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_DOUBLE_EQ(j["iem_reduction"].get<double>(), 0.0);
+}
+
+// The force-limited approach (issue 15): --max-force N gives the approach speed whose predicted
+// peak is N (half the unconstrained prediction here), keeps every key, and overrides the
+// scenario's capture.max_contact_force_n; the scenario name may come without --scenario.
+TEST(AnalyzeCapture, MaxForceGivesTheApproachSpeedForTheLimit) {
+  const CliRun u = analyze("capture " + kScenarios + "zhang3dof.yaml --json");
+  ASSERT_EQ(u.exit_code, 0) << u.err;
+  const nlohmann::json free = nlohmann::json::parse(u.out);
+  EXPECT_DOUBLE_EQ(free["approach_speed_m_s"].get<double>(), 0.2);
+  EXPECT_TRUE(free["max_contact_force_n"].is_null());
+  EXPECT_FALSE(free["force_limited"].get<bool>());
+  EXPECT_DOUBLE_EQ(free["predicted_fmax_n"].get<double>(), free["optimized"]["fmax_n"].get<double>());
+  const double limit = 0.5 * free["predicted_fmax_n"].get<double>();
+  char flag[64];
+  std::snprintf(flag, sizeof flag, " --max-force %.17g", limit);
+  // In the scenario a limit far too high (the speed would stay at its bound 0.2): the flag wins.
+  char dir[] = "/tmp/grapple_analyze_force_XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string sc = grapple::test_support::writeScenarioWithKey(kScenarios + "zhang3dof.yaml", dir, "capture",
+                                                                     "max_contact_force_n: 1.0e6");
+  for (const std::string& file : {kScenarios + "zhang3dof.yaml", sc}) {
+    const CliRun r = analyze("capture --scenario " + file + flag + " --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_EQ(r.out.find('\n'), r.out.size() - 1) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    for (const auto& [key, value] : free.items()) EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_DOUBLE_EQ(j["max_contact_force_n"].get<double>(), limit);
+    EXPECT_TRUE(j["force_limited"].get<bool>());
+    EXPECT_LT(j["approach_speed_m_s"].get<double>(), 0.2);
+    EXPECT_LE(j["predicted_fmax_n"].get<double>(), limit);
+    EXPECT_NEAR(j["predicted_fmax_n"].get<double>() / limit, 1.0, 1e-6);
+    EXPECT_DOUBLE_EQ(j["predicted_fmax_n"].get<double>(), j["optimized"]["fmax_n"].get<double>());
+    EXPECT_NEAR(j["predicted_contact_velocity_m_s"].get<double>() / j["approach_speed_m_s"].get<double>(), 1.0, 1e-3);
+  }
+  // The key alone: its limit, bounded by the file's approach speed 0.2.
+  const CliRun k = analyze("capture " + sc + " --json");
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  const nlohmann::json kj = nlohmann::json::parse(k.out);
+  EXPECT_DOUBLE_EQ(kj["max_contact_force_n"].get<double>(), 1.0e6);
+  EXPECT_FALSE(kj["force_limited"].get<bool>());
+  EXPECT_DOUBLE_EQ(kj["approach_speed_m_s"].get<double>(), 0.2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(AnalyzeCapture, MaxForceMustBePositive) {
+  for (const char* v : {"0", "-100", "nan"}) {
+    const CliRun r = analyze("capture --scenario " + kScenarios + "zhang3dof.yaml --max-force " + v + " --json");
+    EXPECT_NE(r.exit_code, 0) << v;
+    EXPECT_NE(r.err.find("--max-force"), std::string::npos) << v << ": " << r.err;
+  }
 }
 
 TEST(AnalyzeCapture, BadFlags) {

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace grapple::scenario {
 namespace {
@@ -154,6 +156,37 @@ TEST_F(ScenarioFiles, ReplanBoundsLoadAndMustBePositive) {
   EXPECT_DOUBLE_EQ(s.capture.replan_target_error_m, 0.01);
   const std::string t = edit("  approach_speed_m_s: 0.2\n", "  approach_speed_m_s: 0.2\n  replan_ee_error_m: -1\n");
   expectError(t, "capture.replan_ee_error_m", lineOf(t, "replan_ee_error_m"), {"> 0", "-1"});
+}
+
+// The force-limited approach (issue 15): optional, > 0 and finite; with it the approach speed is
+// an upper bound only if the file gave one.
+TEST_F(ScenarioFiles, MaxContactForceLoadsAndMustBePositiveAndFinite) {
+  const Scenario d = loadScenario(write(kGood));
+  EXPECT_FALSE(d.capture.max_contact_force_n);  // absent: today's behaviour
+  EXPECT_TRUE(d.capture.approach_speed_given);
+  const std::string with = "  approach_speed_m_s: 0.2\n  max_contact_force_n: 450.5\n";
+  const Scenario s = loadScenario(write(edit("  approach_speed_m_s: 0.2\n", with)));
+  ASSERT_TRUE(s.capture.max_contact_force_n);
+  EXPECT_DOUBLE_EQ(*s.capture.max_contact_force_n, 450.5);
+  EXPECT_DOUBLE_EQ(s.capture.approach_speed_m_s, 0.2);
+  const Scenario u = loadScenario(write(edit("  approach_speed_m_s: 0.2\n", "  max_contact_force_n: 450.5\n")));
+  EXPECT_FALSE(u.capture.approach_speed_given) << "no upper bound on the speed";
+  for (const auto& [value, parts] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"-3", {"> 0", "-3"}}, {"0", {"> 0"}}, {".nan", {"finite", ".nan"}}, {".inf", {"finite"}},
+           {"lots", {"lots"}}, {"[100]", {"expected a number", "[100]"}}}) {
+    const std::string t = edit("  approach_speed_m_s: 0.2\n", "  approach_speed_m_s: 0.2\n  max_contact_force_n: " + value + "\n");
+    SCOPED_TRACE(value);
+    const std::string path = write(t);
+    try {
+      loadScenario(path);
+      ADD_FAILURE() << "no error for " << value;
+    } catch (const ScenarioError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path + ":" + std::to_string(lineOf(t, "max_contact_force_n")) + ":"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("capture.max_contact_force_n"), std::string::npos) << msg;
+      for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << p << " in: " << msg;
+    }
+  }
 }
 
 TEST_F(ScenarioFiles, UnknownKey) {

@@ -3,6 +3,8 @@
 // target at their initial states, the ESTIMATED target mass properties (mission.md: the
 // planner uses the estimate), capture at start + capture.duration_s, the scenario's task,
 // gain (0 when optimize is false), approach speed and plan rate (as the output sample rate).
+// capture.max_contact_force_n becomes Problem::max_contact_force_n; the approach speed is then
+// its upper bound if the file gave one, else +inf (no bound).
 
 #include "grapple/capture/planner.hpp"
 #include "grapple/scenario/scenario.hpp"

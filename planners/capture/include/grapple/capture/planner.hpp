@@ -94,6 +94,11 @@ struct Problem {
   TaskRows rows = TaskRows::kAuto;
   double gain_rho = 0.03;                // [kg^-1 rad^2/s]; 0: plain pseudo-inverse
   double approach_speed_m_s = 0.2;       // relative normal speed at first touch
+  // The force-limited approach (issue 15): set, plan() flies the largest approach speed whose
+  // predicted peak force (the optimized run's fmax_n: contact::peakForceExact with the IEM at
+  // its capture configuration) stays within this limit [N], and approach_speed_m_s is only an
+  // upper bound on it (+inf: none). PlanResult::approach_speed_m_s says what was chosen.
+  std::optional<double> max_contact_force_n;
   // Radius of the tip sphere centred on end_effector: the path ends with the centre one radius
   // out of the target along -u_n, so the sphere's surface touches the grasp point at
   // capture_time_s. 0: the end-effector point itself touches (the paper's point contact).
@@ -156,6 +161,12 @@ struct PlanResult {
   bool planar = false;                 // task rows reduced to the plane
   int task_rows = 0;
   int redundancy = 0;                  // nj - task rows
+  // The approach speed both runs flew: problem.approach_speed_m_s, or with a force limit the
+  // one chosen for it (force_limited: the limit decided it, not the upper bound), found in
+  // speed_evaluations optimized runs.
+  double approach_speed_m_s = 0.0;
+  bool force_limited = false;
+  int speed_evaluations = 0;
 };
 
 // The planner with its workspace allocated once for a model (reusable for many problems of
@@ -169,6 +180,7 @@ class Planner {
 
   const PlannerOptions& options() const { return options_; }
   // Plans both runs (problem.gain_rho and 0). Never throws for numerical trouble: a status.
+  // With problem.max_contact_force_n, first the approach speed (see there; several optimized runs).
   PlanResult plan(const Problem& problem);
   // One run with the given gain (the baseline is gain 0). measure_null_disturbance: also
   // record the end-effector displacement the null-space increment alone causes per step
@@ -181,6 +193,7 @@ class Planner {
   std::shared_ptr<const model::Model> model_;
   PlannerOptions options_;
   std::unique_ptr<Workspace> ws_;
+  PlanResult planAt(const Problem& problem, RunResult* optimized);
 };
 
 // Convenience: Planner(problem.model, options).plan(problem).

@@ -98,6 +98,12 @@ struct Capture {
   bool base_attitude_held = false;
   double gain_rho = 0.03;        // [kg^-1 rad^2 / s]
   double approach_speed_m_s = 0.2;  // end-effector speed along u_n at first touch
+  // The force-limited approach (issue 15): set, the capture planner flies the largest approach
+  // speed whose predicted peak force (exact, at the optimized capture configuration) stays
+  // within it; approach_speed_m_s is then an upper bound, and only if the file gave it
+  // (approach_speed_given), else there is none (docs/scenarios.md).
+  std::optional<double> max_contact_force_n;  // [N], > 0
+  bool approach_speed_given = false;          // approach_speed_m_s was in the file
   double plan_rate_hz = 1.0;     // re-plan at most this often
   // Joint samples per second in a published plan (the final approach: every planner step). The
   // controller interpolates between them (quintic Hermite), so sparse samples bend the path:
