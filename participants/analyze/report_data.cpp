@@ -233,7 +233,7 @@ ReportData readReport(const std::string& log_path) {
   observer.applyEventsFromLog(log);
   if (!observer.measureStatesFromLog(log)) throw std::runtime_error(observer.observations().log_error);
   d.obs = observer.observations();
-  mission_log::addMeasuredKeys(d.obs, d.measured);
+  mission_log::addMeasuredKeys(d.obs, *d.scenario, d.measured);
   readEventsAndPlans(log, d);
   readStates(log, d);
   if (d.base_rate.empty() && d.target_rate.empty())

@@ -43,7 +43,8 @@ OJ captureSection(const ReportData& d) {
   OJ rows = OJ::array();
   rows.push_back(row("integrated effective mass at the touch", "kg", num(ob.predicted_iem_kg), nullptr, nullptr,
                      fmt::format("baseline (plain pseudo-inverse): {} kg", cell(fromPlan(d.capture_plan, "baseline_iem_kg")))));
-  rows.push_back(row("peak contact force", "N", num(ob.predicted_fmax_n), num(ob.measured_fmax_n), nullptr,
+  rows.push_back(row("peak contact force", "N", num(ob.predicted_fmax_n), num(ob.measured_fmax_n),
+                     d.measured["max_contact_force_n"],
                      fmt::format("baseline prediction {} N; measured against predicted {}", cell(fromPlan(d.capture_plan, "baseline_fmax_N")),
                                  d.measured["fmax_error"].is_number()
                                      ? fmt::format("{:+.2f} %", 100.0 * d.measured["fmax_error"].get<double>())

@@ -5,11 +5,13 @@
 #include <nlohmann/json.hpp>
 
 #include "grapple/mission_log/mission_observer.hpp"
+#include "grapple/scenario/scenario.hpp"
 
 namespace grapple::mission_log {
 
 // capture_time_s ... detumble_time_s and the state measurements (max_abs_ee_torque_nm ...
-// states_measured), in the summary's order; null where the run or the log has no value.
-void addMeasuredKeys(const Observations& ob, nlohmann::ordered_json& j);
+// states_measured), in the summary's order; null where the run or the log has no value. The
+// scenario gives the limits shown beside them (max_contact_force_n).
+void addMeasuredKeys(const Observations& ob, const scenario::Scenario& sc, nlohmann::ordered_json& j);
 
 }  // namespace grapple::mission_log
