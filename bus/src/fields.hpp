@@ -18,6 +18,9 @@
 #define GRAPPLE_FIELDS_ContactEvent(F)                                                      \
   F(header) F(contact_id) F(in_contact) F(penetration_m) F(penetration_rate_m_s) F(normal_I) \
   F(point_I_m) F(force_N) F(peak_force_N) F(impulse_N_s) F(onset_velocity_m_s) F(duration_s)
+#define GRAPPLE_FIELDS_ContactTrace(F)                                                     \
+  F(header) F(contact_id) F(start_time_s) F(end_time_s) F(onset_velocity_m_s) F(lambda)     \
+  F(ended_by_latch) F(truncated) F(t_s) F(penetration_m) F(penetration_rate_m_s) F(force_N)
 #define GRAPPLE_FIELDS_CaptureEvent(F) \
   F(header) F(capture_id) F(capture_time_s) F(robot) F(target) F(grasp_in_ee)
 #define GRAPPLE_FIELDS_CapturePlan(F)                                                          \
@@ -35,10 +38,10 @@
 #define GRAPPLE_FOR_EACH_STRUCT(S)                                                     \
   S(Header, SampleHeader) S(Pose, Pose) S(Twist, Twist) S(Clock, Clock)                  \
   S(RobotState, RobotState) S(TargetState, TargetState) S(ActuatorCommand, ActuatorCommand) \
-  S(ContactEvent, ContactEvent) S(CaptureEvent, CaptureEvent) S(CapturePlan, CapturePlan) \
-  S(DetumblePlan, DetumblePlan) S(MissionStatus, MissionStatus)
+  S(ContactEvent, ContactEvent) S(ContactTrace, ContactTrace) S(CaptureEvent, CaptureEvent) \
+  S(CapturePlan, CapturePlan) S(DetumblePlan, DetumblePlan) S(MissionStatus, MissionStatus)
 
-// The nine topic types.
+// The ten topic types.
 #define GRAPPLE_FOR_EACH_TOPIC_TYPE(S)                                                      \
-  S(Clock) S(RobotState) S(TargetState) S(ActuatorCommand) S(ContactEvent) S(CaptureEvent) \
-  S(CapturePlan) S(DetumblePlan) S(MissionStatus)
+  S(Clock) S(RobotState) S(TargetState) S(ActuatorCommand) S(ContactEvent) S(ContactTrace) \
+  S(CaptureEvent) S(CapturePlan) S(DetumblePlan) S(MissionStatus)

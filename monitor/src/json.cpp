@@ -285,6 +285,23 @@ json toJson(const msg::ContactEvent& v) {
           {"duration_s", duration_s}};
 }
 
+json toJson(const msg::ContactTrace& v) {
+  const auto& [header, contact_id, start_time_s, end_time_s, onset_velocity_m_s, lambda,
+               ended_by_latch, truncated, t_s, penetration_m, penetration_rate_m_s, force_N] = v;
+  return {{"header", toJson(header)},
+          {"contact_id", contact_id},
+          {"start_time_s", start_time_s},
+          {"end_time_s", end_time_s},
+          {"onset_velocity_m_s", onset_velocity_m_s},
+          {"lambda", lambda},
+          {"ended_by_latch", ended_by_latch},
+          {"truncated", truncated},
+          {"t_s", arr(t_s)},
+          {"penetration_m", arr(penetration_m)},
+          {"penetration_rate_m_s", arr(penetration_rate_m_s)},
+          {"force_N", arr(force_N)}};
+}
+
 json toJson(const msg::CaptureEvent& v) {
   const auto& [header, capture_id, capture_time_s, robot, target, grasp_in_ee] = v;
   return {{"header", toJson(header)},
@@ -391,6 +408,14 @@ void fromJson(const json& j, msg::ContactEvent& o, std::string_view path) {
       "normal_I", o.normal_I)("point_I_m", o.point_I_m)("force_N", o.force_N)(
       "peak_force_N", o.peak_force_N)("impulse_N_s", o.impulse_N_s)(
       "onset_velocity_m_s", o.onset_velocity_m_s)("duration_s", o.duration_s).done();
+}
+
+void fromJson(const json& j, msg::ContactTrace& o, std::string_view path) {
+  Fields(j, path)("header", o.header)("contact_id", o.contact_id)("start_time_s", o.start_time_s)(
+      "end_time_s", o.end_time_s)("onset_velocity_m_s", o.onset_velocity_m_s)("lambda", o.lambda)(
+      "ended_by_latch", o.ended_by_latch)("truncated", o.truncated)("t_s", o.t_s)(
+      "penetration_m", o.penetration_m)("penetration_rate_m_s", o.penetration_rate_m_s)(
+      "force_N", o.force_N).done();
 }
 
 void fromJson(const json& j, msg::CaptureEvent& o, std::string_view path) {

@@ -16,6 +16,9 @@ constexpr std::string_view typeName(const msg::ActuatorCommand*) {
 constexpr std::string_view typeName(const msg::ContactEvent*) {
   return "grapple::msg::ContactEvent";
 }
+constexpr std::string_view typeName(const msg::ContactTrace*) {
+  return "grapple::msg::ContactTrace";
+}
 constexpr std::string_view typeName(const msg::CaptureEvent*) {
   return "grapple::msg::CaptureEvent";
 }

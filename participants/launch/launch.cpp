@@ -193,9 +193,11 @@ int run(const LaunchOptions& o) {
       // The launcher reads the events (not the states): it must have discovered the plant too.
       int event_readers = 1;
       for (const char* r : {"controller", "logger"}) event_readers += started(r) ? 1 : 0;
+      // The logger alone reads the contact traces (transient-local, but a short run could end
+      // before a late reader matched).
+      const std::string logger = started("logger") ? "1" : "0";
       argv.insert(argv.end(), {"--json", "--readers", std::to_string(std::max(1, readers)), "--event-readers",
-                               std::to_string(event_readers), "--clock-readers",
-                               std::to_string(started("logger") ? 1 : 0)});
+                               std::to_string(event_readers), "--clock-readers", logger, "--trace-readers", logger});
     }
     procs.push_back(std::make_unique<Process>(n, argv));
   }

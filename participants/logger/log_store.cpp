@@ -96,6 +96,14 @@ CREATE VIEW contact_event AS SELECT id, writer_id, step, sim_time_s, seq, receiv
   json_extract(payload, '$.peak_force_N') AS peak_force_N,
   json_extract(payload, '$.duration_s') AS duration_s
   FROM samples WHERE topic = 'grapple/contact_event';
+CREATE VIEW contact_trace AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
+  json_extract(payload, '$.contact_id') AS contact_id,
+  json_extract(payload, '$.start_time_s') AS start_time_s,
+  json_extract(payload, '$.end_time_s') AS end_time_s,
+  json_extract(payload, '$.ended_by_latch') AS ended_by_latch,
+  json_extract(payload, '$.truncated') AS truncated,
+  payload
+  FROM samples WHERE topic = 'grapple/contact_trace';
 CREATE VIEW capture_event AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
   json_extract(payload, '$.capture_id') AS capture_id,
   json_extract(payload, '$.capture_time_s') AS capture_time_s,

@@ -109,7 +109,8 @@ class LogStore {
   std::uint64_t commits_ = 0;
 };
 
-// The schema version stored in run.schema_version (bump on an incompatible change).
-inline constexpr int kSchemaVersion = 1;
+// The schema version stored in run.schema_version (bump on an incompatible change). 2: the
+// grapple/contact_trace topic and its view (idl kSchemaVersion 2).
+inline constexpr int kSchemaVersion = 2;
 
 }  // namespace grapple::logger_node

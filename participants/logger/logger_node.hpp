@@ -23,7 +23,7 @@ struct NodeOptions {
   double realtime = 0.0;         // accepted with the common flags; recorded nowhere, unused
   double wait_s = 0.0;           // accepted with the common flags; unused
   std::string log;               // "" = defaultLogPath(run_id)
-  std::vector<std::string> topics;  // names as resolveTopic accepts; empty = all nine
+  std::vector<std::string> topics;  // names as resolveTopic accepts; empty = all (monitor::topicTable())
   bool until_terminal = false;   // stop drain_s after a terminal MissionStatus
   double drain_s = 1.0;          // [s wall]
   double timeout_s = 0.0;        // stop after this long without any sample [s wall]; 0 = never

@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
   app.add_option("--clock-readers", o.clock_readers,
                  "wait (up to --wait-s) for this many readers of clock before step 0 (default 0)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--trace-readers", o.trace_readers,
+                 "wait (up to --wait-s) for this many readers of contact_trace before step 0 (default 0)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "print the run summary as one JSON object on the last line of stdout");
   if (const auto code = gp::parse(app, argc, argv, "grapple-plant", dds, o.vendor)) return *code;
   o.stop = &gp::installStopHandlers();

@@ -112,6 +112,28 @@ void fillContactEvent(const plant::ContactEpisode& e, const plant::ContactSample
   out.duration_s = e.duration_s;
 }
 
+void fillContactTrace(const plant::ContactEpisode& e, const plant::ContactTrace* t, msg::ContactTrace& out) {
+  out.contact_id = e.id;
+  out.start_time_s = e.start_time_s;
+  out.end_time_s = e.end_time_s;
+  out.onset_velocity_m_s = e.onset_velocity_m_s;
+  out.lambda = e.lambda;
+  out.ended_by_latch = e.ended_by_latch;
+  if (t == nullptr || t->episode_id != e.id) {
+    out.truncated = true;
+    out.t_s.clear();
+    out.penetration_m.clear();
+    out.penetration_rate_m_s.clear();
+    out.force_N.clear();
+    return;
+  }
+  out.truncated = t->truncated();
+  out.t_s = t->t_s;
+  out.penetration_m = t->penetration_m;
+  out.penetration_rate_m_s = t->rate_m_s;
+  out.force_N = t->force_n;
+}
+
 void fillCaptureEvent(const plant::CaptureRecord& c, const plant::Plant& p, msg::CaptureEvent& out) {
   const plant::RobotMeasurement& r = c.robot;
   out.capture_id = 1;
@@ -215,6 +237,7 @@ RunSummary run(const NodeOptions& o) {
   auto robot_w = participant->createWriter(bus::kRobotState);
   auto target_w = participant->createWriter(bus::kTargetState);
   auto contact_w = participant->createWriter(bus::kContactEvent);
+  auto trace_w = participant->createWriter(bus::kContactTrace);
   auto capture_w = participant->createWriter(bus::kCaptureEvent);
   auto status_w = participant->createWriter(bus::kMissionStatus);
   auto cmd_r = participant->createReader(bus::kActuatorCommand);
@@ -257,16 +280,21 @@ RunSummary run(const NodeOptions& o) {
     log->warn("fewer than {} reader(s) of grapple/contact_event within {} s ({}); running anyway", o.event_readers,
               o.wait_s, contact_w->describe());
   }
+  if (o.trace_readers > 0 && !waitMatched(*trace_w, o.trace_readers)) {
+    log->warn("fewer than {} reader(s) of grapple/contact_trace within {} s ({}); running anyway", o.trace_readers,
+              o.wait_s, trace_w->describe());
+  }
 
   RunSummary sum;
   plant::Digest digest;
-  std::uint64_t seq_clock = 0, seq_robot = 0, seq_target = 0, seq_contact = 0, seq_status = 0;
+  std::uint64_t seq_clock = 0, seq_robot = 0, seq_target = 0, seq_contact = 0, seq_trace = 0, seq_status = 0;
   msg::Clock clk;
   clk.dt_s = period;
   clk.mode = realtime ? msg::ClockMode::kRealtime : msg::ClockMode::kLockstep;
   clk.realtime_factor = realtime ? o.realtime : 0.0;
   msg::RobotState rs;
   msg::TargetState ts;
+  msg::ContactTrace trace;
   msg::ActuatorCommand cmd;
   plant::Actuation act;
   act.joint_torque_Nm = Eigen::VectorXd::Zero(nj);
@@ -343,6 +371,15 @@ RunSummary run(const NodeOptions& o) {
       contact_w->write(ev);  // periodic while in contact; final on separation / latch
       if (!e.active) {
         episodes_closed = i + 1;
+        // The episode's sub-step history, once, stamped with its end (docs/plant.md).
+        const plant::ContactTrace* t = plant.trace(e.id);
+        fillContactTrace(e, t, trace);
+        header(trace.header, k, e.end_time_s, seq_trace);
+        trace_w->write(trace);
+        if (trace.truncated) {
+          log->warn("contact {}: trace truncated ({} of {} sub-steps kept)", e.id, trace.force_N.size(),
+                    t != nullptr ? t->substeps : 0);
+        }
         log->info("contact {}: {} at t = {:.6f} s, peak {:.6g} N, impulse {:.6g} N s, duration {:.6g} s", e.id,
                   e.ended_by_latch ? "latched" : "separated", e.end_time_s, e.peak_force_n, e.impulse_n_s, e.duration_s);
       }
@@ -483,7 +520,8 @@ RunSummary run(const NodeOptions& o) {
   sum.steps = k + 1;
   sum.sim_time_s = plant.time_s();
   sum.digest = digest.hex();
-  participant::waitForAcknowledgments(stopRequested(), *robot_w, *target_w, *clock_w, *contact_w, *capture_w, *status_w);
+  participant::waitForAcknowledgments(stopRequested(), *robot_w, *target_w, *clock_w, *contact_w, *trace_w, *capture_w,
+                                        *status_w);
   return sum;
 }
 

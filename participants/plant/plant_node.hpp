@@ -35,6 +35,10 @@ struct NodeOptions {
   // volatile like the states, and a logger whose clock reader matched after step 0 missed the
   // first samples (seen: 35 under load).
   int clock_readers = 0;
+  // Readers of contact_trace to wait for too (0: none; the launcher asks for its logger). The
+  // trace is transient-local, so a reader matching later still gets it, but only while the
+  // plant runs: a short run could end before a late logger matched.
+  int trace_readers = 0;
 };
 
 // Robot/target state messages from the plant's measurements (header filled by the caller).
@@ -42,6 +46,9 @@ void fillRobotState(plant::Plant& p, msg::RobotState& out);
 void fillTargetState(plant::Plant& p, msg::TargetState& out);
 void fillContactEvent(const plant::ContactEpisode& e, const plant::ContactSample& c, bool in_contact,
                       msg::ContactEvent& out);
+// The trace message of a finished episode (header filled by the caller). `t` is the plant's
+// trace of it, or nullptr when its slot was reused (then: no samples, truncated).
+void fillContactTrace(const plant::ContactEpisode& e, const plant::ContactTrace* t, msg::ContactTrace& out);
 void fillCaptureEvent(const plant::CaptureRecord& c, const plant::Plant& p, msg::CaptureEvent& out);
 
 // Converts a command to an actuation. Returns "" if it can be applied, else the reason (unknown

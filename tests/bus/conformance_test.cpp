@@ -162,6 +162,25 @@ TEST_P(Conformance, LateJoinerGetsLatestPlanAndRecentEvents) {
   EXPECT_FALSE(status_r->take(ms, 10ms)) << "got event " << ms.header.seq;
 }
 
+// The plant's contact traces (one per episode, up to 20,000 sub-steps each): a reader created
+// after 20 episodes ended gets the last 16 whole, in order, nothing older (the logger may match
+// the plant's trace writer late).
+TEST_P(Conformance, LateJoinerGetsTheLastSixteenContactTraces) {
+  const Pair pair = GetParam();
+  const std::size_t sizes[2] = {170, 20000};  // a 1.7 ms impact at 10 us; the plant's capacity
+  Child trace(probePath(), probeArgs("write", pair.writer, std::string(kContactTrace.name), run_,
+                                     {"--count", "20", "--sizes", "170,20000", "--wait-readers", "0"}));
+  ASSERT_TRUE(expectLine(trace, "WROTE 20", 30s));
+  auto p = open(pair.reader, run_);
+  auto trace_r = p->createReader(kContactTrace);
+  msg::ContactTrace ct;
+  for (std::uint64_t i = 4; i < 20; ++i) {
+    ASSERT_TRUE(trace_r->take(ct, 15s)) << "trace " << i;
+    EXPECT_EQ(ct, makeSample<msg::ContactTrace>(i, sizes[i % 2])) << "trace " << i;
+  }
+  EXPECT_FALSE(trace_r->take(ct, 300ms)) << "got trace " << ct.header.seq;
+}
+
 // Two concurrent runs on one domain: each reader sees only its own run's writer.
 TEST_P(Conformance, PartitionsIsolateConcurrentRuns) {
   const Pair pair = GetParam();

@@ -117,6 +117,25 @@ msg::ContactEvent makeSample<msg::ContactEvent>(std::uint64_t i, std::size_t n) 
 }
 
 template <>
+msg::ContactTrace makeSample<msg::ContactTrace>(std::uint64_t i, std::size_t n) {
+  Gen g{i};
+  msg::ContactTrace s;
+  fill(s.header, g, n);
+  s.contact_id = g.u32();
+  s.start_time_s = g.d();
+  s.end_time_s = g.d();
+  s.onset_velocity_m_s = g.d();
+  s.lambda = g.d();
+  s.ended_by_latch = i % 2 == 0;
+  s.truncated = i % 3 == 1;
+  fill(s.t_s, g, n);
+  fill(s.penetration_m, g, n);
+  fill(s.penetration_rate_m_s, g, n);
+  fill(s.force_N, g, n);
+  return s;
+}
+
+template <>
 msg::CaptureEvent makeSample<msg::CaptureEvent>(std::uint64_t i, std::size_t n) {
   Gen g{i};
   msg::CaptureEvent s;

@@ -73,6 +73,9 @@ TEST(Json, RoundTripEveryMessageType) {
                                        f.v3(), f.vec(7), f.u(), f.u()});
   expectRoundTrip(msg::ContactEvent{f.header("plant"), 3, true, f.d(), f.d(), f.v3(), f.v3(),
                                     f.d(), f.d(), f.d(), f.d(), f.d()});
+  expectRoundTrip(msg::ContactTrace{f.header("plant"), 4, f.d(), f.d(), f.d(), f.d(), true, false,
+                                    f.vec(5), f.vec(5), f.vec(5), f.vec(5)});
+  expectRoundTrip(msg::ContactTrace{});  // empty sequences
   expectRoundTrip(msg::CaptureEvent{f.header("plant"), 2, f.d(), robotState(f), targetState(f),
                                     f.pose()});
   expectRoundTrip(msg::CapturePlan{f.header("capture-planner"), f.u(), msg::TaskMode::kPose,
@@ -269,7 +272,9 @@ TEST(Topics, ResolveFullShortAndSlashedNames) {
   EXPECT_EQ(resolveTopic("grapple/robot_state").name, bus::kRobotState.name);
   EXPECT_EQ(resolveTopic("robot_state").name, bus::kRobotState.name);
   EXPECT_EQ(resolveTopic("/grapple/detumble_plan").qos, bus::QosProfile::kPlan);
-  EXPECT_EQ(topicTable().size(), 9u);
+  EXPECT_EQ(topicTable().size(), 10u);
+  EXPECT_EQ(resolveTopic("contact_trace").message_type, "grapple::msg::ContactTrace");
+  EXPECT_EQ(resolveTopic("contact_trace").qos, bus::QosProfile::kEvent);
   try {
     resolveTopic("robot_states");
     FAIL() << "no error";

@@ -175,6 +175,43 @@ void latePlan(const std::string& writer_vendor, const std::string& reader_vendor
   EXPECT_EQ(j.at("header").at("writer_id"), "detumbler");
 }
 
+// The plant's contact trace (an event topic, transient-local): a monitor started after the
+// episode ended echoes it, sequences and all.
+void lateTrace(const std::string& writer_vendor, const std::string& reader_vendor) {
+  namespace bus = grapple::bus;
+  const Ids id = ids();
+  bus::ParticipantOptions po;
+  po.vendor = bus::parseVendor(writer_vendor);
+  po.domain = id.domain;
+  po.run_id = id.run;
+  po.name = "plant";
+  const auto participant = bus::Participant::open(po);
+  const auto writer = participant->createWriter(bus::kContactTrace);
+  grapple::msg::ContactTrace trace;
+  trace.header.writer_id = "plant";
+  trace.contact_id = 1;
+  trace.start_time_s = 2.5;
+  trace.end_time_s = 2.5 + 3 * 1e-5;
+  trace.ended_by_latch = true;
+  trace.t_s = {2.5, 2.5 + 1e-5, 2.5 + 2e-5};
+  trace.penetration_m = {1e-7, 2e-7, 2.5e-7};
+  trace.penetration_rate_m_s = {0.05, 0.03, 0.01};
+  trace.force_N = {10.0, 200.0, 350.0};
+  writer->write(trace);  // no reader exists yet
+
+  const Result echo = monitor(plus(common(id, reader_vendor),
+                                   {"echo", "grapple/contact_trace", "--once", "--json", "--timeout", "10"}));
+  ASSERT_EQ(echo.code, 0) << echo.err;
+  const json j = json::parse(echo.out);
+  EXPECT_EQ(j.at("contact_id"), 1);
+  EXPECT_EQ(j.at("ended_by_latch"), true);
+  EXPECT_EQ(j.at("force_N"), json::parse("[10.0,200.0,350.0]"));
+  EXPECT_EQ(j.at("t_s").size(), 3u);
+}
+
+TEST(MonitorProcess, LateCycloneMonitorGetsFastDdsContactTrace) { lateTrace("fastdds", "cyclonedds"); }
+TEST(MonitorProcess, LateFastDdsMonitorGetsCycloneContactTrace) { lateTrace("cyclonedds", "fastdds"); }
+
 TEST(MonitorProcess, LateCycloneMonitorGetsFastDdsPlan) { latePlan("fastdds", "cyclonedds"); }
 TEST(MonitorProcess, LateFastDdsMonitorGetsCyclonePlan) { latePlan("cyclonedds", "fastdds"); }
 

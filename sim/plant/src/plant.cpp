@@ -186,6 +186,11 @@ Plant::Plant(const scenario::Scenario& s, const PlantOptions& o)
   robot_.at_limit.assign(static_cast<std::size_t>(m.nj()), 0);
   at_limit_prev_.assign(static_cast<std::size_t>(m.nj()), 0);
   episodes_.reserve(16);
+  if (o.trace_slots < 1) throw PlantError("plant: trace_slots must be >= 1, got " + std::to_string(o.trace_slots));
+  traces_.resize(static_cast<std::size_t>(o.trace_slots));
+  for (ContactTrace& tr : traces_) {
+    for (std::vector<double>* v : {&tr.t_s, &tr.penetration_m, &tr.rate_m_s, &tr.force_n}) v->reserve(o.trace_capacity);
+  }
 
   setRobotState(s.robot.initialState());
   setTargetState(t.p_T_I_m, t.q_IT, t.v_T_I_m_s, t.w_T_I_rad_s);
@@ -304,6 +309,12 @@ void Plant::worldStep(double h, bool with_contact) {
       e.lambda = contact::hysteresisDamping(law(), std::max(c.rate_m_s, options_.min_onset_velocity_m_s));  // eq. 22
       episodes_.push_back(e);
       ep = &episodes_.back();
+      trace_ = &traces_[(e.id - 1) % traces_.size()];
+      trace_->episode_id = e.id;
+      trace_->substeps = 0;
+      for (std::vector<double>* v : {&trace_->t_s, &trace_->penetration_m, &trace_->rate_m_s, &trace_->force_n}) {
+        v->clear();  // keeps the capacity
+      }
     }
     if (ep && d <= 0) {  // separation
       ep->active = false;
@@ -344,6 +355,14 @@ void Plant::worldStep(double h, bool with_contact) {
           ep->peak_time_s = time_s_;
         }
         ep->impulse_n_s += c.force_n * h;
+        ContactTrace& tr = *trace_;
+        ++tr.substeps;
+        if (tr.t_s.size() < options_.trace_capacity) {  // within the reserved capacity: no allocation
+          tr.t_s.push_back(time_s_);
+          tr.penetration_m.push_back(d);
+          tr.rate_m_s.push_back(c.rate_m_s);
+          tr.force_n.push_back(c.force_n);
+        }
         ep->duration_s += h;
         ep->max_penetration_m = std::max(ep->max_penetration_m, d);
       }
@@ -636,6 +655,12 @@ const TargetMeasurement& Plant::target() {
   t.X_IG = t.X_IT * X_TG;
   t.v_G_I = t.v_T_I + t.w_T_I.cross(R * scenario_.target.p_TG_T_m);
   return t;
+}
+
+const ContactTrace* Plant::trace(std::uint32_t episode_id) const {
+  if (episode_id == 0) return nullptr;
+  const ContactTrace& tr = traces_[(episode_id - 1) % traces_.size()];
+  return tr.episode_id == episode_id ? &tr : nullptr;
 }
 
 const ContactSample& Plant::contact() {

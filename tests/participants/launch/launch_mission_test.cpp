@@ -75,6 +75,8 @@ TEST(MissionZhang3dof, CapturedAndTheOptimizationLowersThePeakForceAsInTable4) {
     EXPECT_EQ(l.summary["dds"].count("detumbler"), 0u) << "no detumble phase, no detumbler";
     expectContactAsPlanned(l.summary, 0.01);
     EXPECT_EQ(l.summary["samples_lost"], 0);
+    // The run ends right after the latch: the episode's trace (published at the latch) is logged.
+    expectContactTraces(l.log);
     s[sc] = l.summary;
     std::remove(l.log.c_str());
   }

@@ -7,7 +7,8 @@
 //  * end-effector tracking against the detumbler's path: 2e-3 m and 1e-3 (1e-2 heavy case);
 //  * measured peak contact force within 10 % of the plan's prediction, contact onset velocity
 //    within 5 % of the planned one, first touch within one control step of the planned time;
-//  * the same state digest on every vendor pairing; every sample in the log.
+//  * the same state digest on every vendor pairing; every sample in the log, and one contact
+//    trace per contact episode whose largest force is the episode's peak.
 #pragma once
 #include <gtest/gtest.h>
 
@@ -94,6 +95,24 @@ inline void expectContactAsPlanned(const nlohmann::json& s, double period) {
       << "the tip sphere's first touch within one control step of the planned time";
 }
 
+// The log holds one contact_trace per contact episode (one per contact_id of contact_event),
+// none truncated, and each trace's largest sub-step force is its episode's peak_force_N (the
+// same double: both payloads are parsed by SQLite from the plant's round-trip text).
+inline void expectContactTraces(const std::string& db) {
+  const long long episodes = std::atoll(sqlite(db, "select count(distinct contact_id) from contact_event").c_str());
+  EXPECT_GE(episodes, 1);
+  EXPECT_EQ(sqliteCount(db, "grapple/contact_trace"), episodes);
+  EXPECT_EQ(std::atoll(sqlite(db, "select count(distinct contact_id) from contact_trace").c_str()), episodes);
+  EXPECT_EQ(std::atoll(sqlite(db, "select count(*) from contact_trace where truncated").c_str()), 0);
+  EXPECT_EQ(std::atoll(sqlite(db, "select count(*) from contact_trace t where json_array_length(t.payload, '$.force_N') > 0 "
+                                  "and (select max(value) from json_each(t.payload, '$.force_N')) = (select "
+                                  "max(peak_force_N) from contact_event e where e.contact_id = t.contact_id)")
+                           .c_str()),
+            episodes)
+      << sqlite(db, "select t.contact_id, (select max(value) from json_each(t.payload, '$.force_N')), (select "
+                    "max(peak_force_N) from contact_event e where e.contact_id = t.contact_id) from contact_trace t");
+}
+
 inline void expectBounds(const Launched& l, const Bounds& b, double period, bool lockstep = true) {
   const nlohmann::json& s = l.summary;
   ASSERT_EQ(s["outcome"], "STABILIZED") << s.dump() << "\n" << l.err;
@@ -119,6 +138,7 @@ inline void expectBounds(const Launched& l, const Bounds& b, double period, bool
   EXPECT_EQ(s["states_measured"], logged_steps);
   EXPECT_EQ(s["samples_lost"], 0);
   EXPECT_EQ(sqliteCount(l.log, "grapple/capture_event"), 1);
+  expectContactTraces(l.log);
   if (!lockstep) return;  // real time answers the newest state, not every step
   const long long steps = s["steps"].get<long long>();
   for (const char* topic : {"grapple/robot_state", "grapple/target_state", "grapple/clock"})

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -98,6 +99,29 @@ TEST(LogStore, RowsRoundTripThroughTheFileAndTheViews) {
   EXPECT_NE(db.all("EXPLAIN QUERY PLAN SELECT * FROM samples WHERE topic = 'grapple/robot_state' AND step > 3")
                 .find("samples_topic_step"),
             std::string::npos);
+}
+
+// The contact_trace view: the episode's columns, and the sub-step series through
+// json_extract / json_each on the payload (what a report reads: the peak of '$.force_N').
+TEST(LogStore, ContactTraceViewHasTheEpisodeColumnsAndThePayload) {
+  const std::string path = tempPath(".sqlite");
+  const auto sent = lt::makeSample<grapple::msg::ContactTrace>(2, 0, "plant");
+  ASSERT_EQ(sent.force_N.size(), 120u);
+  {
+    ln::LogStore store(path, info(), {});
+    store.append("grapple/contact_trace", sent.header, 100.0, grapple::monitor::toJson(sent).dump(), 0.0);
+    store.close({.end_wall_time = 2.0, .stop_reason = "signal", .topics = {}});
+  }
+  Db db(path);
+  EXPECT_EQ(db.scalar("SELECT contact_id || ',' || ended_by_latch || ',' || truncated FROM contact_trace"), "3,1,0");
+  EXPECT_EQ(db.real("SELECT start_time_s FROM contact_trace"), sent.start_time_s);
+  EXPECT_EQ(db.real("SELECT end_time_s FROM contact_trace"), sent.end_time_s);
+  EXPECT_EQ(db.count("SELECT json_array_length(payload, '$.force_N') FROM contact_trace"), 120);
+  EXPECT_EQ(db.real("SELECT max(value) FROM contact_trace, json_each(contact_trace.payload, '$.force_N')"),
+            *std::max_element(sent.force_N.begin(), sent.force_N.end()));
+  EXPECT_EQ(grapple::monitor::fromJsonAs<grapple::msg::ContactTrace>(
+                Json::parse(db.scalar("SELECT payload FROM contact_trace")), "contact_trace"),
+            sent);
 }
 
 TEST(LogStore, CommitsEveryBatchRowsAndOnAge) {

@@ -148,8 +148,8 @@ TEST_P(LoggerVendors, LogsEverySampleOnceInOrderWithPayloadsThatRoundTrip) {
   const std::string log = id.dir + "/run.sqlite";
   constexpr int kN = 60, kPlans = 5;
   const std::vector<std::string> topics = {"grapple/clock",         "grapple/robot_state",   "grapple/target_state",
-                                           "grapple/actuator_command", "grapple/contact_event", "grapple/capture_event",
-                                           "grapple/mission_status"};
+                                           "grapple/actuator_command", "grapple/contact_event", "grapple/contact_trace",
+                                           "grapple/capture_event",    "grapple/mission_status"};
   const std::vector<std::string> plans = {"grapple/capture_plan", "grapple/detumble_plan"};
   std::string topic_list;
   for (const std::string& t : topics) topic_list += (topic_list.empty() ? "" : ",") + t;
@@ -350,7 +350,7 @@ TEST_P(LateLogger, GetsTransientLocalPlansAndEventsAndStopsAfterTerminalStatus) 
   const std::string log = id.dir + "/late.sqlite";
   Child pub(ts::binPath("grapple-test-logger-publisher"),
             plus(common(id, GetParam().publisher),
-                 {"--topics", "capture_plan,detumble_plan,contact_event,capture_event,mission_status", "--count", "5",
+                 {"--topics", "capture_plan,detumble_plan,contact_event,contact_trace,capture_event,mission_status", "--count", "5",
                   "--rate", "50", "--wait-readers", "0", "--terminal", "STABILIZED", "--linger", "60"}),
             logs(id, "pub"));
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
@@ -375,6 +375,9 @@ TEST_P(LateLogger, GetsTransientLocalPlansAndEventsAndStopsAfterTerminalStatus) 
   EXPECT_EQ(j.at("samples_missed_at_start"), 8);  // both plans: keep-last 1 kept only step 4
   EXPECT_EQ(j.at("topics").at("grapple/capture_plan").at("gaps"), 0);
   expectSteps(db, "grapple/contact_event", 0, 5);
+  expectSteps(db, "grapple/contact_trace", 0, 5);
+  EXPECT_EQ(db.scalar("SELECT group_concat(contact_id || ':' || ended_by_latch || truncated, ',') FROM contact_trace"),
+            "1:11,2:00,3:10,4:01,5:10");
   expectSteps(db, "grapple/capture_event", 0, 5);
   EXPECT_EQ(db.scalar("SELECT count(*) FROM mission_status WHERE writer_id = 'test-pub'"), "5");
   EXPECT_EQ(db.scalar("SELECT phase FROM mission_status WHERE writer_id = 'terminal-pub'"), "STABILIZED");

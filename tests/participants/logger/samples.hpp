@@ -82,6 +82,20 @@ inline void fill(std::uint64_t k, msg::ContactEvent& s) {
   s.onset_velocity_m_s = awkward(k, 8);
   s.duration_s = awkward(k, 9);
 }
+inline void fill(std::uint64_t k, msg::ContactTrace& s) {
+  s.contact_id = static_cast<std::uint32_t>(k + 1);
+  s.start_time_s = awkward(k, 1);
+  s.end_time_s = awkward(k, 2);
+  s.onset_velocity_m_s = awkward(k, 3);
+  s.lambda = awkward(k, 4);
+  s.ended_by_latch = k % 2 == 0;
+  s.truncated = k % 3 == 0;
+  const int n = static_cast<int>(k % 4) * 60;  // empty on k = 0 (mod 4)
+  s.t_s = series(k, n, 5);
+  s.penetration_m = series(k, n, 6);
+  s.penetration_rate_m_s = series(k, n, 7);
+  s.force_N = series(k, n, 8);
+}
 inline void fill(std::uint64_t k, msg::CaptureEvent& s) {
   s.capture_id = static_cast<std::uint32_t>(k + 1);
   s.capture_time_s = awkward(k, 1);

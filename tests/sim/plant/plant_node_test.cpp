@@ -299,6 +299,14 @@ TEST(PlantNodeContact, ContactAndCaptureEventsArePublished) {
   EXPECT_GT(std::stod(mt[2].str()), 0.0);
   EXPECT_EQ(std::stoi(mt[3].str()), 1);
   EXPECT_NE(p.err().find("capture at"), std::string::npos) << p.err();
+  // One trace for the one episode; its largest sub-step force is the events' peak (bit for bit).
+  ASSERT_TRUE(std::regex_search(out, mt, std::regex("traces ([0-9]+) trace_samples ([0-9]+) trace_peak_N ([0-9.eE+-]+)")))
+      << out;
+  EXPECT_EQ(std::stoi(mt[1].str()), 1);
+  EXPECT_GT(std::stoi(mt[2].str()), 1);
+  std::smatch pk;
+  ASSERT_TRUE(std::regex_search(out, pk, std::regex("peak_N ([0-9.eE+-]+)")));
+  EXPECT_EQ(std::stod(mt[3].str()), std::stod(pk[1].str()));
 }
 
 // grapple-analyze impact --json: exactly the documented keys, Table 3's numerical column within

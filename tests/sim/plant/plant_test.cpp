@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <grapple/contact/contact_law.hpp>
@@ -374,6 +375,144 @@ TEST(PlantImpact, ElasticImpactReturnsTheRelativeNormalSpeed) {
               r.exit_rate_m_s, r.impulse_n_s, 2 * r.iem_kg * r.v0_m_s);
   EXPECT_NEAR(-r.exit_rate_m_s, r.v0_m_s, 2e-3 * r.v0_m_s);
   EXPECT_NEAR(r.impulse_n_s, 2 * r.iem_kg * r.v0_m_s, 0.01 * 2 * r.iem_kg * r.v0_m_s);
+}
+
+// ---- the contact trace (ContactTrace: one sample per contact sub-step of an episode) ---------
+
+// The Bullet sub-step of a contact step, as Plant::step computes it.
+double contactSubstep(const Plant& p) { return p.dt_s() / std::ceil(p.dt_s() / p.substep_s() - 1e-9); }
+
+// The trace against the episode's own bookkeeping (exact: the same numbers, the same order) and
+// the episode against the reduced model's exact peak (contact::peakForceExact with the IEM of
+// the configuration), within the 2 % of PlantImpact.AgreesWithTheReducedModelForEveryDampingModel.
+void expectTraceOfEpisode(const Plant& p, const ContactEpisode& e, const scenario::ImpactPrediction& pred) {
+  const ContactTrace* tr = p.trace(e.id);
+  ASSERT_NE(tr, nullptr);
+  EXPECT_EQ(tr->episode_id, e.id);
+  EXPECT_FALSE(tr->truncated());
+  const std::size_t n = tr->t_s.size();
+  ASSERT_GT(n, 10u);
+  ASSERT_EQ(tr->penetration_m.size(), n);
+  ASSERT_EQ(tr->rate_m_s.size(), n);
+  ASSERT_EQ(tr->force_n.size(), n);
+  EXPECT_EQ(tr->substeps, n);
+  const double h = contactSubstep(p);
+  // Time: from the first touch, one sub-step apart, strictly increasing, the last sub-step ends
+  // at the episode's end; the sub-steps applying a force add up to the episode's duration.
+  EXPECT_EQ(tr->t_s.front(), e.start_time_s);
+  double worst_dt = 0, impulse = 0, peak = 0, peak_t = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) {
+      EXPECT_GT(tr->t_s[i], tr->t_s[i - 1]) << i;
+      worst_dt = std::max(worst_dt, std::abs(tr->t_s[i] - tr->t_s[i - 1] - h));
+    }
+    EXPECT_GT(tr->penetration_m[i], 0.0) << i;
+    EXPECT_GE(tr->force_n[i], 0.0) << i;
+    impulse += tr->force_n[i] * h;  // the episode's order of summation
+    if (tr->force_n[i] > peak) {
+      peak = tr->force_n[i];
+      peak_t = tr->t_s[i];
+    }
+  }
+  EXPECT_LT(worst_dt, 1e-12);
+  EXPECT_NEAR(tr->t_s.back() + h, e.end_time_s, 1e-12);
+  EXPECT_NEAR(static_cast<double>(n) * h, e.duration_s, 1e-12);
+  EXPECT_EQ(peak, e.peak_force_n);
+  EXPECT_EQ(peak_t, e.peak_time_s);
+  EXPECT_EQ(impulse, e.impulse_n_s);
+  EXPECT_EQ(tr->rate_m_s.front(), e.onset_velocity_m_s);
+  EXPECT_EQ(*std::max_element(tr->penetration_m.begin(), tr->penetration_m.end()), e.max_penetration_m);
+  // Each sample is eq. 15 at its (d, d_dot) with the episode's lambda.
+  for (std::size_t i = 0; i < n; i += n / 7) {
+    EXPECT_EQ(tr->force_n[i], contact::contactForce(p.law(), e.lambda, tr->penetration_m[i], tr->rate_m_s[i])) << i;
+  }
+  const contact::PeakForce exact = contact::peakForceExact(p.law(), pred.iem_kg, pred.v0_m_s);
+  const double rel = std::abs(peak - exact.force_n) / exact.force_n;
+  std::printf("trace of episode %u (%s): %zu sub-steps of %.3g s, peak %.6g N at t = %.6f s, reduced model exact "
+              "%.6g N (%.3g relative), impulse %.6g N s, v0 %.6g m/s\n",
+              e.id, e.ended_by_latch ? "latch" : "separation", n, h, peak, peak_t, exact.force_n, rel, impulse,
+              tr->rate_m_s.front());
+  EXPECT_LT(rel, 0.02);
+}
+
+// Separation (latch off): the whole impact, compression and restitution.
+TEST(PlantContactTrace, SeparationTraceIsTheEpisodeSubStepBySubStep) {
+  const scenario::Scenario s = zhang();
+  PlantOptions o;
+  o.latch = false;
+  Plant p(s, o);
+  const scenario::ImpactPrediction pred = setUpImpact(p, Eigen::Vector3d(36, 30, -4) * kDeg, 0.2, 1e-7);
+  while ((p.episodes().empty() || p.episodes().front().active) && p.time_s() < 0.1) ASSERT_TRUE(p.step(1e-3));
+  ASSERT_EQ(p.episodes().size(), 1u);
+  const ContactEpisode& e = p.episodes().front();
+  ASSERT_FALSE(e.active);
+  EXPECT_FALSE(e.ended_by_latch);
+  expectTraceOfEpisode(p, e, pred);
+  const ContactTrace& tr = *p.trace(e.id);
+  // Compression then restitution: d_dot changes sign once, from v0 > 0 to < 0.
+  int sign_changes = 0;
+  for (std::size_t i = 1; i < tr.rate_m_s.size(); ++i) sign_changes += (tr.rate_m_s[i] < 0) != (tr.rate_m_s[i - 1] < 0);
+  EXPECT_EQ(sign_changes, 1);
+  EXPECT_LT(tr.rate_m_s.back(), 0.0);
+}
+
+// Capture (latch on, wang7dof-20 at its initial configuration): the trace ends at maximum
+// compression, so it holds the compression phase and with it the peak.
+TEST(PlantContactTrace, CaptureTraceEndsAtTheLatchWithThePeak) {
+  const scenario::Scenario s = wang();
+  Plant p(s);
+  ASSERT_TRUE(p.latchEnabled());
+  const scenario::ImpactPrediction pred = setUpImpact(p, s.robot.theta0_rad, 0.05, 1e-7);
+  while (!p.latched() && p.time_s() < 0.1) ASSERT_TRUE(p.step(1e-3));
+  ASSERT_TRUE(p.latched());
+  ASSERT_EQ(p.episodes().size(), 1u);
+  const ContactEpisode& e = p.episodes().front();
+  EXPECT_TRUE(e.ended_by_latch);
+  expectTraceOfEpisode(p, e, pred);
+  const ContactTrace& tr = *p.trace(e.id);
+  for (std::size_t i = 0; i < tr.rate_m_s.size(); ++i) EXPECT_GT(tr.rate_m_s[i], 0.0) << i;  // compressing
+}
+
+// A capacity below the episode's sub-steps keeps the first ones, counts all and says so; the
+// kept samples are those of an unbounded trace. A ring of one slot gives up episode 1's trace
+// when episode 2 begins.
+TEST(PlantContactTrace, TruncatesBeyondItsCapacityAndReusesSlots) {
+  const scenario::Scenario s = zhang();
+  const Eigen::Vector3d q = Eigen::Vector3d(0, 90, -90) * kDeg;
+  PlantOptions o;
+  o.latch = false;
+  Plant full(s, o);
+  o.trace_capacity = 50;
+  o.trace_slots = 1;
+  Plant small(s, o);
+  for (Plant* p : {&full, &small}) {
+    setUpImpact(*p, q, 0.2, 1e-7);
+    while ((p->episodes().empty() || p->episodes().front().active) && p->time_s() < 0.1) ASSERT_TRUE(p->step(1e-3));
+    ASSERT_EQ(p->episodes().size(), 1u);
+  }
+  const ContactTrace& a = *full.trace(1);
+  const ContactTrace& b = *small.trace(1);
+  EXPECT_FALSE(a.truncated());
+  EXPECT_TRUE(b.truncated());
+  EXPECT_EQ(b.t_s.size(), 50u);
+  EXPECT_EQ(b.substeps, a.substeps);
+  EXPECT_GT(a.substeps, 50u);
+  EXPECT_TRUE(std::equal(b.force_n.begin(), b.force_n.end(), a.force_n.begin()));
+  EXPECT_TRUE(std::equal(b.t_s.begin(), b.t_s.end(), a.t_s.begin()));
+  EXPECT_EQ(small.episodes().front().peak_force_n, full.episodes().front().peak_force_n);  // physics unchanged
+  EXPECT_EQ(full.trace(2), nullptr);
+  EXPECT_EQ(full.trace(0), nullptr);
+  // Episode 2.
+  for (Plant* p : {&full, &small}) {
+    setUpImpact(*p, q, 0.2, 1e-7);
+    while (p->episodes().size() < 2 && p->time_s() < 0.3) ASSERT_TRUE(p->step(1e-3));
+    ASSERT_EQ(p->episodes().size(), 2u);
+  }
+  EXPECT_NE(full.trace(1), nullptr);
+  EXPECT_NE(full.trace(2), nullptr);
+  EXPECT_EQ(small.trace(1), nullptr);
+  ASSERT_NE(small.trace(2), nullptr);
+  EXPECT_EQ(small.trace(2)->episode_id, 2u);
 }
 
 TEST(PlantLatch, ClosesAtMaximumCompressionAndHoldsTheRelativePose) {

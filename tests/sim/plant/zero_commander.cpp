@@ -42,8 +42,10 @@ int main(int argc, char** argv) {
     auto cmd_w = p->createWriter(bus::kActuatorCommand);
     auto contact_r = p->createReader(bus::kContactEvent);
     auto capture_r = p->createReader(bus::kCaptureEvent);
-    long contacts = 0, captures = 0;
-    double peak_N = 0;
+    auto trace_r = p->createReader(bus::kContactTrace);
+    long contacts = 0, captures = 0, traces = 0;
+    double peak_N = 0, trace_peak_N = 0;
+    std::size_t trace_samples = 0;
     auto drainEvents = [&] {
       msg::ContactEvent ce;
       while (contact_r->take(ce, std::chrono::nanoseconds(0))) {
@@ -52,6 +54,12 @@ int main(int argc, char** argv) {
       }
       msg::CaptureEvent cap;
       while (capture_r->take(cap, std::chrono::nanoseconds(0))) ++captures;
+      msg::ContactTrace tr;
+      while (trace_r->take(tr, std::chrono::nanoseconds(0))) {
+        ++traces;
+        trace_samples += tr.force_N.size();
+        for (double f : tr.force_N) trace_peak_N = std::max(trace_peak_N, f);
+      }
     };
     msg::RobotState rs;
     msg::ActuatorCommand cmd;
@@ -100,9 +108,11 @@ int main(int argc, char** argv) {
     }
     drainEvents();
     const double span = std::chrono::duration<double>(last - first).count();
-    std::printf("states %ld answered %ld rate_hz %.3f contacts %ld peak_N %.6g captures %ld safe%s\n", states,
-                answered, states > kSkip + 1 && span > 0 ? static_cast<double>(states - kSkip - 1) / span : 0.0,
-                contacts, peak_N, captures, safe_reasons.c_str());
+    // Peaks printed to round trip (%.17g): the test compares the trace's with the events' exactly.
+    std::printf("states %ld answered %ld rate_hz %.3f contacts %ld peak_N %.17g captures %ld traces %ld "
+                "trace_samples %zu trace_peak_N %.17g safe%s\n",
+                states, answered, states > kSkip + 1 && span > 0 ? static_cast<double>(states - kSkip - 1) / span : 0.0,
+                contacts, peak_N, captures, traces, trace_samples, trace_peak_N, safe_reasons.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "zero-commander: %s\n", e.what());

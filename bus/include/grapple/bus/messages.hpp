@@ -120,6 +120,27 @@ struct ContactEvent {
   bool operator==(const ContactEvent&) const = default;
 };
 
+// The sub-step history of one contact episode, published once when it ends (separation or
+// latch). Sample i is one contact sub-step at which the law (eq. 15) was applied: the four
+// sequences have equal length; sum(force_N[i] * h) is the episode's impulse_N_s and
+// max(force_N) its peak_force_N (h the plant's contact sub-step).
+struct ContactTrace {
+  Header header;                     // step and sim time of the episode's end
+  std::uint32_t contact_id = 0;      // the id of the episode's contact_event samples
+  double start_time_s = 0.0;         // first touch
+  double end_time_s = 0.0;           // separation or latch
+  double onset_velocity_m_s = 0.0;   // v0 of eq. 22
+  double lambda = 0.0;               // hysteresis damping of the episode (eq. 22) [N s/m^(a+1)]
+  bool ended_by_latch = false;
+  bool truncated = false;            // more sub-steps than the plant keeps: the first ones are here
+  std::vector<double> t_s;           // sim time at the start of each sub-step [s]
+  std::vector<double> penetration_m;          // d
+  std::vector<double> penetration_rate_m_s;   // d_dot (> 0 compressing)
+  std::vector<double> force_N;                // normal force applied over that sub-step
+
+  bool operator==(const ContactTrace&) const = default;
+};
+
 struct CaptureEvent {
   Header header;
   std::uint32_t capture_id = 0;      // from 1; a re-sent event keeps its id

@@ -13,7 +13,7 @@ enum class QosProfile {
   kState,    // reliable, volatile, keep-all: lockstep needs every step (states, clock)
   kCommand,  // reliable, volatile, keep-all: every command answers one step
   kPlan,     // reliable, transient-local, keep-last 1: late joiners get the latest plan
-  kEvent,    // reliable, transient-local, keep-last 16: contact/capture/status history
+  kEvent,    // reliable, transient-local, keep-last 16: contact/trace/capture/status history
 };
 
 template <class T>
@@ -29,6 +29,8 @@ inline constexpr Topic<msg::TargetState> kTargetState{"grapple/target_state", Qo
 inline constexpr Topic<msg::ActuatorCommand> kActuatorCommand{"grapple/actuator_command",
                                                               QosProfile::kCommand};
 inline constexpr Topic<msg::ContactEvent> kContactEvent{"grapple/contact_event", QosProfile::kEvent};
+// One sample per contact episode, at its end (kEvent: a late joiner gets the last 16 episodes).
+inline constexpr Topic<msg::ContactTrace> kContactTrace{"grapple/contact_trace", QosProfile::kEvent};
 inline constexpr Topic<msg::CaptureEvent> kCaptureEvent{"grapple/capture_event", QosProfile::kEvent};
 inline constexpr Topic<msg::CapturePlan> kCapturePlan{"grapple/capture_plan", QosProfile::kPlan};
 inline constexpr Topic<msg::DetumblePlan> kDetumblePlan{"grapple/detumble_plan", QosProfile::kPlan};
@@ -43,6 +45,7 @@ void forEachTopic(F&& f) {
   f(kTargetState);
   f(kActuatorCommand);
   f(kContactEvent);
+  f(kContactTrace);
   f(kCaptureEvent);
   f(kCapturePlan);
   f(kDetumblePlan);

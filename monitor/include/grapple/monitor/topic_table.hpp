@@ -47,7 +47,7 @@ Json defaultSampleJson(const TopicEntry& topic);
 template <class F>
 decltype(auto) visitTopic(const TopicEntry& entry, F&& f) {
   using bus::kActuatorCommand, bus::kCaptureEvent, bus::kCapturePlan, bus::kClock,
-      bus::kContactEvent, bus::kDetumblePlan, bus::kMissionStatus, bus::kRobotState,
+      bus::kContactEvent, bus::kContactTrace, bus::kDetumblePlan, bus::kMissionStatus, bus::kRobotState,
       bus::kTargetState;
   const std::string_view n = entry.name;
   if (n == kClock.name) return f(kClock);
@@ -55,6 +55,7 @@ decltype(auto) visitTopic(const TopicEntry& entry, F&& f) {
   if (n == kTargetState.name) return f(kTargetState);
   if (n == kActuatorCommand.name) return f(kActuatorCommand);
   if (n == kContactEvent.name) return f(kContactEvent);
+  if (n == kContactTrace.name) return f(kContactTrace);
   if (n == kCaptureEvent.name) return f(kCaptureEvent);
   if (n == kCapturePlan.name) return f(kCapturePlan);
   if (n == kDetumblePlan.name) return f(kDetumblePlan);

@@ -10,7 +10,7 @@
 // contact law is evaluated and applied (contact.substep_s).
 //
 // Thread-compatible; not copyable. Allocation happens in the constructor only (and the first
-// time an episode or a capture is recorded).
+// time an episode or a capture is recorded; the episodes' sub-step traces are preallocated).
 #pragma once
 
 #include <Eigen/Core>
@@ -49,6 +49,11 @@ struct PlantOptions {
   // (actuation and contact, bookkept independently of Bullet). docs/plant.md; the corrections
   // are reported (maxCorrection) and are O(dt^2) per step.
   bool conserve_momentum = true;
+  // Contact traces (ContactTrace): sub-steps kept per episode, and how many episodes' traces
+  // are kept (a ring: episode i's trace is reused when episode i + trace_slots begins). All
+  // allocated in the constructor.
+  std::size_t trace_capacity = 20000;
+  int trace_slots = 4;
 };
 
 // Largest per-Bullet-step correction applied by the momentum projection (absolute).
@@ -95,6 +100,21 @@ struct ContactEpisode {
   double duration_s = 0.0;          // time with d > 0 so far
   double exit_rate_m_s = 0.0;       // d_dot at separation (< 0)
   bool ended_by_latch = false;
+};
+
+// The sub-step history of one episode: one sample per contact sub-step at which the law was
+// applied (the sub-steps summed in impulse_n_s and counted in duration_s; not the sub-step that
+// found the separation or closed the latch, which applies no force). So max(force_n) is the
+// episode's peak_force_n and the sum of force_n[i] * h, in order, its impulse_n_s exactly.
+struct ContactTrace {
+  std::uint32_t episode_id = 0;       // the episode recorded (0: none yet)
+  std::uint64_t substeps = 0;         // sub-steps of the episode, kept or not
+  std::vector<double> t_s;            // sim time at the start of the sub-step [s]
+  std::vector<double> penetration_m;  // d
+  std::vector<double> rate_m_s;       // d_dot (> 0 compressing)
+  std::vector<double> force_n;        // eq. 15 force applied over the sub-step [N]
+  // More sub-steps than PlantOptions::trace_capacity: the first ones are kept.
+  bool truncated() const { return substeps > t_s.size(); }
 };
 
 // Target measurements (true target).
@@ -170,6 +190,9 @@ class Plant {
   const TargetMeasurement& target();
   const ContactSample& contact();  // geometry refreshed for the current state
   const std::vector<ContactEpisode>& episodes() const { return episodes_; }
+  // The trace of episode `episode_id` (complete once the episode is inactive); nullptr if there
+  // is no such episode or its slot was reused (PlantOptions::trace_slots later episodes began).
+  const ContactTrace* trace(std::uint32_t episode_id) const;
   const std::optional<CaptureRecord>& capture() const { return capture_; }
 
   const model::Model& model() const { return *model_; }
@@ -212,6 +235,8 @@ class Plant {
   TargetMeasurement target_;
   ContactSample contact_;
   std::vector<ContactEpisode> episodes_;
+  std::vector<ContactTrace> traces_;  // PlantOptions::trace_slots, reserved in the constructor
+  ContactTrace* trace_ = nullptr;     // the active episode's
   std::optional<CaptureRecord> capture_;
   model::Vector6d latch_impulse_I_ = model::Vector6d::Zero();
   Eigen::Vector3d w_T_T_prev_ = Eigen::Vector3d::Zero();
