@@ -37,6 +37,9 @@ constexpr QosSpec qosSpec(QosProfile p) {
       // status (the controller's 1 Hz of sim time: ~25 a wall second): at depth 16 a reliable
       // keep-last writer replaced 53 unacknowledged statuses of zhang3dof-baseline under load.
       return {true, 256, 256, 256, true};
+    case QosProfile::kTrace:
+      // Up to 640 kB a sample: the history of the event profile would hold 160 MB.
+      return {true, 16, 16, 16, true};
   }
   return {};
 }

@@ -16,6 +16,9 @@ constexpr std::string_view typeName(const msg::ActuatorCommand*) {
 constexpr std::string_view typeName(const msg::ContactEvent*) {
   return "grapple::msg::ContactEvent";
 }
+constexpr std::string_view typeName(const msg::ContactTrace*) {
+  return "grapple::msg::ContactTrace";
+}
 constexpr std::string_view typeName(const msg::CaptureEvent*) {
   return "grapple::msg::CaptureEvent";
 }
@@ -74,6 +77,7 @@ std::string_view qosProfileName(bus::QosProfile q) {
     case bus::QosProfile::kCommand: return "command";
     case bus::QosProfile::kPlan: return "plan";
     case bus::QosProfile::kEvent: return "event";
+    case bus::QosProfile::kTrace: return "trace";
   }
   return "unknown";
 }
@@ -84,6 +88,7 @@ std::string qosProfileDescription(bus::QosProfile q) {
     case bus::QosProfile::kCommand: return "reliable, volatile, keep-all";
     case bus::QosProfile::kPlan: return "reliable, transient-local, keep-last 1";
     case bus::QosProfile::kEvent: return "reliable, transient-local, keep-last 256";
+    case bus::QosProfile::kTrace: return "reliable, transient-local, keep-last 16";
   }
   return "unknown";
 }

@@ -14,6 +14,7 @@ enum class QosProfile {
   kCommand,  // reliable, volatile, keep-all: every command answers one step
   kPlan,     // reliable, transient-local, keep-last 1: late joiners get the latest plan
   kEvent,    // reliable, transient-local, keep-last 256: contact/capture/status history
+  kTrace,    // reliable, transient-local, keep-last 16: contact traces (large: up to 20,000 sub-steps)
 };
 
 template <class T>
@@ -29,6 +30,8 @@ inline constexpr Topic<msg::TargetState> kTargetState{"grapple/target_state", Qo
 inline constexpr Topic<msg::ActuatorCommand> kActuatorCommand{"grapple/actuator_command",
                                                               QosProfile::kCommand};
 inline constexpr Topic<msg::ContactEvent> kContactEvent{"grapple/contact_event", QosProfile::kEvent};
+// One sample per contact episode, at its end (kTrace: a late joiner gets the last 16 episodes).
+inline constexpr Topic<msg::ContactTrace> kContactTrace{"grapple/contact_trace", QosProfile::kTrace};
 inline constexpr Topic<msg::CaptureEvent> kCaptureEvent{"grapple/capture_event", QosProfile::kEvent};
 inline constexpr Topic<msg::CapturePlan> kCapturePlan{"grapple/capture_plan", QosProfile::kPlan};
 inline constexpr Topic<msg::DetumblePlan> kDetumblePlan{"grapple/detumble_plan", QosProfile::kPlan};
@@ -43,6 +46,7 @@ void forEachTopic(F&& f) {
   f(kTargetState);
   f(kActuatorCommand);
   f(kContactEvent);
+  f(kContactTrace);
   f(kCaptureEvent);
   f(kCapturePlan);
   f(kDetumblePlan);
