@@ -154,7 +154,7 @@ std::string html(const std::string& s) {
 }
 
 std::string figureCaption(const std::string& name) {
-  if (name == "contact_force") return "Contact force at the capture impact: the plant's sub-steps and the reduced model's exact prediction (eq. 16) at the plan's IEM and contact velocity.";
+  if (name == "contact_force") return "Contact force at the capture impact: the plant's sub-steps and the reduced model's exact prediction (eq. 16) at the plan's IEM and contact velocity. The plan's IEM is that of the target estimate (the scenario's estimate offset), the plant's impact that of the true target.";
   if (name == "approach") return "Approach: end-effector distance to the grasp point and end-effector speed.";
   if (name == "target_rate") return "Target angular rate (log scale) with the stop threshold.";
   if (name == "base_rate") return "Base angular rate (log scale).";

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <set>
 #include <string>
 
@@ -45,11 +46,12 @@ struct Mission {
   std::string err;
 };
 
-Mission launch(const std::string& scenario, const std::string& tag, const std::string& extra = "") {
+std::string scenarioPath(const std::string& name) { return std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/" + name + ".yaml"; }
+
+Mission launch(const std::string& scenario_file, const std::string& tag, const std::string& extra = "") {
   Mission m;
   m.log = (tmpDir() / (tag + ".sqlite")).string();
-  const auto r = runCommand(kBin + "/grapple-launch " + std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/" + scenario +
-                            ".yaml --json --log " + m.log + " --domain " +
+  const auto r = runCommand(kBin + "/grapple-launch " + scenario_file + " --json --log " + m.log + " --domain " +
                             std::to_string(grapple::test_support::testDomain("report" + tag, 10, 200)) + " --run-id " +
                             grapple::test_support::testRunId(tag, "report-") + " " + extra);
   m.rc = r.exit_code;
@@ -83,7 +85,7 @@ const json* findRow(const json& table, const std::string& quantity_prefix) {
 
 class ReportOfAMission : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { mission_ = new Mission(launch("wang7dof-20", "full")); }
+  static void SetUpTestSuite() { mission_ = new Mission(launch(scenarioPath("wang7dof-20"), "full")); }
   static void TearDownTestSuite() {
     delete mission_;
     mission_ = nullptr;
@@ -142,6 +144,25 @@ TEST_F(ReportOfAMission, HtmlHoldsTheTableAndReferencesOnlyFilesItShips) {
       EXPECT_GT(fs::file_size(p), 1000u) << p;
     }
   }
+  // The contact figure draws the plant's sub-steps (grapple/contact_trace): their peak is the
+  // measured one of the summary.
+  {
+    std::ifstream tsv(dir / "data" / "contact_trace.tsv");
+    ASSERT_TRUE(tsv.good());
+    std::string line;
+    double peak = 0.0;
+    int n = 0;
+    while (std::getline(tsv, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream ss(line);
+      double t_ms = 0.0, f = 0.0;
+      ss >> t_ms >> f;
+      peak = std::max(peak, f);
+      ++n;
+    }
+    EXPECT_GT(n, 100);  // 10 us sub-steps over a ~1.6 ms compression
+    EXPECT_NEAR(peak, mission_->summary["measured_fmax_n"].get<double>(), 1e-6 * peak);  // %.10g in the file
+  }
   std::ifstream in(r.j["page"].get<std::string>());
   const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(page.find("STABILIZED"), std::string::npos);
@@ -193,16 +214,28 @@ TEST_F(ReportOfAMission, ATruncatedLogAndOtherFilesGiveTheirMessages) {
   EXPECT_FALSE(fs::exists(tmpDir() / "absent-report"));  // nothing written for a bad log
 }
 
-// A run cut short by its wall-time limit (mid-approach) still gets a report up to its end.
+// A run that ends mid-approach (wang7dof-20 with sim.end_time_s 10 s, before its 23.6 s capture:
+// TIMEOUT) still gets a report up to its end.
 TEST(ReportOfAnAbortedRun, CoversTheRunUpToItsEnd) {
-  const Mission m = launch("wang7dof-20", "short", "--timeout 2");
-  ASSERT_NE(m.summary.value("outcome", ""), "STABILIZED") << "the run was meant to be cut short";
+  std::ifstream in(scenarioPath("wang7dof-20"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string urdf = "urdf: robots/", end = "end_time_s: 90";
+  ASSERT_NE(text.find(urdf), std::string::npos);
+  ASSERT_NE(text.find(end), std::string::npos);
+  text.replace(text.find(urdf), urdf.size(), "urdf: " + std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/robots/");
+  text.replace(text.find(end), end.size(), "end_time_s: 10");
+  const fs::path short_yaml = tmpDir() / "wang7dof-20-short.yaml";
+  std::ofstream(short_yaml) << text;
+  const Mission m = launch(short_yaml.string(), "short");
+  ASSERT_EQ(m.summary.value("outcome", ""), "TIMEOUT") << m.err;
   const Report r = report(m.log, (tmpDir() / "short-report").string());
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_EQ(r.j["outcome"], m.summary["outcome"]);
   std::set<std::string> figures;
   for (const auto& f : r.j["figures"]) figures.insert(f.get<std::string>());
   EXPECT_TRUE(figures.count("approach") && figures.count("joints") && figures.count("target_rate")) << r.j["figures"];
+  EXPECT_FALSE(figures.count("target_torque") || figures.count("tracking")) << r.j["figures"];  // never captured
+  EXPECT_TRUE(r.j["summary"]["capture_time_s"].is_null());
 }
 
 }  // namespace

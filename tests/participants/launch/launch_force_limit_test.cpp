@@ -1,4 +1,5 @@
-// The force-limited approach (issue 15) as a mission: zhang3dof with capture.max_contact_force_n
+// The force-limited approach (issue 15) as a mission: zhang3dof (the paper's case) and
+// wang7dof-20 (the whole mission, to STABILIZED) with capture.max_contact_force_n
 // at half the unconstrained prediction (computed here with the planner on the scenario's initial
 // state, as the capture planner's first plan is). The five participants fly it; the plan's
 // prediction meets the limit, and the plant's measured peak (contact_event peak_force_N in the
@@ -18,8 +19,10 @@
 
 using namespace mission_checks;
 
-TEST(MissionForceLimit, Zhang3dofAtHalfThePredictedPeakForce) {
-  const grapple::scenario::Scenario sc = grapple::scenario::loadScenario(scenarioFile("zhang3dof"));
+namespace {
+
+void flyAtHalfThePredictedPeak(const std::string& name, const std::string& outcome) {
+  const grapple::scenario::Scenario sc = grapple::scenario::loadScenario(scenarioFile(name));
   const grapple::capture::Problem p = grapple::capture::problemFromScenario(sc);
   const grapple::capture::PlanResult free = grapple::capture::plan(p, grapple::capture::optionsFromScenario(sc));
   ASSERT_EQ(free.status, grapple::capture::Status::kOk) << free.message;
@@ -29,13 +32,13 @@ TEST(MissionForceLimit, Zhang3dofAtHalfThePredictedPeakForce) {
   ASSERT_NE(mkdtemp(dir), nullptr);
   char line[64];
   std::snprintf(line, sizeof line, "max_contact_force_n: %.17g", limit);
-  const std::string file = grapple::test_support::writeScenarioWithKey(scenarioFile("zhang3dof"), dir, "capture", line,
-                                                                       "zhang3dof-force-limit.yaml");
-  const Launched l = launchFile(file, "zhang3dof-force", "--dds cyclonedds");
-  std::printf("[grapple-launch zhang3dof, limit %.6g N] %s\n", limit, l.summary.dump().c_str());
+  const std::string file = grapple::test_support::writeScenarioWithKey(scenarioFile(name), dir, "capture", line,
+                                                                       name + "-force-limit.yaml");
+  const Launched l = launchFile(file, name + "-force", "--dds cyclonedds");
+  std::printf("[grapple-launch %s, limit %.6g N] %s\n", name.c_str(), limit, l.summary.dump().c_str());
   ASSERT_EQ(l.rc, 0) << l.summary.dump() << "\n" << l.err;
   const nlohmann::json& s = l.summary;
-  EXPECT_EQ(s["outcome"], "CAPTURED");
+  EXPECT_EQ(s["outcome"], outcome);
   EXPECT_DOUBLE_EQ(s["max_contact_force_n"].get<double>(), limit);
   EXPECT_LE(s["predicted_fmax_n"].get<double>(), limit * (1.0 + 1e-9)) << "the plan flown meets the limit";
   EXPECT_NEAR(s["predicted_fmax_n"].get<double>() / limit, 1.0, 1e-3);
@@ -51,8 +54,14 @@ TEST(MissionForceLimit, Zhang3dofAtHalfThePredictedPeakForce) {
               s["predicted_fmax_n"].get<double>(), logged, 100.0 * (logged / limit - 1.0));
   EXPECT_NEAR(logged / limit, 1.0, 0.10) << "measured peak within 10 % of the limit";
   EXPECT_NEAR(logged, s["measured_fmax_n"].get<double>(), 1e-9 * logged);
-  if (!HasFailure()) {
+  if (!::testing::Test::HasFailure()) {
     std::remove(l.log.c_str());
     std::filesystem::remove_all(dir);
   }
 }
+
+}  // namespace
+
+TEST(MissionForceLimit, Zhang3dofAtHalfThePredictedPeakForce) { flyAtHalfThePredictedPeak("zhang3dof", "CAPTURED"); }
+
+TEST(MissionForceLimit, Wang7dof20AtHalfThePredictedPeakForce) { flyAtHalfThePredictedPeak("wang7dof-20", "STABILIZED"); }
