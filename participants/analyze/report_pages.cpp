@@ -134,6 +134,11 @@ std::string cell(const OJ& v) {
     for (const auto& e : v) s += (s.empty() ? "" : ", ") + cell(e);
     return s;
   }
+  if (v.is_object()) {  // {"plant": "cyclonedds", ...} -> "plant cyclonedds, ..."
+    std::string s;
+    for (auto it = v.begin(); it != v.end(); ++it) s += (s.empty() ? "" : ", ") + it.key() + " " + cell(it.value());
+    return s;
+  }
   if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
   if (v.is_string()) return v.get<std::string>();
   return v.dump();
