@@ -54,6 +54,7 @@ OJ captureSection(const ReportData& d) {
   rows.push_back(row("first touch", "s", num(ob.predicted_contact_time_s), num(ob.contact_time_s)));
   rows.push_back(row("contact duration", "s", nullptr, num(ob.contact_duration_s)));
   rows.push_back(row("latch (capture)", "s", nullptr, num(ob.capture_time_s)));
+  rows.push_back(row("max |joint torque| during the approach", "N m", nullptr, d.measured["max_approach_joint_torque_nm"]));
   OJ s;
   s["title"] = "Capture (Zhang 2022): effective mass and impact";
   s["rows"] = rows;

@@ -17,7 +17,11 @@ using participant::quat;
 using participant::vec;
 
 void MissionObserver::onRobotState(const msg::RobotState& s) {
-  if (!obs_.capture_time_s || s.header.sim_time_s < *obs_.capture_time_s) return;
+  if (!obs_.capture_time_s || s.header.sim_time_s < *obs_.capture_time_s) {
+    for (double tau : s.tau_applied_Nm)
+      obs_.max_approach_joint_torque_nm = std::max(obs_.max_approach_joint_torque_nm, std::abs(tau));
+    return;
+  }
   const double w_B = vec(s.base_twist_I.angular_rad_s).norm();
   obs_.max_base_rate_rad_s = std::max(obs_.max_base_rate_rad_s, w_B);
   if (s.header.sim_time_s >= *obs_.capture_time_s + kSettleAfterLatchS - 1e-9)
@@ -153,6 +157,7 @@ bool MissionObserver::measureStatesFromLog(const LogFile& log) {
   obs_.max_abs_ee_torque_nm = {};
   obs_.latch_peak_ee_torque_nm = {};
   obs_.max_base_rate_rad_s = obs_.max_base_rate_settled_rad_s = obs_.max_ee_pos_err_m = obs_.max_ee_att_err = 0.0;
+  obs_.max_approach_joint_torque_nm = 0.0;
   obs_.robot_states = obs_.target_states = 0;
   obs_.states_measured = false;
   try {

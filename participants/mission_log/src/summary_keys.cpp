@@ -36,6 +36,7 @@ void addMeasuredKeys(const Observations& ob, const scenario::Scenario& sc, nlohm
   j["max_ee_pos_err_m"] = measured(ob.max_ee_pos_err_m);
   j["max_ee_att_err"] = measured(ob.max_ee_att_err);
   j["final_target_rate_rad_s"] = measured(ob.final_target_rate_rad_s);
+  j["max_approach_joint_torque_nm"] = measured(ob.max_approach_joint_torque_nm);
   j["states_measured"] = ob.states_measured ? nlohmann::json(ob.robot_states + ob.target_states) : nlohmann::json(nullptr);
 }
 

@@ -121,6 +121,8 @@ TEST_F(ReportOfAMission, TableEqualsTheLaunchersSummaryOfTheSameRun) {
   const json* settled = findRow(r.j, "max base rate from");
   ASSERT_NE(settled, nullptr);
   EXPECT_EQ((*settled)["measured"], mission_->summary["max_base_rate_settled_rad_s"]);
+  // The approach is flown smoothly: 370 N m swings before the plan-rate fix (docs/capture.md).
+  EXPECT_LT(mission_->summary["max_approach_joint_torque_nm"].get<double>(), 100.0);
   EXPECT_EQ(r.j["run"]["state_digest"], mission_->summary["state_digest"]);
   // The plant's digest over what it published, recomputed from what the logger stored.
   EXPECT_EQ(r.j["run"]["state_digest_of_log"], mission_->summary["state_digest"]);

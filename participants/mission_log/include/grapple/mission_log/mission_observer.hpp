@@ -54,6 +54,10 @@ struct Observations {
   double max_base_rate_rad_s = 0.0;              // after capture
   double max_base_rate_settled_rad_s = 0.0;      // from kSettleAfterLatchS after the capture on
   double max_ee_pos_err_m = 0.0, max_ee_att_err = 0.0;  // while detumbling
+  // The largest |joint torque| the plant applied before the capture (the approach): no paper
+  // bounds it, but a plan the controller cannot follow smoothly shows here first (docs/capture.md,
+  // the plan-rate fix of session 5: 370 N m before, 34 N m after, on wang7dof-20).
+  double max_approach_joint_torque_nm = 0.0;
   double final_target_rate_rad_s = 0.0;
 };
 
