@@ -13,6 +13,7 @@
 #include "grapple/contact/impact.hpp"
 #include "grapple/mission_log/state_digest.hpp"
 #include "grapple/mission_log/summary_keys.hpp"
+#include "grapple/participant/convert.hpp"
 #include "report.hpp"
 
 namespace grapple::analyze {
@@ -22,12 +23,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
-double norm3(const json& v) {
-  if (!v.is_array() || v.size() != 3) throw std::runtime_error("a vector field is not 3 numbers");
-  const double x = v[0].get<double>(), y = v[1].get<double>(), z = v[2].get<double>();
-  return std::sqrt(x * x + y * y + z * z);
-}
 
 // Removes a folder tree when it goes out of scope.
 struct TempDir {
@@ -83,58 +78,58 @@ scenario::Scenario scenarioOf(const mission_log::LogFile& log) {
   }
 }
 
-void readStates(const mission_log::LogFile& log, ReportData& d) {
+// The figures' state series, fed by the observer's state hooks (each plant state once, in the
+// pass that measures the summary's figures: the log's states are parsed once for both).
+class StateSeries {
+ public:
+  void robot(const msg::RobotState& m) {
+    StepRow& s = steps_[m.header.step];
+    s.robot = true;
+    s.t = m.header.sim_time_s;
+    s.ee = participant::vec(m.ee_pose_I.position_m);
+    s.ee_speed = participant::vec(m.ee_twist_I.linear_m_s).norm();
+    s.base_rate = participant::vec(m.base_twist_I.angular_rad_s).norm();
+    s.q.clear();
+    for (double q : m.q_rad) s.q.push_back(q * kRadToDeg);
+  }
+  void target(const msg::TargetState& m) {
+    StepRow& s = steps_[m.header.step];
+    s.target = true;
+    s.t = m.header.sim_time_s;
+    s.grasp = participant::vec(m.grasp_pose_I.position_m);
+    s.target_rate = participant::vec(m.twist_I.angular_rad_s).norm();
+    s.torque = participant::vec(m.euler_torque_T_Nm);
+  }
+  // The rows of d's series, in step order.
+  void into(ReportData& d) const {
+    const std::optional<double> capture = d.obs.capture_time_s;
+    for (const auto& [step, s] : steps_) {
+      d.end_time_s = std::max(d.end_time_s, s.t);
+      if (s.robot) {
+        d.base_rate.push_back({s.t, s.base_rate});
+        std::vector<double> row{s.t};
+        row.insert(row.end(), s.q.begin(), s.q.end());
+        d.joints_deg.push_back(std::move(row));
+      }
+      if (s.target) {
+        d.target_rate.push_back({s.t, s.target_rate});
+        if (capture && s.t >= *capture) d.target_torque.push_back({s.t, s.torque.x(), s.torque.y(), s.torque.z()});
+      }
+      if (s.robot && s.target && (!capture || s.t <= *capture + 1.0))
+        d.approach.push_back({s.t, (s.ee - s.grasp).norm(), s.ee_speed});
+    }
+  }
+
+ private:
   struct StepRow {
     bool robot = false, target = false;
     double t = 0.0;
-    std::array<double, 3> ee{}, grasp{};
+    Eigen::Vector3d ee = Eigen::Vector3d::Zero(), grasp = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
     double ee_speed = 0.0, base_rate = 0.0, target_rate = 0.0;
-    std::array<double, 3> torque{};
     std::vector<double> q;
   };
-  std::map<unsigned long long, StepRow> steps;
-  log.forEachSample({bus::kRobotState.name, bus::kTargetState.name}, [&](const mission_log::SampleRow& row) {
-    if (row.writer_id != "plant") return;
-    const json j = json::parse(row.payload);
-    StepRow& s = steps[row.step];
-    s.t = row.sim_time_s;
-    if (row.topic == bus::kRobotState.name) {
-      if (s.robot) return;  // the plant re-sends step 0 until a command arrives
-      s.robot = true;
-      const json& p = j.at("ee_pose_I").at("position_m");
-      for (int i = 0; i < 3; ++i) s.ee[i] = p[i].get<double>();
-      s.ee_speed = norm3(j.at("ee_twist_I").at("linear_m_s"));
-      s.base_rate = norm3(j.at("base_twist_I").at("angular_rad_s"));
-      for (const json& q : j.at("q_rad")) s.q.push_back(q.get<double>() * kRadToDeg);
-    } else {
-      if (s.target) return;
-      s.target = true;
-      const json& p = j.at("grasp_pose_I").at("position_m");
-      for (int i = 0; i < 3; ++i) s.grasp[i] = p[i].get<double>();
-      s.target_rate = norm3(j.at("twist_I").at("angular_rad_s"));
-      const json& tau = j.at("euler_torque_T_Nm");
-      for (int i = 0; i < 3; ++i) s.torque[i] = tau[i].get<double>();
-    }
-  });
-  const std::optional<double> capture = d.obs.capture_time_s;
-  for (const auto& [step, s] : steps) {
-    d.end_time_s = std::max(d.end_time_s, s.t);
-    if (s.robot) {
-      d.base_rate.push_back({s.t, s.base_rate});
-      std::vector<double> row{s.t};
-      row.insert(row.end(), s.q.begin(), s.q.end());
-      d.joints_deg.push_back(std::move(row));
-    }
-    if (s.target) {
-      d.target_rate.push_back({s.t, s.target_rate});
-      if (capture && s.t >= *capture) d.target_torque.push_back({s.t, s.torque[0], s.torque[1], s.torque[2]});
-    }
-    if (s.robot && s.target && (!capture || s.t <= *capture + 1.0)) {
-      const double dx = s.ee[0] - s.grasp[0], dy = s.ee[1] - s.grasp[1], dz = s.ee[2] - s.grasp[2];
-      d.approach.push_back({s.t, std::sqrt(dx * dx + dy * dy + dz * dz), s.ee_speed});
-    }
-  }
-}
+  std::map<unsigned long long, StepRow> steps_;
+};
 
 void readEventsAndPlans(const mission_log::LogFile& log, ReportData& d) {
   bool captured = false;
@@ -230,12 +225,15 @@ ReportData readReport(const std::string& log_path) {
   observer.on_tracking = [&](const mission_log::TrackingSample& s) {
     d.tracking.push_back({s.t_s, s.pos_err_m, s.att_err});
   };
+  StateSeries series;
+  observer.on_robot_state = [&](const msg::RobotState& m) { series.robot(m); };
+  observer.on_target_state = [&](const msg::TargetState& m) { series.target(m); };
   observer.applyEventsFromLog(log);
   if (!observer.measureStatesFromLog(log)) throw std::runtime_error(observer.observations().log_error);
   d.obs = observer.observations();
   mission_log::addMeasuredKeys(d.obs, *d.scenario, d.measured);
   readEventsAndPlans(log, d);
-  readStates(log, d);
+  series.into(d);
   if (d.base_rate.empty() && d.target_rate.empty())
     throw std::runtime_error(fmt::format("log {}: holds no robot or target state of the plant: nothing to report",
                                          log_path));

@@ -175,12 +175,14 @@ bool MissionObserver::measureStatesFromLog(const LogFile& log) {
         robot_step = rs.header.step;
         ++obs_.robot_states;
         onRobotState(rs);
+        if (on_robot_state) on_robot_state(rs);
       } else {
         monitor::fromJson(j, ts, target_topic);
         if (target_step && ts.header.step <= *target_step) return;
         target_step = ts.header.step;
         ++obs_.target_states;
         onTargetState(ts);
+        if (on_target_state) on_target_state(ts);
         obs_.final_target_rate_rad_s = vec(ts.twist_I.angular_rad_s).norm();
       }
     });

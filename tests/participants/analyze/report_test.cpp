@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 
+#include "grapple/test_support/cli_output.hpp"
 #include "grapple/test_support/run_command.hpp"
 #include "grapple/test_support/test_ids.hpp"
 
@@ -26,18 +27,11 @@ using nlohmann::json;
 const std::string kBin = GRAPPLE_BIN_DIR;
 
 fs::path tmpDir() {
-  static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("grapple_report_test_" + std::to_string(getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = grapple::test_support::processTempDir("grapple_report_test");
   return d;
 }
 
-json lastJson(const std::string& out) {
-  const std::size_t b = out.rfind("\n{");
-  return json::parse(b == std::string::npos ? out : out.substr(b + 1), nullptr, false);
-}
+json lastJson(const std::string& out) { return grapple::test_support::lastJsonObject(out); }
 
 struct Mission {
   std::string log;

@@ -88,7 +88,10 @@ class MissionObserver {
   bool measureStatesFromLog(const std::string& path);
   bool measureStatesFromLog(const LogFile& log);
 
-  // Called for each robot state judged for tracking (the report's plot); optional.
+  // Optional hooks of measureStatesFromLog (the report's figures): every plant state judged,
+  // once per step, and the tracking error of each state judged for tracking.
+  std::function<void(const msg::RobotState&)> on_robot_state;
+  std::function<void(const msg::TargetState&)> on_target_state;
   std::function<void(const TrackingSample&)> on_tracking;
 
   const Observations& observations() const { return obs_; }
