@@ -12,6 +12,7 @@
   F(ee_pose_I) F(ee_twist_I) F(system_com_I_m) F(linear_momentum_I_Ns) F(angular_momentum_I_Nms)
 #define GRAPPLE_FIELDS_TargetState(F) \
   F(header) F(pose_I) F(twist_I) F(grasp_pose_I) F(grasp_twist_I) F(euler_torque_T_Nm) F(latched)
+#define GRAPPLE_FIELDS_StepState(F) F(header) F(step_clock) F(robot) F(target)
 #define GRAPPLE_FIELDS_ActuatorCommand(F)                                                      \
   F(header) F(mode) F(base_force_I_N) F(base_torque_I_Nm) F(joint_torque_Nm) F(capture_plan_id) \
   F(detumble_plan_id)
@@ -37,11 +38,12 @@
 // (msg type, IDL type name) for every struct, nested ones first.
 #define GRAPPLE_FOR_EACH_STRUCT(S)                                                     \
   S(Header, SampleHeader) S(Pose, Pose) S(Twist, Twist) S(Clock, Clock)                  \
-  S(RobotState, RobotState) S(TargetState, TargetState) S(ActuatorCommand, ActuatorCommand) \
+  S(RobotState, RobotState) S(TargetState, TargetState) S(StepState, StepState)                  \
+  S(ActuatorCommand, ActuatorCommand) \
   S(ContactEvent, ContactEvent) S(ContactTrace, ContactTrace) S(CaptureEvent, CaptureEvent) \
   S(CapturePlan, CapturePlan) S(DetumblePlan, DetumblePlan) S(MissionStatus, MissionStatus)
 
-// The ten topic types.
+// The eleven topic types.
 #define GRAPPLE_FOR_EACH_TOPIC_TYPE(S)                                                      \
-  S(Clock) S(RobotState) S(TargetState) S(ActuatorCommand) S(ContactEvent) S(ContactTrace) \
+  S(Clock) S(RobotState) S(TargetState) S(StepState) S(ActuatorCommand) S(ContactEvent) S(ContactTrace) \
   S(CaptureEvent) S(CapturePlan) S(DetumblePlan) S(MissionStatus)

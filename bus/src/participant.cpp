@@ -64,6 +64,7 @@ std::unique_ptr<Reader<T>> Participant::createReader(const Topic<T>& topic) {
 GRAPPLE_BUS_INSTANTIATE(msg::Clock)
 GRAPPLE_BUS_INSTANTIATE(msg::RobotState)
 GRAPPLE_BUS_INSTANTIATE(msg::TargetState)
+GRAPPLE_BUS_INSTANTIATE(msg::StepState)
 GRAPPLE_BUS_INSTANTIATE(msg::ActuatorCommand)
 GRAPPLE_BUS_INSTANTIATE(msg::ContactEvent)
 GRAPPLE_BUS_INSTANTIATE(msg::ContactTrace)

@@ -285,6 +285,11 @@ json toJson(const msg::ContactEvent& v) {
           {"duration_s", duration_s}};
 }
 
+json toJson(const msg::StepState& v) {
+  const auto& [header, step_clock, robot, target] = v;
+  return {{"header", toJson(header)}, {"step_clock", toJson(step_clock)}, {"robot", toJson(robot)}, {"target", toJson(target)}};
+}
+
 json toJson(const msg::ContactTrace& v) {
   const auto& [header, contact_id, start_time_s, end_time_s, onset_velocity_m_s, lambda,
                ended_by_latch, truncated, t_s, penetration_m, penetration_rate_m_s, force_N] = v;
@@ -408,6 +413,10 @@ void fromJson(const json& j, msg::ContactEvent& o, std::string_view path) {
       "normal_I", o.normal_I)("point_I_m", o.point_I_m)("force_N", o.force_N)(
       "peak_force_N", o.peak_force_N)("impulse_N_s", o.impulse_N_s)(
       "onset_velocity_m_s", o.onset_velocity_m_s)("duration_s", o.duration_s).done();
+}
+
+void fromJson(const json& j, msg::StepState& o, std::string_view path) {
+  Fields(j, path)("header", o.header)("step_clock", o.step_clock)("robot", o.robot)("target", o.target).done();
 }
 
 void fromJson(const json& j, msg::ContactTrace& o, std::string_view path) {

@@ -10,6 +10,7 @@ constexpr std::string_view typeName(const msg::RobotState*) { return "grapple::m
 constexpr std::string_view typeName(const msg::TargetState*) {
   return "grapple::msg::TargetState";
 }
+constexpr std::string_view typeName(const msg::StepState*) { return "grapple::msg::StepState"; }
 constexpr std::string_view typeName(const msg::ActuatorCommand*) {
   return "grapple::msg::ActuatorCommand";
 }

@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -100,15 +99,13 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   capture::Planner planner(base_problem.model, popt);
 
   auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "capture-planner"});
-  auto robot_r = participant->createReader(bus::kRobotState);
-  auto target_r = participant->createReader(bus::kTargetState);
+  auto step_r = participant->createReader(bus::kStepState);  // robot + target state of a step
   auto plan_w = participant->createWriter(bus::kCapturePlan);
 
   RunSummary summary;
   std::optional<msg::RobotState> robot;
   std::optional<msg::TargetState> target;
-  msg::RobotState rs;
-  msg::TargetState ts;
+  msg::StepState ss;
   capture::Problem problem = base_problem;
   capture::PlanResult current;
   bool have_plan = false;
@@ -152,35 +149,27 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     std::fflush(stdout);
   };
 
-  // Robot and target samples are paired by step (DDS orders per writer only, mission.md "Time"),
-  // both readers on one wait-set (the vendor's wait primitive; the 100 ms slices are a deadline
-  // for the stop flag, not a poll for data).
+  // One sample per step holds both states (grapple/step_state), taken on a wait-set (the
+  // vendor's wait primitive; the 100 ms slices are a deadline for the stop flag, not a poll).
   auto ws = participant->createWaitSet();
-  const int in_robot = ws->attach(*robot_r), in_target = ws->attach(*target_r);
-  std::deque<msg::TargetState> pending;
+  ws->attach(*step_r);
   std::string done;  // why no plan can follow any more ("" while one may)
   while (!stop) {
     const bus::ReadySet ready = ws->wait(std::chrono::milliseconds(100));
     if (!have_plan && wall() > o.wait_s) {
-      throw std::runtime_error(fmt::format("no robot_state + target_state pair within --wait-s {} s (domain {}, run id '{}')",
+      throw std::runtime_error(fmt::format("no step_state within --wait-s {} s (domain {}, run id '{}')",
                                            o.wait_s, o.domain, o.run_id));
     }
+    if (ready.empty()) continue;
     // Once no plan can follow (done) the states are still taken, and dropped: a reliable
     // keep-all reader that stops taking fills its history and stops acknowledging, and the
-    // plant's writer then blocks. (Closing the readers instead was tried: a Fast DDS plant kept a
+    // plant's writer then blocks. (Closing the reader instead was tried: a Fast DDS plant kept a
     // Cyclone planner's deleted reader matched at times, and blocked 1000 samples later.)
-    if (ready.contains(in_target))
-      while (target_r->take(ts, std::chrono::nanoseconds(0)))
-        if (done.empty()) pending.push_back(ts);
-    if (!ready.contains(in_robot)) continue;
     const bool was_done = !done.empty();
-    while (robot_r->take(rs, std::chrono::nanoseconds(0))) {
+    while (step_r->take(ss, std::chrono::nanoseconds(0))) {
       if (!done.empty()) continue;
-      robot = rs;
-      while (!pending.empty() && pending.front().header.step < robot->header.step) pending.pop_front();
-      if (pending.empty() || pending.front().header.step != robot->header.step) continue;
-      target = pending.front();
-      pending.pop_front();
+      robot = ss.robot;
+      target = ss.target;
       if (!have_plan) {
         if (robot->header.sim_time_s - last_plan_sim_s >= popt.replan_min_interval_s) publishPlan("first state");
         continue;

@@ -456,8 +456,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const int status_every = std::max(1, static_cast<int>(std::lround(sc.control.rate_hz)));  // 1 Hz sim
 
   auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "controller"});
-  auto robot_r = participant->createReader(bus::kRobotState);
-  auto target_r = participant->createReader(bus::kTargetState);
+  auto step_r = participant->createReader(bus::kStepState);  // robot + target state of a step, one sample
   auto contact_r = participant->createReader(bus::kContactEvent);
   auto capture_r = participant->createReader(bus::kCaptureEvent);
   auto cplan_r = participant->createReader(bus::kCapturePlan);
@@ -465,9 +464,9 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   auto cmd_w = participant->createWriter(bus::kActuatorCommand);
   auto status_w = participant->createWriter(bus::kMissionStatus);
   const auto wait = std::chrono::milliseconds(static_cast<long long>(o.wait_s * 1000));
-  if (!robot_r->waitForMatch(1, wait))
-    throw std::runtime_error(fmt::format("no writer of grapple/robot_state (the plant) within --wait-s {} s ({})",
-                                         o.wait_s, robot_r->describe()));
+  if (!step_r->waitForMatch(1, wait))
+    throw std::runtime_error(fmt::format("no writer of grapple/step_state (the plant) within --wait-s {} s ({})",
+                                         o.wait_s, step_r->describe()));
   if (!cmd_w->waitForMatch(1, wait))
     throw std::runtime_error(fmt::format("no reader of grapple/actuator_command (the plant) within --wait-s {} s ({})",
                                          o.wait_s, cmd_w->describe()));
@@ -479,8 +478,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
                  o.status_readers, o.wait_s, status_w->describe().c_str());
 
   RunSummary sum;
-  std::map<std::uint64_t, msg::RobotState> robots;
-  std::map<std::uint64_t, msg::TargetState> targets;
+  std::map<std::uint64_t, msg::StepState> steps;  // the plant's states, by step
   std::map<std::uint32_t, msg::CaptureEvent> captures;
   std::map<std::uint32_t, msg::DetumblePlan> dplans;
   std::optional<msg::ActuatorCommand> last_cmd;
@@ -489,8 +487,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   double cur_time = 0.0, last_w_T = 0.0, last_w_B = 0.0;
   bool answered_any = false;
   std::optional<double> terminal_since;  // sim time the phase became terminal
-  msg::RobotState rs;
-  msg::TargetState ts;
+  msg::StepState ss;
   msg::ContactEvent ce;
   msg::CaptureEvent cap;
   msg::CapturePlan cp;
@@ -542,17 +539,13 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   };
   // States, by step. Lockstep: a re-sent state of the step already answered gets the same
   // command again (the plant re-sends step 0 until a command arrives).
-  auto storeRobot = [&](const msg::RobotState& m) {
+  auto storeStep = [&](const msg::StepState& m) {
     if (!realtime && m.header.step < k) {
       if (last_cmd && m.header.step == last_cmd->header.step) cmd_w->write(*last_cmd);
       return;
     }
     if (realtime && answered_any && m.header.step < k) return;
-    robots[m.header.step] = m;
-  };
-  auto storeTarget = [&](const msg::TargetState& m) {
-    if (m.header.step < k && (!realtime || answered_any)) return;
-    targets[m.header.step] = m;
+    steps[m.header.step] = m;
   };
   const auto no_wait = std::chrono::nanoseconds(0);
   // Takes every sample a reader holds, handing each to `handle`.
@@ -570,11 +563,10 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   // handling whatever arrives on any input meanwhile; the wall deadline is the limit (wait_s),
   // the stop flag is looked at every 100 ms (a deadline for Ctrl-C, not a poll for data).
   auto ws = participant->createWaitSet();
-  const int in_robot = ws->attach(*robot_r), in_target = ws->attach(*target_r), in_contact = ws->attach(*contact_r),
+  const int in_step = ws->attach(*step_r), in_contact = ws->attach(*contact_r),
             in_capture = ws->attach(*capture_r), in_cplan = ws->attach(*cplan_r), in_dplan = ws->attach(*dplan_r);
   auto takeReady = [&](const bus::ReadySet& ready) {
-    if (ready.contains(in_robot)) drain(robot_r, rs, storeRobot);
-    if (ready.contains(in_target)) drain(target_r, ts, storeTarget);
+    if (ready.contains(in_step)) drain(step_r, ss, storeStep);
     if (ready.contains(in_contact)) drain(contact_r, ce, handleContact);
     if (ready.contains(in_capture)) drain(capture_r, cap, storeCapture);
     if (ready.contains(in_cplan)) drain(cplan_r, cp, acceptCapturePlan);
@@ -596,30 +588,28 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   participant::StepProfile& prof = sum.profile;
   while (!stop) {
     prof.start();
-    drain(robot_r, rs, storeRobot);
-    drain(target_r, ts, storeTarget);
-    // The step to answer. Lockstep: step k, both states (waiting on every input at once).
-    // Real time: the newest robot state not older than k, with its target state.
+    drain(step_r, ss, storeStep);
+    // The step to answer. Lockstep: step k (waiting on every input at once).
+    // Real time: the newest state not older than k.
     std::optional<std::uint64_t> step;
     if (!realtime) {
-      if (waitFor([&] { return robots.count(k) > 0 && targets.count(k) > 0; }, wait)) step = k;
-    } else if (waitFor([&] { return !robots.empty(); }, wait)) {
-      drain(robot_r, rs, storeRobot);
-      const std::uint64_t newest = robots.rbegin()->first;
-      if (waitFor([&] { return targets.count(newest) > 0; }, wait)) step = newest;
+      if (waitFor([&] { return steps.count(k) > 0; }, wait)) step = k;
+    } else if (waitFor([&] { return !steps.empty(); }, wait)) {
+      drain(step_r, ss, storeStep);
+      step = steps.rbegin()->first;
     }
     if (stop) break;
     drainInputs();  // events and plans that came with (or before) this step's states
     if (!step) {
       if (!answered_any)
-        throw std::runtime_error(fmt::format("no robot_state + target_state of step {} within --wait-s {} s ({})", k,
-                                             o.wait_s, robot_r->describe()));
+        throw std::runtime_error(fmt::format("no step_state of step {} within --wait-s {} s ({})", k,
+                                             o.wait_s, step_r->describe()));
       std::printf("grapple-controller: no state for %.3g s after step %llu: the plant has stopped\n", o.wait_s,
                   static_cast<unsigned long long>(k - 1));
       break;
     }
-    const msg::RobotState& r = robots[*step];
-    const msg::TargetState& tg = targets[*step];
+    const msg::RobotState& r = steps[*step].robot;
+    const msg::TargetState& tg = steps[*step].target;
     cur_time = r.header.sim_time_s;
     last_w_T = std::hypot(tg.twist_I.angular_rad_s[0], tg.twist_I.angular_rad_s[1], tg.twist_I.angular_rad_s[2]);
     last_w_B = std::hypot(r.base_twist_I.angular_rad_s[0], r.base_twist_I.angular_rad_s[1], r.base_twist_I.angular_rad_s[2]);
@@ -678,8 +668,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     prof.lap(prof.publish_s);
     ++prof.steps;
     k = *step + 1;
-    robots.erase(robots.begin(), robots.upper_bound(*step));
-    targets.erase(targets.begin(), targets.upper_bound(*step));
+    steps.erase(steps.begin(), steps.upper_bound(*step));
     if (end_run) {
       std::printf("grapple-controller: ended the run at step %llu (t = %.3f s)\n",
                   static_cast<unsigned long long>(*step), cur_time);

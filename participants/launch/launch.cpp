@@ -184,7 +184,8 @@ int run(const LaunchOptions& o) {
     }
     if (n == "plant") {
       // Every state reader must match before step 0 (states are volatile): the capture
-      // planner's, controller's and logger's when they run (the launcher reads states from the log).
+      // planner's, controller's and logger's when they run, each one reader of grapple/step_state
+      // (which carries the clock too; the launcher reads states from the log).
       int readers = 0;
       for (const char* r : {"capture-planner", "controller", "logger"}) readers += started(r) ? 1 : 0;
       // The launcher reads the events (not the states): it must have discovered the plant too.
@@ -194,7 +195,7 @@ int run(const LaunchOptions& o) {
       // before a late reader matched).
       const std::string logger = started("logger") ? "1" : "0";
       argv.insert(argv.end(), {"--json", "--readers", std::to_string(std::max(1, readers)), "--event-readers",
-                               std::to_string(event_readers), "--clock-readers", logger, "--trace-readers", logger});
+                               std::to_string(event_readers), "--trace-readers", logger});
     }
     procs.push_back(std::make_unique<Process>(n, argv));
   }

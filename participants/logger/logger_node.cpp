@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <optional>
@@ -12,6 +13,8 @@
 #include <memory>
 #include <thread>
 #include <type_traits>
+
+#include <fmt/format.h>
 
 #include "grapple/monitor/topic_table.hpp"
 #include "grapple/scenario/scenario.hpp"
@@ -74,15 +77,36 @@ std::vector<RunInfo::Source> runSources(const std::string& scenario_path) {
 // Samples taken per topic per pass, so one busy topic cannot starve the others' readers.
 constexpr int kPerPass = 256;
 
-// One topic: its reader, the reused sample and JSON buffer, and its seq accounting.
+// One logged topic: its name, its count and its seq accounting.
+struct TopicPart {
+  explicit TopicPart(std::string_view n) : topic(n) {}
+  std::string topic;
+  std::uint64_t logged = 0;
+  SeqTracker seq;
+
+  // Appends one sample (its JSON in `payload`) unless it is a re-send; records gaps.
+  void log(LogStore& store, const msg::Header& h, double wall, double now, const std::string& payload) {
+    const SeqResult r = seq.observe(h.writer_id, h.seq);
+    if (r.verdict == SeqVerdict::kDuplicate) return;
+    if (r.verdict == SeqVerdict::kFirst && h.seq > 0) {
+      std::fprintf(stderr, "grapple-logger: warning: %s from '%s' starts at seq %llu (sent before this logger "
+                   "matched the writer, or beyond its history depth)\n",
+                   topic.c_str(), h.writer_id.c_str(), static_cast<unsigned long long>(h.seq));
+    }
+    if (r.verdict == SeqVerdict::kGap) store.recordGap(topic, h.writer_id, r.previous, h.seq, wall, now);
+    store.append(topic, h, wall, payload, now);
+    ++logged;
+  }
+};
+
+// One reader and the topics it logs (one; three for grapple/step_state).
 class TopicSink {
  public:
   virtual ~TopicSink() = default;
   // Takes up to `max` samples into the store. Returns how many were taken.
   virtual int drain(LogStore& store, int max) = 0;
-  virtual std::string_view name() const = 0;
-  std::uint64_t logged = 0;
-  SeqTracker seq;
+  virtual bus::ReaderBase& reader() = 0;
+  std::vector<TopicPart> parts;
   // Set by the mission_status sink on a terminal phase.
   bool terminal = false;
   msg::Phase terminal_phase = msg::Phase::kInit;
@@ -91,29 +115,16 @@ class TopicSink {
 template <class T>
 class TypedSink final : public TopicSink {
  public:
-  TypedSink(bus::Participant& p, const bus::Topic<T>& topic)
-      : topic_(topic), reader_(p.createReader(topic)) {}
+  TypedSink(bus::Participant& p, const bus::Topic<T>& topic) : reader_(p.createReader(topic)) {
+    parts.emplace_back(topic.name);
+  }
 
   int drain(LogStore& store, int max) override {
     int n = 0;
     while (n < max && reader_->take(sample_, std::chrono::nanoseconds(0))) {
       ++n;
-      const double wall = unixS();
-      const double now = monotonicS();
-      const SeqResult r = seq.observe(sample_.header.writer_id, sample_.header.seq);
-      if (r.verdict == SeqVerdict::kDuplicate) continue;
-      if (r.verdict == SeqVerdict::kFirst && sample_.header.seq > 0) {
-        std::fprintf(stderr, "grapple-logger: warning: %.*s from '%s' starts at seq %llu (sent before this logger "
-                     "matched the writer, or beyond its history depth)\n",
-                     static_cast<int>(topic_.name.size()), topic_.name.data(), sample_.header.writer_id.c_str(),
-                     static_cast<unsigned long long>(sample_.header.seq));
-      }
-      if (r.verdict == SeqVerdict::kGap) {
-        store.recordGap(topic_.name, sample_.header.writer_id, r.previous, sample_.header.seq, wall, now);
-      }
       payload_ = monitor::toJson(sample_).dump();
-      store.append(topic_.name, sample_.header, wall, payload_, now);
-      ++logged;
+      parts[0].log(store, sample_.header, unixS(), monotonicS(), payload_);
       if constexpr (std::is_same_v<T, msg::MissionStatus>) {
         // The logger reads no scenario: CAPTURED never ends it (a capture-only mission's
         // launcher stops it after the controller's last step).
@@ -125,13 +136,52 @@ class TypedSink final : public TopicSink {
     }
     return n;
   }
-  std::string_view name() const override { return topic_.name; }
+  bus::ReaderBase& reader() override { return *reader_; }
 
  private:
-  bus::Topic<T> topic_;
   std::unique_ptr<bus::Reader<T>> reader_;
   T sample_{};
   std::string payload_;
+};
+
+// grapple/step_state, logged as the clock, robot_state and target_state samples it holds (the
+// plant writes the same samples, headers and all, on those topics): the log's tables are the
+// contract topics', and a mission's states reach the logger in one datagram a step.
+class StepStateSink final : public TopicSink {
+ public:
+  StepStateSink(bus::Participant& p, bool clock, bool robot, bool target) : reader_(p.createReader(bus::kStepState)) {
+    if (clock) clock_ = add(bus::kClock.name);
+    if (robot) robot_ = add(bus::kRobotState.name);
+    if (target) target_ = add(bus::kTargetState.name);
+  }
+
+  int drain(LogStore& store, int max) override {
+    int n = 0;
+    while (n < max && reader_->take(sample_, std::chrono::nanoseconds(0))) {
+      ++n;
+      const double wall = unixS(), now = monotonicS();
+      if (clock_ >= 0) logPart(store, clock_, sample_.step_clock, wall, now);
+      if (robot_ >= 0) logPart(store, robot_, sample_.robot, wall, now);
+      if (target_ >= 0) logPart(store, target_, sample_.target, wall, now);
+    }
+    return n;
+  }
+  bus::ReaderBase& reader() override { return *reader_; }
+
+ private:
+  int add(std::string_view topic) {
+    parts.emplace_back(topic);
+    return static_cast<int>(parts.size()) - 1;
+  }
+  template <class M>
+  void logPart(LogStore& store, int part, const M& m, double wall, double now) {
+    payload_ = monitor::toJson(m).dump();
+    parts[static_cast<std::size_t>(part)].log(store, m.header, wall, now, payload_);
+  }
+  std::unique_ptr<bus::Reader<msg::StepState>> reader_;
+  msg::StepState sample_{};
+  std::string payload_;
+  int clock_ = -1, robot_ = -1, target_ = -1;
 };
 
 std::string hostName() {
@@ -177,10 +227,17 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const double start_mono = monotonicS();
   const double start_cpu = cpuS();
 
-  // Which topics: all, or the --topics subset (validated before anything is opened).
+  // Which topics: all, or the --topics subset (validated before anything is opened). All: the
+  // plant's states come from grapple/step_state, logged as the clock, robot_state and
+  // target_state samples it carries (one reader instead of three; the plant writes those three
+  // topics only for readers of their own).
+  const auto isStatePart = [](std::string_view n) {
+    return n == bus::kClock.name || n == bus::kRobotState.name || n == bus::kTargetState.name;
+  };
   std::vector<const monitor::TopicEntry*> entries;
   if (o.topics.empty()) {
-    for (const monitor::TopicEntry& e : monitor::topicTable()) entries.push_back(&e);
+    for (const monitor::TopicEntry& e : monitor::topicTable())
+      if (!isStatePart(e.name)) entries.push_back(&e);
   } else {
     for (const monitor::TopicEntry& e : monitor::topicTable()) {
       for (const std::string& name : o.topics) {
@@ -191,8 +248,24 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
       }
     }
   }
-  std::string topic_list;
-  for (const monitor::TopicEntry* e : entries) topic_list += (topic_list.empty() ? "" : ",") + std::string(e->name);
+  const bool step_state = std::any_of(entries.begin(), entries.end(),
+                                      [](const monitor::TopicEntry* e) { return e->name == bus::kStepState.name; });
+  if (step_state) {
+    for (const monitor::TopicEntry* e : entries) {
+      if (isStatePart(e->name)) {
+        throw std::invalid_argument(fmt::format(
+            "--topics: {} and {} together would log the plant's {} twice (step_state holds clock, robot_state and "
+            "target_state)", bus::kStepState.name, e->name, e->short_name));
+      }
+    }
+  }
+  std::string topic_list;  // what the log's tables hold
+  for (const monitor::TopicEntry* e : entries) {
+    const std::string name = e->name == bus::kStepState.name
+                                 ? fmt::format("{},{},{}", bus::kClock.name, bus::kRobotState.name, bus::kTargetState.name)
+                                 : std::string(e->name);
+    topic_list += (topic_list.empty() ? "" : ",") + name;
+  }
 
   RunSummary summary;
   summary.log = o.log.empty() ? defaultLogPath(o.run_id) : o.log;
@@ -217,13 +290,19 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const std::unique_ptr<bus::Participant> participant = bus::Participant::open(po);
   std::vector<std::unique_ptr<TopicSink>> sinks;
   for (const monitor::TopicEntry* e : entries) {
+    if (e->name == bus::kStepState.name) {
+      sinks.push_back(std::make_unique<StepStateSink>(*participant, true, true, true));
+      continue;
+    }
     monitor::visitTopic(*e, [&](const auto& topic) {
       using T = typename std::decay_t<decltype(topic)>::Message;
       sinks.push_back(std::make_unique<TypedSink<T>>(*participant, topic));
     });
   }
+  std::size_t logged_topics = 0;
+  for (const auto& sk : sinks) logged_topics += sk->parts.size();
   std::fprintf(stderr, "grapple-logger: logging %zu topics (%s, domain %d, run id '%s') to %s\n",
-               sinks.size(), info.vendor.c_str(), o.domain, o.run_id.c_str(), summary.log.c_str());
+               logged_topics, info.vendor.c_str(), o.domain, o.run_id.c_str(), summary.log.c_str());
 
   double last_sample = monotonicS();
   double terminal_at = -1.0;
@@ -267,21 +346,23 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   RunEnd end;
   end.stop_reason = summary.stop_reason;
   for (const auto& s : sinks) {
-    TopicStats t;
-    t.topic = std::string(s->name());
-    t.logged = s->logged;
-    // seq counts from 0 per writer (messages.hpp), so a first seq > 0 is missing samples too:
-    // the launcher's samples_lost must say the log is incomplete however it happened.
-    t.gaps = s->seq.lost();
-    t.lost = t.gaps + s->seq.missedAtStart();
-    t.missed_at_start = s->seq.missedAtStart();
-    t.duplicates = s->seq.duplicates();
-    t.restarts = s->seq.restarts();
-    t.writers = s->seq.writers();
-    summary.samples_logged += t.logged;
-    summary.samples_lost += t.lost;
-    summary.samples_missed_at_start += t.missed_at_start;
-    summary.topics.push_back(t);
+    for (const TopicPart& part : s->parts) {
+      TopicStats t;
+      t.topic = part.topic;
+      t.logged = part.logged;
+      // seq counts from 0 per writer (messages.hpp), so a first seq > 0 is missing samples too:
+      // the launcher's samples_lost must say the log is incomplete however it happened.
+      t.gaps = part.seq.lost();
+      t.lost = t.gaps + part.seq.missedAtStart();
+      t.missed_at_start = part.seq.missedAtStart();
+      t.duplicates = part.seq.duplicates();
+      t.restarts = part.seq.restarts();
+      t.writers = part.seq.writers();
+      summary.samples_logged += t.logged;
+      summary.samples_lost += t.lost;
+      summary.samples_missed_at_start += t.missed_at_start;
+      summary.topics.push_back(t);
+    }
   }
   end.topics = summary.topics;
   end.end_wall_time = unixS();

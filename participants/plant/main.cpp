@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   app.add_option("--end-time", o.end_time_s, "end of the run [s sim] (default: the scenario's sim.end_time_s)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--readers", o.state_readers,
-                 "wait (up to --wait-s) for this many readers of the state topics before step 0")
+                 "wait (up to --wait-s) for this many readers of the state (step_state or robot_state) before step 0")
       ->check(CLI::PositiveNumber);
   app.add_option("--event-readers", o.event_readers,
                  "wait (up to --wait-s) for this many readers of contact_event before step 0 (default 0)")

@@ -190,6 +190,7 @@ RunSummary run(const NodeOptions& o) {
   if (!(std::isfinite(end_time) && end_time >= 0)) throw std::invalid_argument(fmt::format("--end-time must be >= 0, got {}", end_time));
 
   auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "plant"});
+  auto step_w = participant->createWriter(bus::kStepState);
   auto clock_w = participant->createWriter(bus::kClock);
   auto robot_w = participant->createWriter(bus::kRobotState);
   auto target_w = participant->createWriter(bus::kTargetState);
@@ -221,13 +222,19 @@ RunSummary run(const NodeOptions& o) {
               "plant in SAFE", o.wait_s);
   }
   // The state is volatile: a reader that matches after step k never sees it (the logger would
-  // miss the start). Wait for the readers the launcher expects (--readers), on both state topics.
-  // (Default 1: a reader of robot_state, the controller; more, as the launcher asks: as many on
-  // target_state too, every state reader reads both.)
+  // miss the start). Wait for the readers the launcher expects (--readers): readers of the
+  // state, on grapple/step_state (the mission's participants) or grapple/robot_state (anyone
+  // else's controller, mission.md's topics). Default 1: the controller.
   const int readers = std::max(1, o.state_readers);
-  if (!waitMatched(*robot_w, readers) || (readers > 1 && !waitMatched(*target_w, readers))) {
-    log->warn("fewer than {} reader(s) of grapple/robot_state and grapple/target_state within {} s ({}, {}); "
-              "running anyway", readers, o.wait_s, robot_w->describe(), target_w->describe());
+  const auto stateReaders = [&] { return step_w->matchedReaders() + robot_w->matchedReaders(); };
+  {
+    const auto deadline = Clock::now() + wait;
+    while (stateReaders() < readers && Clock::now() < deadline && !(o.stop != nullptr && o.stop->load()))
+      step_w->waitForMatch(step_w->matchedReaders() + 1, std::chrono::milliseconds(20));  // discovery, in slices
+    if (stateReaders() < readers) {
+      log->warn("fewer than {} reader(s) of the state within {} s ({}, {}); running anyway", readers, o.wait_s,
+                step_w->describe(), robot_w->describe());
+    }
   }
   if (o.clock_readers > 0 && !waitMatched(*clock_w, o.clock_readers)) {
     log->warn("fewer than {} reader(s) of grapple/clock within {} s ({}); running anyway", o.clock_readers, o.wait_s,
@@ -244,13 +251,16 @@ RunSummary run(const NodeOptions& o) {
 
   RunSummary sum;
   mission_log::StateDigest digest;  // state_digest (mission_log/state_digest.hpp)
-  std::uint64_t seq_clock = 0, seq_robot = 0, seq_target = 0, seq_contact = 0, seq_trace = 0, seq_status = 0;
-  msg::Clock clk;
+  std::uint64_t seq_step = 0, seq_clock = 0, seq_robot = 0, seq_target = 0, seq_contact = 0, seq_trace = 0, seq_status = 0;
+  // One sample per step for the mission's participants (grapple/step_state); its parts are the
+  // samples of the three contract topics, written there too for whoever reads them.
+  msg::StepState step;
+  msg::Clock& clk = step.step_clock;
+  msg::RobotState& rs = step.robot;
+  msg::TargetState& ts = step.target;
   clk.dt_s = period;
   clk.mode = realtime ? msg::ClockMode::kRealtime : msg::ClockMode::kLockstep;
   clk.realtime_factor = realtime ? o.realtime : 0.0;
-  msg::RobotState rs;
-  msg::TargetState ts;
   msg::ContactTrace trace;
   msg::ActuatorCommand cmd;
   plant::Actuation act;
@@ -287,6 +297,15 @@ RunSummary run(const NodeOptions& o) {
     status_w->write(st);
     log->error("SAFE: {}", reason);
   };
+  // The step sample first (the controller waits on it); the contract topics only when someone
+  // reads them: volatile samples nobody has matched are not kept, so skipping them changes
+  // nothing on the wire and saves their serialization.
+  auto writeState = [&] {
+    step_w->write(step);
+    if (clock_w->matchedReaders() > 0) clock_w->write(clk);
+    if (robot_w->matchedReaders() > 0) robot_w->write(rs);
+    if (target_w->matchedReaders() > 0) target_w->write(ts);
+  };
   auto publishState = [&](std::uint64_t k) {
     const double t = plant.time_s();
     header(clk.header, k, t, seq_clock);
@@ -295,19 +314,14 @@ RunSummary run(const NodeOptions& o) {
     header(rs.header, k, t, seq_robot);
     fillTargetState(plant, ts);
     header(ts.header, k, t, seq_target);
+    header(step.header, k, t, seq_step);
     digest.add(rs);
     digest.add(ts);
-    clock_w->write(clk);
-    robot_w->write(rs);
-    target_w->write(ts);
+    writeState();
   };
   // The same samples again (same seq): a re-send is not a new state, and equal runs must keep
   // equal headers whatever discovery did.
-  auto resendState = [&] {
-    clock_w->write(clk);
-    robot_w->write(rs);
-    target_w->write(ts);
-  };
+  auto resendState = [&] { writeState(); };
   auto publishEvents = [&](std::uint64_t k) {
     const auto& eps = plant.episodes();
     const plant::ContactSample c = plant.contact();
@@ -477,7 +491,7 @@ RunSummary run(const NodeOptions& o) {
   sum.steps = k + 1;
   sum.sim_time_s = plant.time_s();
   sum.digest = digest.hex();
-  participant::waitForAcknowledgments(stopRequested(), *robot_w, *target_w, *clock_w, *contact_w, *trace_w, *capture_w,
+  participant::waitForAcknowledgments(stopRequested(), *step_w, *robot_w, *target_w, *clock_w, *contact_w, *trace_w, *capture_w,
                                         *status_w);
   return sum;
 }

@@ -25,7 +25,8 @@ struct NodeOptions {
   // Set (by a SIGINT/SIGTERM handler) to end the run cleanly after the current step: the states
   // published so far, the digest and the summary are kept. nullptr: not polled.
   const std::atomic<bool>* stop = nullptr;
-  // Readers of robot_state and target_state to wait for (up to wait_s) before step 0.
+  // Readers of the state to wait for (up to wait_s) before step 0: of step_state (the mission's
+  // participants) and robot_state (any other controller) together.
   int state_readers = 1;
   // Readers of contact_event to wait for too (0: none). The launcher reads the events but not
   // the states; this makes sure it has discovered the plant before the run (a short lockstep

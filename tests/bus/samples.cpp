@@ -84,6 +84,17 @@ msg::TargetState makeSample<msg::TargetState>(std::uint64_t i, std::size_t n) {
 }
 
 template <>
+msg::StepState makeSample<msg::StepState>(std::uint64_t i, std::size_t n) {
+  Gen g{i};
+  msg::StepState s;
+  fill(s.header, g, n);
+  s.step_clock = makeSample<msg::Clock>(i, n);
+  s.robot = makeSample<msg::RobotState>(i + 1, n);
+  s.target = makeSample<msg::TargetState>(i + 2, n);
+  return s;
+}
+
+template <>
 msg::ActuatorCommand makeSample<msg::ActuatorCommand>(std::uint64_t i, std::size_t n) {
   Gen g{i};
   msg::ActuatorCommand s;

@@ -272,7 +272,9 @@ TEST(Topics, ResolveFullShortAndSlashedNames) {
   EXPECT_EQ(resolveTopic("grapple/robot_state").name, bus::kRobotState.name);
   EXPECT_EQ(resolveTopic("robot_state").name, bus::kRobotState.name);
   EXPECT_EQ(resolveTopic("/grapple/detumble_plan").qos, bus::QosProfile::kPlan);
-  EXPECT_EQ(topicTable().size(), 10u);
+  EXPECT_EQ(topicTable().size(), 11u);
+  EXPECT_EQ(resolveTopic("step_state").message_type, "grapple::msg::StepState");
+  EXPECT_EQ(resolveTopic("step_state").qos, bus::QosProfile::kState);
   EXPECT_EQ(resolveTopic("contact_trace").message_type, "grapple::msg::ContactTrace");
   EXPECT_EQ(resolveTopic("contact_trace").qos, bus::QosProfile::kTrace);
   try {

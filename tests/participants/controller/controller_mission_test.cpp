@@ -340,26 +340,24 @@ TEST(ControllerCli, NanInAReceivedStateAbortsNamingTheField) {
   po.run_id = run_id;
   po.name = "test-plant";
   auto participant = bus::Participant::open(po);
-  auto robot_w = participant->createWriter(bus::kRobotState);
-  auto target_w = participant->createWriter(bus::kTargetState);
+  auto step_w = participant->createWriter(bus::kStepState);
   auto cmd_r = participant->createReader(bus::kActuatorCommand);
   Child controller({kBin + "/grapple-controller", "--scenario", kScenario, "--domain", std::to_string(domain),
                     "--run-id", run_id, "--wait-s", "20"},
                    logs("nan_controller"));
-  ASSERT_TRUE(robot_w->waitForMatch(1, 20s)) << controller.err();
+  ASSERT_TRUE(step_w->waitForMatch(1, 20s)) << controller.err();
   ASSERT_TRUE(cmd_r->waitForMatch(1, 20s)) << controller.err();
-  msg::RobotState rs;
+  msg::StepState step;
+  msg::RobotState& rs = step.robot;
   rs.header.step = 0;
   rs.header.writer_id = "test-plant";
   rs.q_rad = {0, 0.5, 0, 1.0, 0, 1.5, 0};
   rs.qd_rad_s = {0, 0, 0, 0, std::nan(""), 0, 0};
-  msg::TargetState tg;
-  tg.header = rs.header;
+  step.target.header = step.step_clock.header = step.header = rs.header;
   msg::ActuatorCommand cmd;
   bool got = false;
   for (int i = 0; i < 20 && !got; ++i) {  // re-send like the plant until answered
-    robot_w->write(rs);
-    target_w->write(tg);
+    step_w->write(step);
     got = cmd_r->take(cmd, 500ms);
   }
   ASSERT_TRUE(got) << controller.err();

@@ -151,8 +151,10 @@ TEST_P(LoggerVendors, LogsEverySampleOnceInOrderWithPayloadsThatRoundTrip) {
                                            "grapple/actuator_command", "grapple/contact_event", "grapple/contact_trace",
                                            "grapple/capture_event",    "grapple/mission_status"};
   const std::vector<std::string> plans = {"grapple/capture_plan", "grapple/detumble_plan"};
-  std::string topic_list;
-  for (const std::string& t : topics) topic_list += (topic_list.empty() ? "" : ",") + t;
+  // The clock, robot and target state go out as the plant sends them, in grapple/step_state.
+  std::string topic_list = "grapple/step_state";
+  for (const std::string& t : topics)
+    if (t != "grapple/clock" && t != "grapple/robot_state" && t != "grapple/target_state") topic_list += "," + t;
   Child logger(ts::binPath("grapple-logger"),
                plus(common(id, GetParam().logger), {"--log", log, "--scenario", "scenarios/none.yaml"}),
                logs(id, "logger"));
@@ -204,7 +206,8 @@ INSTANTIATE_TEST_SUITE_P(Pairs, LoggerVendors,
 
 // --- a 1 kHz state stream: nothing dropped ---------------------------------------------------------
 
-// Clock, robot and target state and the command at 1 kHz for 3 s (4,000 samples/s): every one
+// Clock, robot and target state (one step_state sample) and the command at 1 kHz for 3 s
+// (4,000 logged samples/s): every one
 // in the file, none lost. Records the logger's CPU time per wall second (not asserted: a shared
 // machine's timing is no test; docs/logger.md has the bench).
 TEST(LoggerProcess, KeepsUpWithAOneKilohertzStateStream) {
@@ -214,7 +217,7 @@ TEST(LoggerProcess, KeepsUpWithAOneKilohertzStateStream) {
   Child logger(ts::binPath("grapple-logger"), plus(common(id, "cyclonedds"), {"--log", log}), logs(id, "logger"));
   ASSERT_TRUE(waitReady(logger)) << logger.err();
   Child pub(ts::binPath("grapple-test-logger-publisher"),
-            plus(common(id, "cyclonedds"), {"--topics", "clock,robot_state,target_state,actuator_command", "--count",
+            plus(common(id, "cyclonedds"), {"--topics", "step_state,actuator_command", "--count",
                                             std::to_string(kN), "--rate", "1000"}),
             logs(id, "pub"));
   ASSERT_EQ(pub.waitOrKill(std::chrono::seconds(60)), 0) << pub.err();
@@ -257,7 +260,7 @@ TEST(LoggerProcess, SigtermMidStreamFlushesAndClosesCleanly) {
                logs(id, "logger"));
   ASSERT_TRUE(waitReady(logger)) << logger.err();
   Child pub(ts::binPath("grapple-test-logger-publisher"),
-            plus(common(id, "cyclonedds"), {"--topics", "clock,robot_state,target_state", "--count", "0", "--rate", "1000"}),
+            plus(common(id, "cyclonedds"), {"--topics", "step_state", "--count", "0", "--rate", "1000"}),
             logs(id, "pub"));
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   ASSERT_TRUE(pub.running()) << pub.err();
@@ -285,7 +288,7 @@ TEST(LoggerProcess, SigkillLeavesAReadablePrefix) {
   Child logger(ts::binPath("grapple-logger"), plus(common(id, "cyclonedds"), {"--log", log}), logs(id, "logger"));
   ASSERT_TRUE(waitReady(logger)) << logger.err();
   Child pub(ts::binPath("grapple-test-logger-publisher"),
-            plus(common(id, "cyclonedds"), {"--topics", "robot_state", "--count", "0", "--rate", "1000"}),
+            plus(common(id, "cyclonedds"), {"--topics", "step_state", "--count", "0", "--rate", "1000"}),
             logs(id, "pub"));
   std::this_thread::sleep_for(std::chrono::milliseconds(2000));
   logger.signal(SIGKILL);
@@ -294,7 +297,7 @@ TEST(LoggerProcess, SigkillLeavesAReadablePrefix) {
   Db db(log);
   EXPECT_EQ(db.scalar("PRAGMA integrity_check"), "ok");
   EXPECT_EQ(db.scalar("SELECT clean_shutdown FROM run"), "0");
-  const std::int64_t n = std::stoll(db.scalar("SELECT count(*) FROM samples"));
+  const std::int64_t n = std::stoll(db.scalar("SELECT count(*) FROM samples WHERE topic = 'grapple/robot_state'"));
   EXPECT_GT(n, 100);
   expectSteps(db, "grapple/robot_state", 0, n);
 }

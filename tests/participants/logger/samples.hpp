@@ -155,4 +155,16 @@ T makeSample(std::uint64_t k, std::uint64_t seq, const std::string& writer) {
   return s;
 }
 
+// The plant's step sample: its parts are the samples k of clock, robot_state and target_state,
+// headers and all (what the logger logs them as).
+template <>
+inline msg::StepState makeSample<msg::StepState>(std::uint64_t k, std::uint64_t seq, const std::string& writer) {
+  msg::StepState s{};
+  s.step_clock = makeSample<msg::Clock>(k, seq, writer);
+  s.robot = makeSample<msg::RobotState>(k, seq, writer);
+  s.target = makeSample<msg::TargetState>(k, seq, writer);
+  s.header = s.robot.header;
+  return s;
+}
+
 }  // namespace grapple::logger_test

@@ -74,7 +74,13 @@ TEST_F(Replay, AtFullSpeedLoggedAgainGivesTheSameSamplesAndDigest) {
   const auto [replayed, relogged] = relog("full", "--rate 0");
   ASSERT_TRUE(replayed.is_object());
   EXPECT_EQ(replayed["acknowledged"], true);
-  EXPECT_GT(replayed["samples_written"].get<long long>(), 10000);
+  EXPECT_GT(replayed["samples_written"].get<long long>(), 5000);
+  // The states went out as the plant sent them: one step_state per logged step (the relogged
+  // rows below come from it), and nothing on robot_state, which no one read.
+  const auto steps = runCommand("sqlite3 " + *log_ + " 'select count(*) from robot_state'");
+  ASSERT_EQ(steps.exit_code, 0) << steps.err;
+  EXPECT_EQ(std::to_string(replayed["per_topic"].value("grapple/step_state", -1LL)) + "\n", steps.out);
+  EXPECT_FALSE(replayed["per_topic"].contains("grapple/robot_state")) << replayed.dump();
   const std::string a = rows(*log_), b = rows(relogged);
   ASSERT_EQ(a.rfind("error", 0), std::string::npos) << a;
   EXPECT_GT(a.size(), 1000000u);

@@ -44,17 +44,16 @@ int main(int argc, char** argv) {
     po.run_id = run_id;
     po.name = "plant";
     auto p = bus::Participant::open(po);
-    auto robot_w = p->createWriter(bus::kRobotState);
-    auto target_w = p->createWriter(bus::kTargetState);
-    robot_w->requireMatch(wait_readers, std::chrono::seconds(30));
-    target_w->requireMatch(wait_readers, std::chrono::seconds(30));
+    auto step_w = p->createWriter(bus::kStepState);  // as the plant: one sample per step
+    step_w->requireMatch(wait_readers, std::chrono::seconds(30));
     // Volatile states are lost until both sides have matched; seeing the planner's plan writer
     // from here too (discovery in our direction) and a short settle make the start reliable.
     auto plan_r = p->createReader(bus::kCapturePlan);
     if (wait_readers > 0) plan_r->requireMatch(1, std::chrono::seconds(30));
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
-    msg::RobotState rs;
+    msg::StepState step;
+    msg::RobotState& rs = step.robot;
     rs.base_pose_I.position_m = {s0.p_B_I.x(), s0.p_B_I.y(), s0.p_B_I.z()};
     rs.base_pose_I.orientation = {s0.q_IB.w(), s0.q_IB.x(), s0.q_IB.y(), s0.q_IB.z()};
     rs.q_rad.assign(s0.theta_rad.data(), s0.theta_rad.data() + m.nj());
@@ -67,7 +66,7 @@ int main(int argc, char** argv) {
     t0.q_IT = sc.target.q_IT;
     t0.v_T_I_m_s = sc.target.v_T_I_m_s;
     t0.w_T_I_rad_s = sc.target.w_T_I_rad_s;
-    msg::TargetState ts;
+    msg::TargetState& ts = step.target;
     auto next = std::chrono::steady_clock::now();
     const int n = static_cast<int>(duration_s / dt_s + 0.5);
     for (int k = 0; k <= n; ++k) {
@@ -75,7 +74,7 @@ int main(int argc, char** argv) {
       capture::TargetMotionState st = capture::propagateTorqueFree(t0, sc.target.truth.I_kgm2, t);
       if (jump_at_s >= 0.0 && t >= jump_at_s) st.p_T_I_m.x() += jump_m;
       const Eigen::Vector3d g = capture::graspPosition(st, sc.target.p_TG_T_m);
-      for (msg::Header* h : {&rs.header, &ts.header}) {
+      for (msg::Header* h : {&step.header, &step.step_clock.header, &rs.header, &ts.header}) {
         h->step = static_cast<std::uint64_t>(k);
         h->sim_time_s = t;
         h->writer_id = "plant";
@@ -86,13 +85,11 @@ int main(int argc, char** argv) {
       ts.twist_I.linear_m_s = {st.v_T_I_m_s.x(), st.v_T_I_m_s.y(), st.v_T_I_m_s.z()};
       ts.twist_I.angular_rad_s = {st.w_T_I_rad_s.x(), st.w_T_I_rad_s.y(), st.w_T_I_rad_s.z()};
       ts.grasp_pose_I.position_m = {g.x(), g.y(), g.z()};
-      robot_w->write(rs);
-      target_w->write(ts);
+      step_w->write(step);
       next += std::chrono::microseconds(static_cast<long>(1e6 / rate_hz));
       std::this_thread::sleep_until(next);
     }
-    robot_w->waitForAcknowledgments(std::chrono::seconds(5));
-    target_w->waitForAcknowledgments(std::chrono::seconds(5));
+    step_w->waitForAcknowledgments(std::chrono::seconds(5));
     std::printf("fake-states: published %d steps\n", n + 1);
     return 0;
   } catch (const std::exception& e) {

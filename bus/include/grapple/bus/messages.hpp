@@ -82,6 +82,19 @@ struct TargetState {
   bool operator==(const TargetState&) const = default;
 };
 
+// The plant's step k in one sample (grapple/step_state): the same clock, robot and target state
+// samples it publishes on grapple/clock, grapple/robot_state and grapple/target_state, headers
+// and all; header = the step's (own seq). What the mission's participants read: one sample, one
+// datagram per reader per step instead of three (docs/performance.md).
+struct StepState {
+  Header header;
+  Clock step_clock;  // not `clock`: IDL names are case-insensitive (the type Clock)
+  RobotState robot;
+  TargetState target;
+
+  bool operator==(const StepState&) const = default;
+};
+
 enum class CommandMode : std::uint8_t {
   kTorque = 0,  // apply base force/torque and joint torques
   kZero = 1,    // apply nothing (coast)

@@ -27,6 +27,8 @@ struct Topic {
 inline constexpr Topic<msg::Clock> kClock{"grapple/clock", QosProfile::kState};
 inline constexpr Topic<msg::RobotState> kRobotState{"grapple/robot_state", QosProfile::kState};
 inline constexpr Topic<msg::TargetState> kTargetState{"grapple/target_state", QosProfile::kState};
+// The three above in one sample per step (what the mission's own participants read).
+inline constexpr Topic<msg::StepState> kStepState{"grapple/step_state", QosProfile::kState};
 inline constexpr Topic<msg::ActuatorCommand> kActuatorCommand{"grapple/actuator_command",
                                                               QosProfile::kCommand};
 inline constexpr Topic<msg::ContactEvent> kContactEvent{"grapple/contact_event", QosProfile::kEvent};
@@ -44,6 +46,7 @@ void forEachTopic(F&& f) {
   f(kClock);
   f(kRobotState);
   f(kTargetState);
+  f(kStepState);
   f(kActuatorCommand);
   f(kContactEvent);
   f(kContactTrace);

@@ -48,11 +48,12 @@ template <class F>
 decltype(auto) visitTopic(const TopicEntry& entry, F&& f) {
   using bus::kActuatorCommand, bus::kCaptureEvent, bus::kCapturePlan, bus::kClock,
       bus::kContactEvent, bus::kContactTrace, bus::kDetumblePlan, bus::kMissionStatus, bus::kRobotState,
-      bus::kTargetState;
+      bus::kStepState, bus::kTargetState;
   const std::string_view n = entry.name;
   if (n == kClock.name) return f(kClock);
   if (n == kRobotState.name) return f(kRobotState);
   if (n == kTargetState.name) return f(kTargetState);
+  if (n == kStepState.name) return f(kStepState);
   if (n == kActuatorCommand.name) return f(kActuatorCommand);
   if (n == kContactEvent.name) return f(kContactEvent);
   if (n == kContactTrace.name) return f(kContactTrace);
