@@ -71,7 +71,10 @@ print("%.6g" % statistics.median(v))' "$1"
 scenario="$repo/scenarios/wang7dof-20.yaml"
 printf '%-10s %-8s %10s %8s %10s %10s %10s %10s %10s %12s %18s\n' pairing outcome steps/s RTF period_us \
   plant_us ctl_us publish_us transport_us "transport/dp" digest
-pairings=("cyclone:--dds cyclonedds" "fastdds:--dds fastdds" "mixed:--dds cyclonedds --dds-of plant=fastdds,logger=fastdds")
+# cy-nice0: Cyclone with the off-path participants at the launcher's own priority (grapple-launch
+# --off-path-nice 0; the default is 10), the same-run baseline of that choice (docs/performance.md).
+pairings=("cyclone:--dds cyclonedds" "fastdds:--dds fastdds" "mixed:--dds cyclonedds --dds-of plant=fastdds,logger=fastdds"
+          "cy-nice0:--dds cyclonedds --off-path-nice 0")
 # Rounds interleave the pairings (cyclone, fastdds, mixed, cyclone, ...): the load of a shared
 # machine drifts over minutes, and consecutive runs of one pairing would carry that drift.
 for pairing in "${pairings[@]}"; do : > "$work/${pairing%%:*}.lines"; done

@@ -197,7 +197,8 @@ int run(const LaunchOptions& o) {
       argv.insert(argv.end(), {"--json", "--readers", std::to_string(std::max(1, readers)), "--event-readers",
                                std::to_string(event_readers), "--trace-readers", logger});
     }
-    procs.push_back(std::make_unique<Process>(n, argv));
+    const bool off_path = std::find(kOffStepPath.begin(), kOffStepPath.end(), n) != kOffStepPath.end();
+    procs.push_back(std::make_unique<Process>(n, argv, off_path ? o.off_path_nice : 0));
   }
   Process* plant = procs.back().get();
   fmt::print(stderr, "[launch] {} run {} on domain {}: {}\n", sc.name, run_id, o.domain,
@@ -354,6 +355,7 @@ int run(const LaunchOptions& o) {
   j["dds"] = dds;
   j["run_id"] = run_id;
   j["domain"] = o.domain;
+  j["off_path_nice"] = o.off_path_nice;
   j["sim_time_s"] = plant_summary.is_object() ? plant_summary.value("sim_time_s", ob.sim_time_s) : ob.sim_time_s;
   j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
   j["steps"] = plant_summary.is_object() ? plant_summary.value("steps", ob.last_step + 1) : ob.last_step + 1;

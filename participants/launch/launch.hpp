@@ -10,6 +10,8 @@
 namespace grapple::launch {
 
 // Participant names, in start order (the plant last: it steps once the others listen).
+// The ones whose samples the lockstep step does not wait for: started at LaunchOptions::off_path_nice.
+inline const std::vector<std::string> kOffStepPath = {"logger", "detumbler", "capture-planner"};
 inline const std::vector<std::string> kParticipants = {"logger", "detumbler", "capture-planner",
                                                        "controller", "plant"};
 
@@ -25,6 +27,11 @@ struct LaunchOptions {
   std::string bin_dir;     // empty: the directory of the grapple-launch executable
   double timeout_s = 0.0;  // wall-clock limit; 0: 120 s + 30 x sim.end_time_s (lockstep) or the paced time
   std::vector<std::string> without;  // participants not started (debugging)
+  // Nice increment of the participants off the lockstep step path (logger, capture planner,
+  // detumbler): on a machine with fewer cores than runnable threads, their wake-ups then queue
+  // behind the plant's and the controller's instead of beside them (docs/performance.md).
+  // 0: as the launcher.
+  int off_path_nice = 10;
   // No progress (the controller's mission status, 1 Hz in sim time, not advancing) for this
   // wall time ends the run as ABORTED, naming a stopped participant if there is one. 0: 10 s,
   // or 5 status periods of wall time when paced slower than that (5 / realtime s).

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
   app.add_option("--stall-timeout", o.stall_s,
                  "end the run when the mission makes no progress for this wall time [s] (default 10, or 5 / realtime)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--off-path-nice", o.off_path_nice,
+                 "nice increment of the logger, capture planner and detumbler, which the lockstep step does not "
+                 "wait for (default 10; 0: none)")
+      ->check(CLI::Range(0, 19));
   app.add_option("--without", without, "participants not to start, comma-separated (debugging)");
   grapple::bus::Vendor vendor{};
   if (const auto code = grapple::participant::parse(app, argc, argv, "grapple-launch", dds, vendor)) return *code;

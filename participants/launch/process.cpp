@@ -17,7 +17,7 @@ void setNonBlocking(int fd) { fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK
 
 }  // namespace
 
-Process::Process(std::string name, std::vector<std::string> argv)
+Process::Process(std::string name, std::vector<std::string> argv, int nice_increment)
     : name_(std::move(name)), argv_(std::move(argv)) {
   if (argv_.empty()) throw std::runtime_error(name_ + ": no program");
   if (access(argv_[0].c_str(), X_OK) != 0)
@@ -38,6 +38,7 @@ Process::Process(std::string name, std::vector<std::string> argv)
     setpgid(0, 0);
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(128 + SIGTERM);
+    if (nice_increment != 0) (void)!nice(nice_increment);
     dup2(out[1], STDOUT_FILENO);
     dup2(err[1], STDERR_FILENO);
     close(out[0]);

@@ -2,11 +2,16 @@
 // mission to STABILIZED needs grapple-controller: launch_mission_test.cpp when it is built.)
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
+#include <sstream>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -104,6 +109,29 @@ TEST(LaunchSupervision, ChildrenDieWithTheLauncherEvenBySigkill) {
       << "every participant gone about as fast as its own SIGTERM teardown";
   const auto r = grapple::test_support::runCommand("sqlite3 " + m.log + " 'select clean_shutdown, stop_reason from run'");
   EXPECT_EQ(r.out, "1|signal\n") << r.err;
+}
+
+// --off-path-nice: the logger, capture planner and detumbler run that much nicer than the
+// launcher, the plant and the controller (on the step path) as nice as it; the summary says so.
+TEST(LaunchSupervision, OffStepPathParticipantsRunNicer) {
+  RunningMission m("nice", {"--off-path-nice", "7"});
+  errno = 0;
+  const int base = getpriority(PRIO_PROCESS, 0);
+  ASSERT_EQ(errno, 0);
+  const auto r = grapple::test_support::runCommand("for p in $(pgrep -f -- '--run-id " + m.run_id +
+                                                   "( |$)'); do ps -o ni=,comm= -p $p; done");
+  std::map<std::string, int> nice;
+  std::istringstream in(r.out);
+  int ni = 0;
+  std::string comm;
+  while (in >> ni >> comm) nice[comm] = ni;
+  EXPECT_EQ(nice.size(), 6u) << r.out;
+  for (const char* p : {"grapple-logger", "grapple-detumbl", "grapple-capture"})  // comm: 15 characters
+    EXPECT_EQ(nice[p], std::min(19, base + 7)) << p << "\n" << r.out;
+  for (const char* p : {"grapple-launch", "grapple-control", "grapple-plant"}) EXPECT_EQ(nice[p], base) << p << "\n" << r.out;
+  m.launch->signal(SIGINT);
+  ASSERT_TRUE(m.launch->wait(20s).has_value());
+  EXPECT_EQ(lastJson(m.launch->out())["off_path_nice"], 7);
 }
 
 // A closed terminal (SIGHUP) ends the run like Ctrl-C: the summary, exit 130, nobody left.
