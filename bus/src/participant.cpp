@@ -1,6 +1,7 @@
 // Vendor-neutral front: vendor names, Participant::open, and the createWriter/createReader
 // templates, dispatched to the backend chosen at run time and instantiated for every topic type.
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <map>
 
@@ -38,10 +39,34 @@ void throwNoMatch(const std::string& endpoint, std::string_view peer_kind, int w
       endpoint, timeout.count(), wanted, peer_kind, matched));
 }
 
+std::string runIdProblem(std::string_view run_id) {
+  if (run_id.size() > kMaxRunIdLength) {
+    return (fmt::format("run id '{}...' is {} characters long (at most {})", run_id.substr(0, 32),
+                               run_id.size(), kMaxRunIdLength));
+  }
+  for (std::size_t i = 0; i < run_id.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(run_id[i]);
+    if (std::isalnum(c) != 0 || c == '.' || c == '_' || c == '-') continue;
+    const std::string what = c == '*' || c == '?' || c == '[' || c == ']' || c == '\\'
+                                 ? fmt::format("'{}' is a DDS partition wildcard: the run would join other runs",
+                                               static_cast<char>(c))
+                                 : (std::isprint(c) != 0 ? fmt::format("'{}' is not allowed", static_cast<char>(c))
+                                                         : fmt::format("byte 0x{:02x} is not allowed", c));
+    return fmt::format("run id '{}': {} (use letters, digits, '.', '_' and '-', at most {} characters)", run_id,
+                       what, kMaxRunIdLength);
+  }
+  return "";
+}
+
+void checkRunId(std::string_view run_id) {
+  if (std::string why = runIdProblem(run_id); !why.empty()) throw BusError(why);
+}
+
 std::unique_ptr<Participant> Participant::open(const ParticipantOptions& options) {
   if (options.domain < 0 || options.domain > 232) {
     throw BusError(fmt::format("DDS domain {} out of range (valid: 0..232)", options.domain));
   }
+  checkRunId(options.run_id);
   return options.vendor == Vendor::kFastDds ? detail::openFastDds(options)
                                             : detail::openCyclone(options);
 }

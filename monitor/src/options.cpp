@@ -51,7 +51,8 @@ std::variant<Options, int> parseCommandLine(int argc, const char* const* argv, s
   const std::vector<std::string> vendors{"cyclonedds", "fastdds"};
   app.add_option("--dds", o.vendor, "DDS vendor: cyclonedds | fastdds (default $GRAPPLE_DDS, else cyclonedds)");
   app.add_option("--domain", o.domain, "DDS domain id (0..232)")->check(CLI::Range(0, 232));
-  app.add_option("--run-id", o.run_id, "run id (DDS partition); list/info: show only this run");
+  app.add_option("--run-id", o.run_id, "run id (DDS partition); list/info: show only this run")
+      ->check([](const std::string& v) { return grapple::bus::runIdProblem(v); });
   double timeout = 0.0;
   auto* timeoutOpt =
       app.add_option("--timeout", timeout,

@@ -1,6 +1,7 @@
 #include "launch.hpp"
 
 #include <fmt/core.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -167,6 +168,14 @@ int run(const LaunchOptions& o) {
   // anyway; states are volatile).
   Observer observer(sc, {.vendor = bus::parseVendor(o.dds), .domain = o.domain, .run_id = run_id,
                          .name = "launch"});
+  // A run id given twice on one domain would mix two runs silently (each plant taking both
+  // controllers' commands): refuse before anything starts. A generated id is unique (pid, time).
+  if (!o.run_id.empty()) {
+    if (const std::string other = observer.liveRun(std::chrono::milliseconds(300)); !other.empty()) {
+      throw std::runtime_error(fmt::format("run id '{}' is already live on domain {}: {}; give another --run-id "
+                                           "(or --domain)", run_id, o.domain, other));
+    }
+  }
   std::vector<std::unique_ptr<Process>> procs;
   // A scenario without a detumble phase ends at the latch: no detumbler to start.
   const auto runs = [&](const std::string& n) { return started(n) && (n != "detumbler" || sc.has_detumble); };
@@ -318,6 +327,9 @@ int run(const LaunchOptions& o) {
   if (started("logger")) {
     if (!observer.measureFromLog(log_path))
       fmt::print(stderr, "[launch] no measurements from the log: {}\n", observer.observations().log_error);
+    if (!observer.filledFromLog().empty())
+      fmt::print(stderr, "[launch] not received on the bus, taken from the log: {}\n",
+                 fmt::join(observer.filledFromLog(), ", "));
   }
   const Observations& ob = observer.observations();
 

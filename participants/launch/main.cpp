@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   app.add_option("--dds", dds, "cyclonedds | fastdds for every participant (default: $GRAPPLE_DDS, else cyclonedds)");
   app.add_option("--dds-of", dds_of, "per participant, e.g. plant=fastdds,logger=cyclonedds");
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--run-id", o.run_id, "run id (DDS partition; default: unique per launch)");
+  app.add_option("--run-id", o.run_id, "run id (DDS partition; default: unique per launch)")
+      ->check([](const std::string& v) { return grapple::bus::runIdProblem(v); });
   app.add_option("--log", o.log, "SQLite log file (default: <scenario name>-<run id>.sqlite)");
   app.add_option("--realtime", o.realtime, "pace at X times wall clock (default: lockstep)")->check(CLI::PositiveNumber);
   app.add_flag("--json", o.json, "print the summary as one JSON object on the last line of stdout");

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "grapple/bus/bus.hpp"
 #include "grapple/bus/messages.hpp"
@@ -29,11 +30,20 @@ class Observer {
   // The measurements from the plant's robot and target states in the SQLite log at `path`
   // (written and closed by grapple-logger), judged against the capture time and the plan
   // taken off the bus. Returns false and sets log_error when the log cannot be read.
-  bool measureFromLog(const std::string& path) { return mission_.measureStatesFromLog(path); }
+  // Event keys the bus did not bring are taken from the log first (MissionObserver::
+  // completeFromLog; their names in filled_from_log).
+  bool measureFromLog(const std::string& path);
+  const std::vector<std::string>& filledFromLog() const { return filled_from_log_; }
   const Observations& observations() const { return mission_.observations(); }
+  // Before this launcher starts anything: another run already live in this run's partition
+  // (a writer of mission_status or contact_event, i.e. a controller or a plant, matched within
+  // `settle`). Returns "" when none, else what discovery says of its writers (participant name,
+  // vendor, GUID prefix). [blocks up to settle]
+  std::string liveRun(std::chrono::milliseconds settle);
 
  private:
   mission_log::MissionObserver mission_;
+  std::vector<std::string> filled_from_log_;
   std::unique_ptr<bus::Participant> participant_;
   std::unique_ptr<bus::Reader<msg::ContactEvent>> contact_r_;
   std::unique_ptr<bus::Reader<msg::CaptureEvent>> capture_r_;

@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   app.add_option("log", o.log, "SQLite log of a run (grapple-logger)")->required();
   app.add_option("--dds", dds, "cyclonedds | fastdds (default: $GRAPPLE_DDS, else cyclonedds)");
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--run-id", o.run_id, "run id (DDS partition) to publish in (default: the log's own)");
+  app.add_option("--run-id", o.run_id, "run id (DDS partition) to publish in (default: the log's own)")
+      ->check([](const std::string& v) { return grapple::bus::runIdProblem(v); });
   app.add_option("--rate", o.rate, "x the logged timing (2: twice as fast); 0: as fast as the readers take it")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--topics", o.topics, "comma-separated subset (robot_state,clock,...; default: all)")->delimiter(',');

@@ -417,6 +417,28 @@ TEST(Vendors, UnknownNameListsValidOnes) {
   EXPECT_THROW(Participant::open(o), BusError);
 }
 
+// A run id is a partition name: wildcards would join other runs ('*' every run on the domain).
+TEST(RunIds, WildcardsAndOddCharactersAreRefusedByName) {
+  for (const char* ok : {"", "run-7", "launch-123-4567", "a.b_c-D9"}) EXPECT_EQ(runIdProblem(ok), "") << ok;
+  EXPECT_EQ(runIdProblem(std::string(kMaxRunIdLength, 'x')), "");
+  EXPECT_NE(runIdProblem(std::string(kMaxRunIdLength + 1, 'x')).find("at most 128"), std::string::npos);
+  for (const char* wild : {"*", "run?", "r[12]", "a\\b"}) {
+    const std::string why = runIdProblem(wild);
+    EXPECT_NE(why.find("partition wildcard"), std::string::npos) << wild << ": " << why;
+    EXPECT_NE(why.find(std::string("run id '") + wild + "'"), std::string::npos) << why;
+  }
+  EXPECT_NE(runIdProblem("my run").find("' ' is not allowed"), std::string::npos);
+  EXPECT_NE(runIdProblem("r\x01").find("byte 0x01"), std::string::npos);
+  ParticipantOptions o;
+  o.run_id = "*";
+  try {
+    Participant::open(o);
+    FAIL() << "no throw";
+  } catch (const BusError& e) {
+    EXPECT_NE(std::string(e.what()).find("run id '*'"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace grapple::bus
 

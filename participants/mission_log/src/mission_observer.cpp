@@ -142,6 +142,31 @@ void MissionObserver::applyEventsFromLog(const LogFile& log) {
   });
 }
 
+std::vector<std::string> MissionObserver::completeFromLog(const LogFile& log) {
+  MissionObserver from_log(sc_);
+  from_log.applyEventsFromLog(log);
+  const Observations& l = from_log.obs_;
+  std::vector<std::string> filled;
+  const auto fill = [&](std::optional<double>& mine, const std::optional<double>& theirs, const char* key) {
+    if (mine || !theirs) return;
+    mine = theirs;
+    filled.emplace_back(key);
+  };
+  fill(obs_.capture_time_s, l.capture_time_s, "capture_time_s");
+  fill(obs_.predicted_iem_kg, l.predicted_iem_kg, "predicted_iem_kg");
+  fill(obs_.predicted_fmax_n, l.predicted_fmax_n, "predicted_fmax_n");
+  fill(obs_.measured_fmax_n, l.measured_fmax_n, "measured_fmax_n");
+  fill(obs_.contact_duration_s, l.contact_duration_s, "contact_duration_s");
+  fill(obs_.contact_onset_velocity_m_s, l.contact_onset_velocity_m_s, "contact_onset_velocity_m_s");
+  fill(obs_.predicted_contact_velocity_m_s, l.predicted_contact_velocity_m_s, "predicted_contact_velocity_m_s");
+  fill(obs_.contact_time_s, l.contact_time_s, "contact_time_s");
+  fill(obs_.predicted_contact_time_s, l.predicted_contact_time_s, "predicted_contact_time_s");
+  fill(obs_.detumble_T_s, l.detumble_T_s, "detumble_T_s");
+  fill(obs_.detumble_start_s, l.detumble_start_s, "detumble_start_s");
+  fill(obs_.stabilized_time_s, l.stabilized_time_s, "stabilized_time_s");
+  return filled;
+}
+
 bool MissionObserver::measureStatesFromLog(const std::string& path) {
   try {
     const LogFile log(path);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,9 @@
 #include <set>
 #include <string>
 
+#include "grapple/mission_log/log_file.hpp"
+#include "grapple/mission_log/mission_observer.hpp"
+#include "grapple/scenario/scenario.hpp"
 #include "grapple/test_support/cli_output.hpp"
 #include "grapple/test_support/run_command.hpp"
 #include "grapple/test_support/test_ids.hpp"
@@ -121,6 +125,29 @@ TEST_F(ReportOfAMission, TableEqualsTheLaunchersSummaryOfTheSameRun) {
   // The plant's digest over what it published, recomputed from what the logger stored.
   EXPECT_EQ(r.j["run"]["state_digest_of_log"], mission_->summary["state_digest"]);
   EXPECT_EQ(r.j["run"]["dds"], mission_->summary["dds"]);
+}
+
+// The launcher's fallback when its bus observer missed a plan or event (MissionObserver::
+// completeFromLog): an observer that saw nothing gets every event key from the log, with the
+// launcher's values of the same run; one that saw everything gets nothing.
+TEST_F(ReportOfAMission, AnObserverThatMissedTheBusIsCompletedFromTheLog) {
+  ASSERT_EQ(mission_->summary.value("outcome", ""), "STABILIZED") << mission_->err;
+  const grapple::scenario::Scenario sc = grapple::scenario::loadScenario(scenarioPath("wang7dof-20"));
+  const grapple::mission_log::LogFile log(mission_->log);
+  grapple::mission_log::MissionObserver blind(sc);
+  const std::vector<std::string> filled = blind.completeFromLog(log);
+  for (const char* key : {"capture_time_s", "predicted_iem_kg", "predicted_fmax_n", "measured_fmax_n",
+                          "contact_time_s", "predicted_contact_time_s", "detumble_T_s"}) {
+    EXPECT_NE(std::find(filled.begin(), filled.end(), key), filled.end()) << key;
+  }
+  const auto& ob = blind.observations();
+  EXPECT_EQ(*ob.predicted_fmax_n, mission_->summary["predicted_fmax_n"].get<double>());
+  EXPECT_EQ(*ob.predicted_iem_kg, mission_->summary["predicted_iem_kg"].get<double>());
+  EXPECT_EQ(*ob.capture_time_s, mission_->summary["capture_time_s"].get<double>());
+  EXPECT_EQ(*ob.detumble_T_s, mission_->summary["detumble_T_s"].get<double>());
+  grapple::mission_log::MissionObserver seen(sc);
+  seen.applyEventsFromLog(log);
+  EXPECT_TRUE(seen.completeFromLog(log).empty());
 }
 
 TEST_F(ReportOfAMission, HtmlHoldsTheTableAndReferencesOnlyFilesItShips) {

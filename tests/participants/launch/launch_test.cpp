@@ -50,7 +50,9 @@ TEST(LaunchFlags, BadInputNamesIt) {
                         Case{kScenario + " --dds-of rover=fastdds", "rover"},
                         Case{kScenario + " --dds-of plant", "plant"},
                         Case{kScenario + " --without plant", "plant"},
-                        Case{kScenario + " --realtime -1", "--realtime"}}) {
+                        Case{kScenario + " --realtime -1", "--realtime"},
+                        Case{kScenario + " --run-id '*'", "partition wildcard"},
+                        Case{kScenario + " --run-id 'my run'", "' ' is not allowed"}}) {
     const auto r = grapple::test_support::runCommand(kBin + "/grapple-launch " + c.args);
     EXPECT_NE(r.exit_code, 0) << c.args;
     EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << ": " << r.err;
@@ -132,6 +134,24 @@ TEST(LaunchSupervision, OffStepPathParticipantsRunNicer) {
   m.launch->signal(SIGINT);
   ASSERT_TRUE(m.launch->wait(20s).has_value());
   EXPECT_EQ(lastJson(m.launch->out())["off_path_nice"], 7);
+}
+
+// The same run id twice on one domain is refused before anything starts, naming the live run's
+// participants; the live run goes on.
+TEST(LaunchSupervision, ARunIdAlreadyLiveIsRefused) {
+  RunningMission m("dup");
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = grapple::test_support::runCommand(kBin + "/grapple-launch " + kScenario + " --domain " +
+                                                   domainFor("dup") + " --run-id " + m.run_id + " --log " + m.log +
+                                                   ".second.sqlite");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("run id '" + m.run_id + "' is already live on domain"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("controller (cyclonedds"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("[plant]"), std::string::npos) << "nothing started:\n" << r.err;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
+  EXPECT_EQ(processesOfRun(m.run_id), 6) << "the live run is untouched";
+  m.launch->signal(SIGINT);
+  ASSERT_TRUE(m.launch->wait(20s).has_value());
 }
 
 // A closed terminal (SIGHUP) ends the run like Ctrl-C: the summary, exit 130, nobody left.

@@ -51,6 +51,16 @@ inline constexpr int kMaxParticipantIndex = 31;
 [[noreturn]] void throwNoMatch(const std::string& endpoint, std::string_view peer_kind, int wanted,
                                int matched, std::chrono::milliseconds timeout);
 
+// Longest run id (bytes).
+inline constexpr std::size_t kMaxRunIdLength = 128;
+// A run id is a DDS partition name, and a partition name with '*', '?' or '[' is a pattern
+// that matches other runs' partitions ('*' joins every run on the domain). Valid: "" (the
+// default partition) or 1..kMaxRunIdLength of letters, digits, '.', '_' and '-'.
+// runIdProblem: "" for a valid id, else "run id '...': ..." naming the first bad character
+// (for command-line validators); checkRunId throws that as BusError. Participant::open checks it.
+std::string runIdProblem(std::string_view run_id);
+void checkRunId(std::string_view run_id);
+
 // "cyclonedds" | "fastdds". Throws BusError naming the bad value and listing the valid ones.
 Vendor parseVendor(std::string_view name);
 std::string_view vendorName(Vendor v);

@@ -23,7 +23,8 @@ void addCommonFlags(CLI::App& app, Options& o, std::string& dds, const std::stri
   app.add_option("--scenario", o.scenario, "Scenario YAML file")->required();
   app.add_option("--dds", dds, "cyclonedds | fastdds (default: $GRAPPLE_DDS, else cyclonedds)");
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--run-id", o.run_id, "run id (DDS partition): keeps concurrent runs apart");
+  app.add_option("--run-id", o.run_id, "run id (DDS partition): keeps concurrent runs apart")
+      ->check([](const std::string& v) { return grapple::bus::runIdProblem(v); });
   app.add_option("--realtime", o.realtime, realtime_help)->check(CLI::PositiveNumber);
   app.add_option("--wait-s", o.wait_s, wait_help)->check(CLI::NonNegativeNumber);
 }

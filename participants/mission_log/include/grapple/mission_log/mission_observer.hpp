@@ -82,6 +82,11 @@ class MissionObserver {
 
   // The events, plans and statuses of a log, in logged order. Throws LogFileError.
   void applyEventsFromLog(const LogFile& log);
+  // What the bus did not bring (a plan or event this observer missed; seen: a Fast DDS reader
+  // of the 200 kB capture plan, 1 run in ~25 under load) taken from the log's events and
+  // plans: each event-derived key still empty here gets the log's value. Returns the names of
+  // the keys filled (summary key names). Throws LogFileError.
+  std::vector<std::string> completeFromLog(const LogFile& log);
   // The measurements from the plant's robot and target states in the log (written and closed
   // by grapple-logger), judged against what apply() took. Returns false and sets log_error when
   // the log cannot be read.
