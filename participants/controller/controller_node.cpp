@@ -464,16 +464,28 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   auto cmd_w = participant->createWriter(bus::kActuatorCommand);
   auto status_w = participant->createWriter(bus::kMissionStatus);
   const auto wait = std::chrono::milliseconds(static_cast<long long>(o.wait_s * 1000));
-  if (!step_r->waitForMatch(1, wait))
+  // Discovery waits in 100 ms slices, so that a stop signal (the launcher tearing a failed start
+  // down) is honoured at once rather than after --wait-s.
+  const auto matched = [&](auto& endpoint, int count) {
+    const auto deadline = Clock::now() + wait;
+    while (Clock::now() < deadline) {
+      if (stop) throw std::runtime_error("stopped by a signal before the run started");
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+      if (endpoint.waitForMatch(count, std::clamp(left, std::chrono::milliseconds(1), std::chrono::milliseconds(100))))
+        return true;
+    }
+    return false;
+  };
+  if (!matched(*step_r, 1))
     throw std::runtime_error(fmt::format("no writer of grapple/step_state (the plant) within --wait-s {} s ({})",
                                          o.wait_s, step_r->describe()));
-  if (!cmd_w->waitForMatch(1, wait))
+  if (!matched(*cmd_w, 1))
     throw std::runtime_error(fmt::format("no reader of grapple/actuator_command (the plant) within --wait-s {} s ({})",
                                          o.wait_s, cmd_w->describe()));
-  if (o.command_readers > 1 && !cmd_w->waitForMatch(o.command_readers, wait))
+  if (o.command_readers > 1 && !matched(*cmd_w, o.command_readers))
     std::fprintf(stderr, "grapple-controller: warning: fewer than %d readers of grapple/actuator_command within %g s (%s)\n",
                  o.command_readers, o.wait_s, cmd_w->describe().c_str());
-  if (o.status_readers > 0 && !status_w->waitForMatch(o.status_readers, wait))
+  if (o.status_readers > 0 && !matched(*status_w, o.status_readers))
     std::fprintf(stderr, "grapple-controller: warning: fewer than %d readers of grapple/mission_status within %g s (%s)\n",
                  o.status_readers, o.wait_s, status_w->describe().c_str());
 

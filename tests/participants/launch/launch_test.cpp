@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -239,6 +240,30 @@ TEST(LaunchSupervision, AFailingParticipantAbortsTheRunWithItsReason) {
   // The others were stopped by the launcher, cleanly.
   EXPECT_EQ(j["exit_codes"]["detumbler"], 0);
   EXPECT_EQ(j["exit_codes"]["capture-planner"], 0);
+}
+
+// A logger that cannot start (its log file exists) ends the run at once: the others, still in
+// their discovery waits, stop on the launcher's signal (the controller used to sit out its 30 s
+// wait until the launcher killed it 10 s later).
+TEST(LaunchSupervision, AParticipantFailingAtStartEndsTheRunPromptly) {
+  const std::string run_id = grapple::test_support::testRunId("logfail", "launch-test-");
+  const std::string log = "/tmp/grapple_launch_test_" + std::to_string(getpid()) + "_exists.sqlite";
+  { std::ofstream(log) << "not yours"; }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = grapple::test_support::runCommand(kBin + "/grapple-launch " + kScenario + " --json --domain " +
+                                                   domainFor("logfail") + " --run-id " + run_id + " --log " + log);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::remove(log.c_str());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const nlohmann::json j = lastJson(r.out);
+  EXPECT_EQ(j["outcome"], "ABORTED");
+  EXPECT_NE(j["reason"].get<std::string>().find("already exists"), std::string::npos) << j.dump();
+  // Stopped by the launcher's SIGINT (by its default action when it came before the
+  // participant's handler was installed), never killed after a time-out.
+  for (const char* p : {"controller", "plant", "capture-planner", "detumbler"})
+    EXPECT_NE(j["exit_signals"][p], "SIGKILL") << p << ": " << j["exit_signals"].dump() << "\n" << r.err;
+  EXPECT_LT(wall, 8.0) << r.err;
+  EXPECT_EQ(processesOfRun(run_id), 0);
 }
 
 TEST(LaunchSupervision, CtrlCTearsEverythingDownAndPrintsTheSummary) {
