@@ -371,6 +371,11 @@ int run(const LaunchOptions& o) {
   j["sim_time_s"] = plant_summary.is_object() ? plant_summary.value("sim_time_s", ob.sim_time_s) : ob.sim_time_s;
   j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
   j["steps"] = plant_summary.is_object() ? plant_summary.value("steps", ob.last_step + 1) : ob.last_step + 1;
+  // Command samples the plant refused from a writer other than the run's controller (null: no
+  // plant summary).
+  j["foreign_commands"] = plant_summary.is_object() && plant_summary.contains("foreign_commands")
+                              ? plant_summary["foreign_commands"]
+                              : nlohmann::json(nullptr);
   mission_log::addMeasuredKeys(ob, sc, j);
   j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
   j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")

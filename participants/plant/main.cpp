@@ -45,14 +45,17 @@ int main(int argc, char** argv) {
       j["sim_time_s"] = s.sim_time_s;
       j["state_digest"] = s.digest;
       j["rejected_commands"] = s.rejected_commands;
+      j["foreign_commands"] = s.foreign_commands;
       j["safe"] = s.safe;
       j["ended_by"] = s.ended_by;
       j["profile"] = nlohmann::json::parse(s.profile.json());
       std::printf("%s\n", j.dump().c_str());
     } else {
-      std::printf("grapple-plant: steps %llu, sim time %.6f s, digest %s, rejected commands %llu, ended by %s%s\n",
+      std::printf("grapple-plant: steps %llu, sim time %.6f s, digest %s, rejected commands %llu, foreign commands "
+                  "%llu, ended by %s%s\n",
                   static_cast<unsigned long long>(s.steps), s.sim_time_s, s.digest.c_str(),
-                  static_cast<unsigned long long>(s.rejected_commands), s.ended_by.c_str(),
+                  static_cast<unsigned long long>(s.rejected_commands),
+                  static_cast<unsigned long long>(s.foreign_commands), s.ended_by.c_str(),
                   s.safe ? ", SAFE" : "");
     }
     // Interrupted (SIGINT/SIGTERM): the summary is printed, the exit code says it was cut short.

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <set>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -367,6 +368,26 @@ RunSummary run(const NodeOptions& o) {
       log->info("capture at t = {:.6f} s", plant.capture()->time_s);
     }
   };
+  // Commands from the run's one controller only (RunSummary::foreign_commands).
+  std::uint64_t controller_writer = 0;
+  std::set<std::uint64_t> strangers;
+  auto fromTheController = [&](const msg::ActuatorCommand& c) {
+    const std::uint64_t w = cmd_r->lastWriter();
+    if (w == controller_writer) return true;
+    if (controller_writer == 0 || cmd_r->matchedWriters() <= 1) {
+      if (controller_writer != 0)
+        log->warn("actuator commands now from another writer ('{}'): the previous one has left", c.header.writer_id);
+      controller_writer = w;
+      return true;
+    }
+    ++sum.foreign_commands;
+    if (strangers.insert(w).second) {
+      log->error("refused actuator commands from a second writer of grapple/actuator_command (it calls itself '{}'; "
+                 "{} writers matched): the plant takes commands from its run's one controller only",
+                 c.header.writer_id, cmd_r->matchedWriters());
+    }
+    return false;
+  };
   auto applyCommand = [&](const msg::ActuatorCommand& c, std::uint64_t k) -> bool {
     plant::Actuation a;
     const std::string why = toActuation(c, nj, a);
@@ -423,6 +444,7 @@ RunSummary run(const NodeOptions& o) {
           resend = now + std::chrono::milliseconds(500);
         }
         if (!cmd_r->take(cmd, std::min<Clock::duration>(deadline - now, std::chrono::milliseconds(50)))) continue;
+        if (!fromTheController(cmd)) continue;
         if (cmd.header.step < k) continue;  // stale
         if (cmd.header.step > k) {
           log->warn("discarded actuator command for future step {} (plant at step {})", cmd.header.step, k);
@@ -445,6 +467,7 @@ RunSummary run(const NodeOptions& o) {
       bool have_k = false;
       auto take = [&](std::chrono::nanoseconds timeout) {
         if (!cmd_r->take(cmd, timeout)) return false;
+        if (!fromTheController(cmd)) return true;
         if (applyCommand(cmd, k)) {
           last_cmd_wall = Clock::now();
           have_k = have_k || cmd.header.step >= k;

@@ -61,6 +61,11 @@ struct RunSummary {
   double sim_time_s = 0.0;
   std::string digest;         // hex FNV-1a of every robot and target state published
   std::uint64_t rejected_commands = 0;
+  // Command samples refused because another DDS writer than the run's controller sent them
+  // (bus Reader::lastWriter: the middleware's identity, not header.writer_id). The plant takes
+  // commands from the first writer whose command it took, and from another one only once that
+  // one has left (a restarted controller) and it is the only writer matched.
+  std::uint64_t foreign_commands = 0;
   bool safe = false;          // entered SAFE (watchdog or controller request)
   // "end_time" (sim.end_time_s or --end-time reached), "controller" (a kEnd command) or
   // "signal" (NodeOptions::stop was set).

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <thread>
 
 #include <fmt/format.h>
@@ -179,6 +180,33 @@ TEST_P(Conformance, LateJoinerGetsTheLastSixteenContactTraces) {
     EXPECT_EQ(ct, makeSample<msg::ContactTrace>(i, sizes[i % 2])) << "trace " << i;
   }
   EXPECT_FALSE(trace_r->take(ct, 300ms)) << "got trace " << ct.header.seq;
+}
+
+// Two writers that both call themselves "controller" (header.writer_id is plain data): the
+// reader tells them apart by lastWriter(), the middleware's identity of each sample's writer.
+TEST_P(Conformance, LastWriterTellsTwoWritersOfOneNameApart) {
+  const Pair pair = GetParam();
+  const std::string topic(kActuatorCommand.name);
+  auto p = open(pair.reader, run_);
+  auto r = p->createReader(kActuatorCommand);
+  EXPECT_EQ(r->lastWriter(), 0u);
+  Child a(probePath(), probeArgs("write", pair.writer, topic, run_, {"--count", "5", "--writer-id", "controller"}));
+  Child b(probePath(), probeArgs("write", pair.writer, topic, run_,
+                                 {"--count", "5", "--first", "100", "--writer-id", "controller"}));
+  std::map<std::uint64_t, std::vector<std::uint64_t>> by_writer;  // lastWriter -> header.seq
+  msg::ActuatorCommand c;
+  for (int i = 0; i < 10; ++i) {
+    ASSERT_TRUE(r->take(c, 20s)) << "sample " << i;
+    EXPECT_EQ(c.header.writer_id, "controller");
+    EXPECT_NE(r->lastWriter(), 0u);
+    by_writer[r->lastWriter()].push_back(c.header.seq);
+  }
+  ASSERT_EQ(by_writer.size(), 2u);
+  for (const auto& [writer, seqs] : by_writer) {
+    ASSERT_EQ(seqs.size(), 5u) << writer;
+    const std::uint64_t first = seqs.front() < 100 ? 0 : 100;  // all of one probe's, in order
+    for (std::size_t k = 0; k < seqs.size(); ++k) EXPECT_EQ(seqs[k], first + k) << writer;
+  }
 }
 
 // Two concurrent runs on one domain: each reader sees only its own run's writer.

@@ -131,6 +131,7 @@ class CycloneReader final : public Reader<T>, public WaitableReader {
                                    description_, "take");
       if (n == 1 && info.valid_data) {
         get(out, rx_);
+        last_writer_ = info.publication_handle;
         return true;
       }
       if (n == 1) continue;  // instance-state change (writer gone): not a sample
@@ -154,6 +155,7 @@ class CycloneReader final : public Reader<T>, public WaitableReader {
   }
 
   std::string describe() const override { return description_; }
+  std::uint64_t lastWriter() const override { return last_writer_; }
 
   dds_entity_t readerHandle() const override { return e_.endpoint; }
 
@@ -175,6 +177,7 @@ class CycloneReader final : public Reader<T>, public WaitableReader {
   }
 
  private:
+  std::uint64_t last_writer_ = 0;
   std::string description_;
   Entities e_;
   dds_entity_t waitset_ = 0;

@@ -141,6 +141,11 @@ class FastDdsReader final : public Reader<T>, public WaitableReader {
       if (rc == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;  // instance-state change, not a sample
         get(out, rx_);
+        // The writer's GUID (16 bytes), folded to 64 bits (FNV-1a): non-zero for a real writer.
+        std::uint64_t h = 1469598103934665603ull;
+        for (std::size_t i = 0; i < 16; ++i)
+          h = (h ^ static_cast<std::uint8_t>(info.publication_handle.value[i])) * 1099511628211ull;
+        last_writer_ = h != 0 ? h : 1;
         return true;
       }
       if (rc != ReturnCode_t::RETCODE_NO_DATA) check(rc, description_, "take");
@@ -161,6 +166,8 @@ class FastDdsReader final : public Reader<T>, public WaitableReader {
     return st.current_count;
   }
 
+  std::uint64_t lastWriter() const override { return last_writer_; }
+
   std::string describe() const override { return description_; }
 
   dds::DataReader* dataReader() const override { return reader_; }
@@ -178,6 +185,7 @@ class FastDdsReader final : public Reader<T>, public WaitableReader {
   }
 
  private:
+  std::uint64_t last_writer_ = 0;
   dds::DomainParticipant* participant_;
   std::string description_;
   dds::Subscriber* subscriber_ = nullptr;

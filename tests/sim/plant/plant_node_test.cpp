@@ -104,6 +104,38 @@ TEST_P(PlantNode, LockstepRunsEveryStepWithTheCommandSource) {
   EXPECT_EQ(digestOf(r.plant_out).size(), 16u);
 }
 
+// A second commander in a real-time run (a stranger on the domain with the run id, answering
+// every state it sees with zero torques): the plant takes one writer's commands only, refuses
+// the other's, counts them and says so once.
+TEST_P(PlantNode, CommandsFromASecondWriterAreRefused) {
+  const Ids ids = idsFor();
+  auto commander = [&](const std::string& tag, std::vector<std::string> extra) {
+    std::vector<std::string> a{kBin + "/grapple-test-zero-commander", "--dds", GetParam(), "--domain", ids.domain,
+                               "--run-id", ids.run_id, "--idle-s", "30"};  // outlive a slow start
+    a.insert(a.end(), extra.begin(), extra.end());
+    return std::make_unique<Child>(a, logs(tag));
+  };
+  // Two identical commanders, both up before the plant: whichever command the plant takes first
+  // is its controller's, the other one's are refused (discovery order decides which: the test
+  // does not care, so a slow discovery under load cannot make it miss the stranger).
+  auto first = commander("two_first", {});
+  auto stranger = commander("two_stranger", {});
+  std::this_thread::sleep_for(1s);
+  Child p({kBin + "/grapple-plant", "--scenario", kScenario, "--dds", GetParam(), "--domain", ids.domain, "--run-id",
+           ids.run_id, "--wait-s", "30", "--realtime", "1", "--end-time", "3", "--json"},
+          logs("two_plant"));
+  ASSERT_EQ(p.waitOrKill(60s), 0) << p.err();
+  const nlohmann::json j = nlohmann::json::parse(lastLine(p.out()));
+  EXPECT_EQ(j["ended_by"], "end_time") << p.err();
+  EXPECT_GT(j["foreign_commands"].get<int>(), 0) << p.err();
+  EXPECT_EQ(j["rejected_commands"], 0);
+  EXPECT_NE(p.err().find("refused actuator commands from a second writer"), std::string::npos) << p.err();
+  first->terminate();
+  stranger->terminate();
+  first->waitOrKill(10s);
+  stranger->waitOrKill(10s);
+}
+
 TEST_P(PlantNode, EndCommandEndsTheRunAfterItsStep) {
   // The controller's END command for step 50: the plant applies it, publishes the state of
   // step 51 and exits 0; --json gives the summary on the last line.

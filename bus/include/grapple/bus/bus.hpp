@@ -158,6 +158,12 @@ class Reader : public ReaderBase {
     if (take(out, timeout)) return out;
     return std::nullopt;
   }
+  // Which DDS writer sent the sample the last successful take() returned: an id, non-zero,
+  // the same for every sample of one writer and different for two writers seen by this reader
+  // (Cyclone: the publication instance handle; Fast DDS: a 64-bit hash of the writer's GUID).
+  // 0 before the first take. Unlike header.writer_id (plain data, anyone can write any name),
+  // this is what the middleware says. [no block] [no alloc]
+  virtual std::uint64_t lastWriter() const = 0;
 };
 
 // Which readers of a WaitSet have a sample to take: bit i is the reader attach() numbered i.
