@@ -1,5 +1,6 @@
 // grapple-controller: the phase machine (Controller) and its loop on the bus. docs/controller.md.
 #include "controller_node.hpp"
+#include "grapple/participant/discovery.hpp"
 #include "grapple/participant/acks.hpp"
 #include "grapple/participant/convert.hpp"
 
@@ -467,13 +468,8 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   // Discovery waits in 100 ms slices, so that a stop signal (the launcher tearing a failed start
   // down) is honoured at once rather than after --wait-s.
   const auto matched = [&](auto& endpoint, int count) {
-    const auto deadline = Clock::now() + wait;
-    while (Clock::now() < deadline) {
-      if (stop) throw std::runtime_error("stopped by a signal before the run started");
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      if (endpoint.waitForMatch(count, std::clamp(left, std::chrono::milliseconds(1), std::chrono::milliseconds(100))))
-        return true;
-    }
+    if (participant::waitForMatchUnlessStopped(endpoint, count, wait, &stop)) return true;
+    if (stop) throw std::runtime_error("stopped by a signal before the run started");
     return false;
   };
   if (!matched(*step_r, 1))

@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "grapple/participant/discovery.hpp"
 #include "grapple/mission_log/state_digest.hpp"
 #include "grapple/participant/acks.hpp"
 #include "grapple/scenario/scenario.hpp"
@@ -203,14 +204,7 @@ RunSummary run(const NodeOptions& o) {
   const auto wait = std::chrono::milliseconds(static_cast<long long>(o.wait_s * 1000));
   // Discovery waits in slices, so that a stop signal is honoured while waiting.
   const auto waitMatched = [&](auto& endpoint, int count) {
-    const auto deadline = Clock::now() + wait;
-    while (Clock::now() < deadline) {
-      if (o.stop != nullptr && o.stop->load()) return false;
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      if (endpoint.waitForMatch(count, std::clamp(left, std::chrono::milliseconds(1), std::chrono::milliseconds(100))))
-        return true;
-    }
-    return false;
+    return participant::waitForMatchUnlessStopped(endpoint, count, wait, o.stop);
   };
   if (!waitMatched(*cmd_r, 1)) {
     if (o.stop != nullptr && o.stop->load()) throw std::runtime_error("stopped by a signal before the run started");
