@@ -3,6 +3,7 @@
 grapple_library(grapple_bus
   SOURCES
     src/participant.cpp
+    src/network.cpp
     src/cyclone/participant.cpp
     src/cyclone/writer_reader.cpp
     src/cyclone/convert.cpp
@@ -19,3 +20,5 @@ grapple_library(grapple_bus
     grapple_idl_fastdds
     grapple_idl_cyclone
     fmt::fmt)
+# What each participant announces in discovery (bus.hpp Announcement).
+set_source_files_properties(src/network.cpp PROPERTIES COMPILE_DEFINITIONS "GRAPPLE_VERSION=\"${PROJECT_VERSION}\"")

@@ -11,6 +11,9 @@ namespace grapple::bus::detail {
 
 std::unique_ptr<Participant> openCyclone(const ParticipantOptions& options);
 std::unique_ptr<Participant> openFastDds(const ParticipantOptions& options);
+// Each backend's generated configuration text (bus.hpp ddsConfig).
+std::string cycloneConfig(const ParticipantOptions& options);
+std::string fastddsConfig(const ParticipantOptions& options);
 
 // Explicitly instantiated for every message type in cyclone/writer_reader.cpp and
 // fastdds/writer_reader.cpp. `p` must be that backend's participant.

@@ -71,6 +71,10 @@ std::unique_ptr<Participant> Participant::open(const ParticipantOptions& options
                                             : detail::openCyclone(options);
 }
 
+std::string ddsConfig(const ParticipantOptions& options) {
+  return options.vendor == Vendor::kFastDds ? detail::fastddsConfig(options) : detail::cycloneConfig(options);
+}
+
 template <class T>
 std::unique_ptr<Writer<T>> Participant::createWriter(const Topic<T>& topic) {
   return vendor() == Vendor::kFastDds ? detail::fastddsWriter(*this, topic)

@@ -37,6 +37,7 @@ Json endpointJson(const bus::EndpointInfo& e) {
           {"vendor", e.vendor},
           {"participant_guid", e.participant_guid},
           {"participant_name", e.participant_name},
+          {"participant_host", e.participant_host},
           {"reliable", e.qos.reliable},
           {"transient_local", e.qos.transient_local},
           {"history_depth", e.qos.history_depth},
@@ -111,11 +112,13 @@ void printInfo(const TopicEntry& topic, const bus::TopicInfo* seen, bool json, s
                      readers);
   if (seen) {
     for (const bus::EndpointInfo& e : seen->endpoints) {
-      out << fmt::format("\nEndpoint: {}\n  Vendor: {}\n  Participant: {}{}\n  Type: {}\n"
+      out << fmt::format("\nEndpoint: {}\n  Vendor: {}\n  Participant: {}{}{}\n  Type: {}\n"
                          "  QoS: {}\n  Partitions: {}\n",
                          e.is_writer ? "writer" : "reader", e.vendor,
                          e.participant_name.empty() ? "" : e.participant_name + " ",
-                         "(" + e.participant_guid + ")", e.type_name, qosText(e.qos),
+                         "(" + e.participant_guid + ")",
+                         e.participant_host.empty() ? "" : " on host " + e.participant_host, e.type_name,
+                         qosText(e.qos),
                          e.qos.partitions.empty() ? "(default)" : joined(e.qos.partitions));
     }
   }

@@ -60,6 +60,15 @@ std::variant<Options, int> parseCommandLine(int argc, const char* const* argv, s
                      "discover this long (default 2) and exit 2 if nothing was seen")
           ->check(kPositive);
   app.add_flag("--json", o.json, "one JSON object per line");
+  app.add_option("--iface", o.net.iface,
+                 "network interface (name or this host's IPv4 address) for DDS (default: $GRAPPLE_DDS_IFACE, else "
+                 "loopback)");
+  app.add_option("--peers", o.net.peers,
+                 "hosts whose participants to discover by unicast, comma-separated (default: $GRAPPLE_DDS_PEERS, "
+                 "else multicast on --iface)")
+      ->delimiter(',');
+  app.add_flag("--print-dds-config", o.print_dds_config,
+               "print the DDS vendor configuration generated for these flags and exit");
 
   std::string topicName;
   auto* list = app.add_subcommand("list", "topics seen on the domain: type, writers (vendor), readers");
@@ -88,7 +97,7 @@ std::variant<Options, int> parseCommandLine(int argc, const char* const* argv, s
 
   try {
     app.parse(argc, argv);
-    if (app.get_subcommands().empty()) {
+    if (app.get_subcommands().empty() && !o.print_dds_config) {
       err << "grapple-monitor: error: a subcommand is required: list, echo TOPIC, hz TOPIC or "
              "info TOPIC (see --help)\n";
       return kExitUsage;
@@ -107,6 +116,7 @@ std::variant<Options, int> parseCommandLine(int argc, const char* const* argv, s
   }
 
   if (timeoutOpt->count() > 0) o.timeout_s = timeout;
+  if (o.print_dds_config && app.get_subcommands().empty()) return o;
   try {
     if (*list) {
       o.command = Command::kList;

@@ -41,6 +41,11 @@ int runCommand(const Options& o, RunContext& ctx) {
   po.domain = o.domain;
   po.run_id = o.run_id;
   po.name = "monitor";
+  po.net = o.net;
+  if (o.print_dds_config) {
+    ctx.out << bus::ddsConfig(po) << "\n";
+    return kExitOk;
+  }
   const std::unique_ptr<bus::Participant> participant = bus::Participant::open(po);
 
   if (o.command == Command::kList || o.command == Command::kInfo) {

@@ -1,4 +1,5 @@
 #include "capture_planner_node.hpp"
+#include "grapple/participant/one_writer.hpp"
 #include "grapple/participant/acks.hpp"
 #include "grapple/participant/convert.hpp"
 
@@ -98,7 +99,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const capture::PlannerOptions popt = capture::optionsFromScenario(sc);
   capture::Planner planner(base_problem.model, popt);
 
-  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "capture-planner"});
+  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "capture-planner", .net = o.net, .starts = {}});
   auto step_r = participant->createReader(bus::kStepState);  // robot + target state of a step
   auto plan_w = participant->createWriter(bus::kCapturePlan);
 
@@ -153,6 +154,8 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   // vendor's wait primitive; the 100 ms slices are a deadline for the stop flag, not a poll).
   auto ws = participant->createWaitSet();
   ws->attach(*step_r);
+  // States from the run's one plant only (RunSummary::foreign_samples).
+  participant::OneWriter from_plant(std::string(bus::kStepState.name), "states", "the capture planner", "plant", o.strict_writers);
   std::string done;  // why no plan can follow any more ("" while one may)
   while (!stop) {
     const bus::ReadySet ready = ws->wait(std::chrono::milliseconds(100));
@@ -167,6 +170,13 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     // Cyclone planner's deleted reader matched at times, and blocked 1000 samples later.)
     const bool was_done = !done.empty();
     while (step_r->take(ss, std::chrono::nanoseconds(0))) {
+      const participant::OneWriter::Verdict v =
+          from_plant.judge(step_r->lastWriter(), step_r->matchedWriters(), ss.header.writer_id, [&] {
+            return participant::writerIdentity(*participant, step_r->lastWriterParticipant(), "plant");
+          });
+      if (!v.note.empty()) std::fprintf(stderr, "grapple-capture-planner: %s%s\n", v.error ? "error: " : "", v.note.c_str());
+      summary.foreign_samples = from_plant.refused();
+      if (!v.accept) continue;
       if (!done.empty()) continue;
       robot = ss.robot;
       target = ss.target;

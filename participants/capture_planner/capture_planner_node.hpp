@@ -21,6 +21,10 @@ struct NodeOptions {
   bus::Vendor vendor = bus::Vendor::kCycloneDds;
   int domain = 0;
   std::string run_id;
+  bus::NetworkOptions net;  // --iface / --peers
+  // Take inputs only from writers whose participant announces the expected role in this run
+  // (participant/one_writer.hpp; grapple-launch sets it). false: the first writer binds.
+  bool strict_writers = false;
   double realtime = 0.0;  // accepted; the planner is event driven either way
   double wait_s = 60.0;   // how long to wait for the first robot + target state [s wall]
 };
@@ -29,6 +33,7 @@ struct RunSummary {
   std::uint64_t plans = 0;          // plans published
   std::uint64_t states = 0;         // robot + target pairs evaluated
   std::string last_status;          // status of the last plan's optimized run
+  std::uint64_t foreign_samples = 0;  // states refused from a writer other than the run's plant
 };
 
 

@@ -13,3 +13,9 @@ grapple_library(grapple_participant_convert
   SOURCES src/convert.cpp
   PUBLIC_DEPS grapple_bus grapple_model grapple_detumble Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)
+
+# The one writer of a topic a participant takes samples from; strangers refused (one_writer.hpp).
+grapple_library(grapple_participant_one_writer
+  SOURCES src/one_writer.cpp
+  PUBLIC_DEPS grapple_bus
+  PRIVATE_DEPS fmt::fmt)

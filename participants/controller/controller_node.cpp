@@ -3,6 +3,7 @@
 #include "grapple/participant/discovery.hpp"
 #include "grapple/participant/acks.hpp"
 #include "grapple/participant/convert.hpp"
+#include "grapple/participant/one_writer.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -456,7 +457,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   Controller ctl(sc);
   const int status_every = std::max(1, static_cast<int>(std::lround(sc.control.rate_hz)));  // 1 Hz sim
 
-  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "controller"});
+  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "controller", .net = o.net, .starts = {}});
   auto step_r = participant->createReader(bus::kStepState);  // robot + target state of a step, one sample
   auto contact_r = participant->createReader(bus::kContactEvent);
   auto capture_r = participant->createReader(bus::kCaptureEvent);
@@ -556,9 +557,34 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     steps[m.header.step] = m;
   };
   const auto no_wait = std::chrono::nanoseconds(0);
-  // Takes every sample a reader holds, handing each to `handle`.
+  // Every input from its run's one participant of that role; another writer's samples are
+  // refused (RunSummary::foreign_samples), each stranger reported once.
+  const bool strict = o.strict_writers;
+  participant::OneWriter from_plant_states(std::string(bus::kStepState.name), "states", "the controller", "plant", strict),
+      from_plant_contacts(std::string(bus::kContactEvent.name), "contact events", "the controller", "plant", strict),
+      from_plant_captures(std::string(bus::kCaptureEvent.name), "capture events", "the controller", "plant", strict),
+      from_capture_planner(std::string(bus::kCapturePlan.name), "capture plans", "the controller", "capture-planner",
+                           strict),
+      from_detumbler(std::string(bus::kDetumblePlan.name), "detumble plans", "the controller", "detumbler", strict);
+  const std::map<const bus::ReaderBase*, participant::OneWriter*> guards = {
+      {step_r.get(), &from_plant_states},      {contact_r.get(), &from_plant_contacts},
+      {capture_r.get(), &from_plant_captures}, {cplan_r.get(), &from_capture_planner},
+      {dplan_r.get(), &from_detumbler}};
+  // Takes every sample a reader holds, handing each of its run's writer to `handle`.
   auto drain = [&](auto& reader, auto& sample, const auto& handle) {
-    while (reader->take(sample, no_wait)) handle(sample);
+    participant::OneWriter& guard = *guards.at(reader.get());
+    while (reader->take(sample, no_wait)) {
+      const participant::OneWriter::Verdict v =
+          guard.judge(reader->lastWriter(), reader->matchedWriters(), sample.header.writer_id, [&] {
+            return participant::writerIdentity(*participant, reader->lastWriterParticipant(), guard.role());
+          });
+      if (!v.note.empty()) std::fprintf(stderr, "grapple-controller: %s%s\n", v.error ? "error: " : "", v.note.c_str());
+      if (!v.accept) {
+        ++sum.foreign_samples;
+        continue;
+      }
+      handle(sample);
+    }
   };
   auto drainInputs = [&] {  // events and plans
     drain(contact_r, ce, handleContact);

@@ -37,6 +37,10 @@ struct NodeOptions {
   bus::Vendor vendor = bus::Vendor::kCycloneDds;
   int domain = 0;
   std::string run_id;
+  bus::NetworkOptions net;  // --iface / --peers
+  // Take inputs only from writers whose participant announces the expected role in this run
+  // (participant/one_writer.hpp; grapple-launch sets it). false: the first writer binds.
+  bool strict_writers = false;
   double realtime = 0.0;  // 0: lockstep; X > 0: real time (command from the latest state)
   double wait_s = 60.0;   // longest wall wait for an input a step needs (state, plan, event)
   // After a terminal phase, keep commanding this long [s sim], then answer with an END command
@@ -173,6 +177,8 @@ struct RunSummary {
   std::string reason;
   Metrics metrics;
   std::uint64_t ignored_replans = 0;  // lockstep: capture re-plans not used (docs/controller.md)
+  // Samples refused from a writer other than the run's one plant, capture planner or detumbler.
+  std::uint64_t foreign_samples = 0;
   // Wall time of the step loop: wait (for a step's states and the plans/events it needs),
   // compute (checks and the control law), publish (command and status).
   participant::StepProfile profile;

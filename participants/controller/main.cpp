@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   CLI::App app{"grapple-controller: approach tracking, capture, coordination control (detumbling) on the bus"};
   cn::NodeOptions o;
   std::string dds;
-  gp::addCommonFlags(app, o, dds, "real time: command from the latest state, never block (default: lockstep)",
+  bool print_dds_config = false;
+  gp::addCommonFlags(app, o, dds, print_dds_config, "real time: command from the latest state, never block (default: lockstep)",
                      "longest wait for an input a step needs (plant, state, plan, event) [s]");
   app.add_option("--end-after", o.end_after_terminal_s,
                  "after a terminal phase, command this long [s sim], then end the run with an END "
@@ -26,13 +27,16 @@ int main(int argc, char** argv) {
   app.add_option("--status-readers", o.status_readers,
                  "... and for this many readers of mission_status")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--strict-writers", o.strict_writers,
+               "take inputs only from writers announced as their role in this run (grapple-launch sets it)");
   if (const auto code = gp::parse(app, argc, argv, "grapple-controller", dds, o.vendor)) return *code;
+  if (const auto code = gp::printDdsConfigIf(print_dds_config, "grapple-controller", o, "controller")) return *code;
   std::atomic<bool>& stop = gp::installStopHandlers();
   return gp::run("grapple-controller", [&] {
     const cn::RunSummary s = cn::run(o, stop);
     std::string final_json = cn::metricsJson(s.metrics, s.phase, s.reason);
     final_json.pop_back();  // the closing brace: the loop's profile joins the metrics
-    final_json += ",\"profile\":" + s.profile.json() + "}";
+    final_json += ",\"foreign_samples\":" + std::to_string(s.foreign_samples) + ",\"profile\":" + s.profile.json() + "}";
     std::printf("grapple-controller: final %s\n", final_json.c_str());
     std::fflush(stdout);
     if (s.phase == grapple::msg::Phase::kAborted) {

@@ -1,4 +1,5 @@
 #include "detumbler_node.hpp"
+#include "grapple/participant/one_writer.hpp"
 #include "grapple/participant/acks.hpp"
 #include "grapple/participant/convert.hpp"
 
@@ -81,7 +82,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const scenario::Scenario sc = scenario::loadScenario(o.scenario);
   const detumble::PsoOptions options = detumble::optionsFromScenario(sc);
 
-  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "detumbler"});
+  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "detumbler", .net = o.net, .starts = {}});
   auto event_r = participant->createReader(bus::kCaptureEvent);
   auto plan_w = participant->createWriter(bus::kDetumblePlan);
 
@@ -98,6 +99,8 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     plan_w->write(plan);
   };
 
+  // Capture events from the run's one plant only (RunSummary::foreign_samples).
+  participant::OneWriter from_plant(std::string(bus::kCaptureEvent.name), "capture events", "the detumbler", "plant", o.strict_writers);
   while (!stop) {
     if (!event_r->take(ev, std::chrono::milliseconds(50))) {
       if (answered.empty() && o.wait_s > 0.0 && wall() > o.wait_s)
@@ -106,6 +109,13 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
             o.run_id));
       continue;
     }
+    const participant::OneWriter::Verdict v =
+        from_plant.judge(event_r->lastWriter(), event_r->matchedWriters(), ev.header.writer_id, [&] {
+          return participant::writerIdentity(*participant, event_r->lastWriterParticipant(), "plant");
+        });
+    if (!v.note.empty()) std::fprintf(stderr, "grapple-detumbler: %s%s\n", v.error ? "error: " : "", v.note.c_str());
+    summary.foreign_samples = from_plant.refused();
+    if (!v.accept) continue;
     if (const auto it = answered.find(ev.capture_id); it != answered.end()) {
       publish(it->second);  // same capture: the same plan, not a new solve
       ++summary.republished;

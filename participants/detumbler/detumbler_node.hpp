@@ -23,6 +23,10 @@ struct NodeOptions {
   bus::Vendor vendor = bus::Vendor::kCycloneDds;
   int domain = 0;
   std::string run_id;
+  bus::NetworkOptions net;  // --iface / --peers
+  // Take inputs only from writers whose participant announces the expected role in this run
+  // (participant/one_writer.hpp; grapple-launch sets it). false: the first writer binds.
+  bool strict_writers = false;
   double realtime = 0.0;  // accepted; the detumbler is event driven either way
   double wait_s = 3600.0;  // how long to wait for the first capture event [s wall]; 0: forever
   bool workspace = true;   // the IK workspace check (eq. 27) on the capture configuration
@@ -32,6 +36,7 @@ struct RunSummary {
   std::uint64_t plans = 0;        // distinct plans solved and published
   std::uint64_t republished = 0;  // cached plans re-sent for repeated capture events
   std::string last_status;
+  std::uint64_t foreign_samples = 0;  // capture events refused from a writer other than the run's plant
 };
 
 // The problem at the latch (pure; tested without a bus): attitude of event.target.pose_I ->

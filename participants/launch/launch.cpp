@@ -18,6 +18,7 @@
 #include "grapple/participant/cli.hpp"
 #include "grapple/scenario/scenario.hpp"
 #include "grapple/mission_log/log_file.hpp"
+#include "grapple/mission_log/state_digest.hpp"
 #include "grapple/mission_log/summary_keys.hpp"
 #include "observer.hpp"
 #include "process.hpp"
@@ -142,8 +143,20 @@ int run(const LaunchOptions& o) {
   for (const std::string& w : o.without)
     if (std::find(kParticipants.begin(), kParticipants.end(), w) == kParticipants.end())
       throw std::invalid_argument(fmt::format("--without: unknown participant '{}'", w));
+  for (const std::string& w : o.only)
+    if (std::find(kParticipants.begin(), kParticipants.end(), w) == kParticipants.end())
+      throw std::invalid_argument(fmt::format(
+          "--only: unknown participant '{}' (plant, capture-planner, detumbler, controller, logger)", w));
+  if (!o.only.empty() && !o.without.empty())
+    throw std::invalid_argument("--only and --without do not combine (--only: the others run on other hosts; "
+                                "--without: they do not run at all)");
+  // In the mission (not --without), whether here or on another host ...
   const auto started = [&](const std::string& n) {
     return std::find(o.without.begin(), o.without.end(), n) == o.without.end();
+  };
+  // ... and started by this launcher.
+  const auto here = [&](const std::string& n) {
+    return started(n) && (o.only.empty() || std::find(o.only.begin(), o.only.end(), n) != o.only.end());
   };
   if (!started("plant")) throw std::invalid_argument("--without plant: a mission needs the plant");
   const std::string run_id =
@@ -163,29 +176,100 @@ int run(const LaunchOptions& o) {
   std::map<std::string, std::string> vendor;
   for (const std::string& n : kParticipants) vendor[n] = o.dds_of.count(n) ? o.dds_of.at(n) : o.dds;
 
+  // A scenario without a detumble phase ends at the latch: no detumbler to start.
+  const auto inRun = [&](const std::string& n) { return started(n) && (n != "detumbler" || sc.has_detumble); };
+  const auto runs = [&](const std::string& n) { return inRun(n) && here(n); };
+  std::vector<std::string> here_names, elsewhere_names;
+  for (const std::string& n : kParticipants) {
+    if (runs(n)) here_names.push_back(n);
+    else if (inRun(n)) elsewhere_names.push_back(n);
+  }
+  if (here_names.empty()) throw std::invalid_argument("--only: no participant of this scenario left to start here");
+
   std::atomic<bool>& stop = participant::installStopHandlers();
   // The observer listens before anything is published (plans and events are transient-local
-  // anyway; states are volatile).
+  // anyway; states are volatile). It announces what this launcher starts (bus Announcement).
   Observer observer(sc, {.vendor = bus::parseVendor(o.dds), .domain = o.domain, .run_id = run_id,
-                         .name = "launch"});
+                         .name = "launch", .net = o.net, .starts = here_names});
   // A run id given twice on one domain would mix two runs silently (each plant taking both
   // controllers' commands): refuse before anything starts. A generated id is unique (pid, time).
   if (!o.run_id.empty()) {
-    if (const std::string other = observer.liveRun(std::chrono::milliseconds(300)); !other.empty()) {
+    if (const std::string other = observer.liveRun(std::chrono::milliseconds(300), here_names); !other.empty()) {
       throw std::runtime_error(fmt::format("run id '{}' is already live on domain {}: {}; give another --run-id "
                                            "(or --domain)", run_id, o.domain, other));
     }
   }
+  if (!elsewhere_names.empty() && o.run_id.empty()) {
+    fmt::print(stderr, "[launch] run id {}: start the other hosts' launchers with --run-id {} --domain {}\n", run_id,
+               run_id, o.domain);
+  }
+  // Part of a mission per host: nothing starts before every other participant is on the bus,
+  // announced by itself or by the launcher that starts it (which waits for ours the same way).
+  std::map<std::string, bus::Announcement> elsewhere;  // by participant name, as announced
+  const auto lookElsewhere = [&] {
+    std::map<std::string, bus::Announcement> seen;
+    for (const bus::Announcement& a : observer.runAnnouncements()) {
+      if (std::find(elsewhere_names.begin(), elsewhere_names.end(), a.name) != elsewhere_names.end()) seen[a.name] = a;
+      if (a.name == "launch")
+        for (const std::string& n : a.starts)
+          if (std::find(elsewhere_names.begin(), elsewhere_names.end(), n) != elsewhere_names.end() && !seen.count(n)) {
+            bus::Announcement by = a;
+            by.name = n;
+            by.pid = 0;  // its launcher's, not its own (yet)
+            seen[n] = by;
+          }
+    }
+    return seen;
+  };
+  if (!elsewhere_names.empty()) {
+    const auto wait_start = Clock::now();
+    auto last_note = Clock::now() - std::chrono::hours(1);
+    while (true) {
+      elsewhere = lookElsewhere();
+      std::string missing;
+      for (const std::string& n : elsewhere_names)
+        if (!elsewhere.count(n)) missing += (missing.empty() ? "" : ", ") + n;
+      if (missing.empty()) break;
+      if (stop.load()) return 130;
+      const double waited = std::chrono::duration<double>(Clock::now() - wait_start).count();
+      if (waited > o.wait_others_s) {
+        throw std::runtime_error(fmt::format(
+            "run {} on domain {}: {} did not appear on the bus within {:.0f} s (--wait-others): is a launcher "
+            "with --only {} --run-id {} --domain {} running, on the same network (--iface, --peers)?",
+            run_id, o.domain, missing, o.wait_others_s, missing, run_id, o.domain));
+      }
+      if (Clock::now() - last_note > std::chrono::seconds(5)) {
+        last_note = Clock::now();
+        fmt::print(stderr, "[launch] waiting for {} (run {}, domain {}) on the bus\n", missing, run_id, o.domain);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    for (const auto& [n, a] : elsewhere) {
+      fmt::print(stderr, "[launch] {} runs on host {} ({}, grapple {})\n", n, a.host, a.vendor, a.version);
+      if (a.version != bus::grappleVersion())
+        fmt::print(stderr, "[launch] warning: {} on host {} is grapple {}, this host's is {}: the wire types may "
+                           "differ\n", n, a.host, a.version, bus::grappleVersion());
+    }
+  }
   std::vector<std::unique_ptr<Process>> procs;
-  // A scenario without a detumble phase ends at the latch: no detumbler to start.
-  const auto runs = [&](const std::string& n) { return started(n) && (n != "detumbler" || sc.has_detumble); };
   for (const std::string& n : kParticipants) {
     if (!runs(n)) continue;
     std::vector<std::string> argv = {(bin / programName(n)).string(), "--scenario", o.scenario,
                                      "--dds", vendor[n], "--domain", std::to_string(o.domain),
                                      "--run-id", run_id};
+    // Inputs only from the run's announced participants of each role (one_writer.hpp); the
+    // logger records every writer of its run.
+    if (n != "logger") argv.push_back("--strict-writers");
+    if (!o.net.iface.empty()) argv.insert(argv.end(), {"--iface", o.net.iface});
+    if (!o.net.peers.empty()) argv.insert(argv.end(), {"--peers", fmt::format("{}", fmt::join(o.net.peers, ","))});
     if (o.realtime > 0) argv.insert(argv.end(), {"--realtime", fmt::format("{}", o.realtime)});
-    if (n == "logger") argv.insert(argv.end(), {"--log", log_path});
+    if (n == "logger") {
+      argv.insert(argv.end(), {"--log", log_path});
+      // Volatile topics: the logger must see their writers before step 0 (a writer's own match
+      // is one-sided; across hosts the controller's first hundreds of commands were lost). The
+      // plant waits for the logger's contact_trace reader, which the logger makes after these.
+      argv.insert(argv.end(), {"--wait-writers", started("controller") ? "step_state=1,actuator_command=1" : "step_state=1"});
+    }
     if (n == "controller") {
       const int logger = started("logger") ? 1 : 0;
       argv.insert(argv.end(), {"--command-readers", std::to_string(1 + logger), "--status-readers",
@@ -209,7 +293,9 @@ int run(const LaunchOptions& o) {
     const bool off_path = std::find(kOffStepPath.begin(), kOffStepPath.end(), n) != kOffStepPath.end();
     procs.push_back(std::make_unique<Process>(n, argv, off_path ? o.off_path_nice : 0));
   }
-  Process* plant = procs.back().get();
+  Process* plant = nullptr;  // when the plant runs here
+  for (auto& p : procs)
+    if (p->name() == "plant") plant = p.get();
   fmt::print(stderr, "[launch] {} run {} on domain {}: {}\n", sc.name, run_id, o.domain,
              [&] {
                std::string s;
@@ -226,6 +312,9 @@ int run(const LaunchOptions& o) {
   const double stall_s = o.stall_s > 0 ? o.stall_s : std::max(10.0, o.realtime > 0 ? 5.0 / o.realtime : 0.0);
   std::optional<std::uint64_t> seen_step;  // the mission's progress (the controller's status)
   auto last_advance = Clock::now();
+  // The plant on another host: seen on the bus, then gone (its run is over, or it died).
+  bool remote_plant_seen = false, remote_plant_left = false;
+  auto last_look = Clock::now();
   while (true) {
     for (auto& p : procs) p->pump(stderr);
     observer.poll();
@@ -239,7 +328,33 @@ int run(const LaunchOptions& o) {
       last_progress = Clock::now();
       fmt::print(stderr, "[launch] t = {:.3f} s, step {}, {}\n", ob.sim_time_s, ob.last_step, phaseName(ob.phase));
     }
-    if (!plant->running()) break;
+    if (plant != nullptr && !plant->running()) break;
+    if (plant == nullptr && Clock::now() - last_look > std::chrono::milliseconds(200)) {
+      last_look = Clock::now();
+      bool present = false;
+      for (const bus::Announcement& a : observer.runAnnouncements())
+        if (a.name == "plant") {
+          present = true;
+          if (!remote_plant_seen)
+            fmt::print(stderr, "[launch] plant is up on host {} ({}, pid {})\n", a.host, a.vendor, a.pid);
+        }
+      if (present) remote_plant_seen = true;
+      // The mission is over for this host when the controller here has ended it (terminal phase,
+      // END sent, exited 0) or the plant has left the bus (a participant that leaves cleanly is
+      // gone at once; one that died, after its lease: 10 s on Cyclone, 20 s on Fast DDS).
+      Process* ctl = nullptr;
+      for (auto& p : procs)
+        if (p->name() == "controller") ctl = p.get();
+      if (ctl != nullptr && observer.observations().terminal && !ctl->running() && ctl->exitCode() == 0) {
+        remote_plant_left = true;  // as good as gone: its controller ended the run
+        break;
+      }
+      if (remote_plant_seen && !present) {
+        fmt::print(stderr, "[launch] the plant (host {}) has left the bus\n", elsewhere["plant"].host);
+        remote_plant_left = true;
+        break;
+      }
+    }
     bool dead = false;
     for (auto& p : procs) {
       if (p.get() != plant && !p->running() && p->exitCode() != 0) {
@@ -273,7 +388,7 @@ int run(const LaunchOptions& o) {
                             stopped.empty() ? "" : "; stopped: " + stopped);
       break;
     }
-    if (ob.terminal && !terminal_seen) terminal_seen = Clock::now();
+    if (ob.terminal && !terminal_seen && plant != nullptr) terminal_seen = Clock::now();
     if (terminal_seen && Clock::now() - *terminal_seen > std::chrono::seconds(15)) {
       // The controller reached a terminal phase but the plant runs on (no END command).
       fmt::print(stderr, "[launch] {} reached 15 s ago and the plant still runs: stopping it\n",
@@ -309,7 +424,7 @@ int run(const LaunchOptions& o) {
         p->signal(SIGKILL);
       }
   };
-  if (plant->running()) plant->signal(SIGINT);
+  if (plant != nullptr && plant->running()) plant->signal(SIGINT);
   stopAll(false);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger takes the tail
   stopAll(true);
@@ -324,7 +439,7 @@ int run(const LaunchOptions& o) {
   }
   // The measurements from the plant's states as logged (observer.hpp): only a log whose logger
   // ended cleanly holds them all.
-  if (started("logger")) {
+  if (here("logger")) {
     if (!observer.measureFromLog(log_path))
       fmt::print(stderr, "[launch] no measurements from the log: {}\n", observer.observations().log_error);
     if (!observer.filledFromLog().empty())
@@ -333,13 +448,13 @@ int run(const LaunchOptions& o) {
   }
   const Observations& ob = observer.observations();
 
-  const nlohmann::json plant_summary = lastJsonLine(plant->out());
+  const nlohmann::json plant_summary = plant != nullptr ? lastJsonLine(plant->out()) : nlohmann::json(nullptr);
   nlohmann::json logger_summary = nullptr, controller_summary = nullptr;
   for (auto& p : procs) {
     if (p->name() == "logger") logger_summary = lastJsonLine(p->out());
     if (p->name() == "controller") controller_summary = lastPrefixedJson(p->out(), "grapple-controller: final ");
   }
-  if (failure.empty() && plant->exitCode() != 0 &&
+  if (failure.empty() && plant != nullptr && plant->exitCode() != 0 &&
       !(stopped_plant_after_terminal && plant->exitCode() == 130))
     failure = fmt::format("plant {}{}", plant->exitDescription(), errorTail(*plant));
 
@@ -353,18 +468,59 @@ int run(const LaunchOptions& o) {
   } else if (ob.terminal) {
     outcome = phaseName(ob.phase);
     reason = ob.phase_reason;
+  } else if (plant == nullptr && !remote_plant_left) {
+    outcome = "ABORTED";
+    reason = "this launcher's participants ended before the plant on the other host";
   } else {
     outcome = "TIMEOUT";
     reason = "the plant reached the end of the run without a terminal phase from the controller";
   }
+  // Who ran where, for a mission over several hosts.
+  nlohmann::ordered_json hosts;
+  for (const auto& [n, a] : elsewhere) hosts[n] = {{"host", a.host}, {"dds", a.vendor}};
+
+  nlohmann::ordered_json codes;
+  for (auto& p : procs) codes[p->name()] = p->exitCode();
+  nlohmann::ordered_json signals;  // the signal that ended a participant, by name (null: it exited)
+  for (auto& p : procs)
+    signals[p->name()] = p->exitSignal() > 0 ? nlohmann::json(fmt::format("SIG{}", sigabbrev_np(p->exitSignal())))
+                                             : nlohmann::json(nullptr);
+  const auto exitCode = [&] {
+    if (interrupted) return 130;
+    return outcome == "STABILIZED" || (outcome == "CAPTURED" && !sc.has_detumble) ? 0 : 1;
+  };
 
   nlohmann::ordered_json j;
   j["scenario"] = o.scenario;
   j["outcome"] = outcome;
   j["reason"] = reason;
   nlohmann::ordered_json dds;
-  for (auto& p : procs) dds[p->name()] = vendor[p->name()];
+  for (const std::string& n : kParticipants) {
+    if (runs(n)) dds[n] = vendor[n];
+    else if (elsewhere.count(n)) dds[n] = elsewhere[n].vendor;
+  }
   j["dds"] = dds;
+  if (plant == nullptr && !o.summary_here) {
+    // A part of a mission: the mission's summary is the plant's launcher's (docs/distributed.md).
+    j["run_id"] = run_id;
+    j["domain"] = o.domain;
+    j["here"] = here_names;
+    j["elsewhere"] = hosts;
+    j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
+    j["summary"] = fmt::format("printed by the launcher of the plant on host {} (or give --summary-here)",
+                               elsewhere.count("plant") ? elsewhere["plant"].host : "?");
+    j["exit_codes"] = codes;
+    j["exit_signals"] = signals;
+    if (o.json) {
+      std::printf("%s\n", j.dump().c_str());
+    } else {
+      for (auto it = j.begin(); it != j.end(); ++it)
+        std::printf("%-24s %s\n", it.key().c_str(),
+                    it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
+    }
+    std::fflush(stdout);
+    return exitCode();
+  }
   j["run_id"] = run_id;
   j["domain"] = o.domain;
   j["off_path_nice"] = o.off_path_nice;
@@ -376,6 +532,20 @@ int run(const LaunchOptions& o) {
   j["foreign_commands"] = plant_summary.is_object() && plant_summary.contains("foreign_commands")
                               ? plant_summary["foreign_commands"]
                               : nlohmann::json(nullptr);
+  // Samples each participant refused from a writer other than its run's one participant of that
+  // role (null: not run here, or no summary from it).
+  nlohmann::ordered_json foreign;
+  for (auto& p : procs) {
+    if (p->name() == "logger") continue;  // the recorder logs every writer of its run, by writer id
+    nlohmann::json n = nullptr;
+    if (p->name() == "plant" && plant_summary.is_object()) n = plant_summary.value("foreign_commands", nlohmann::json(nullptr));
+    if (p->name() != "plant") {
+      const nlohmann::json f = lastPrefixedJson(p->out(), programName(p->name()) + ": final ");
+      if (f.is_object() && f.contains("foreign_samples")) n = f["foreign_samples"];
+    }
+    foreign[p->name()] = n;
+  }
+  j["foreign_samples"] = foreign;
   mission_log::addMeasuredKeys(ob, sc, j);
   j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
   j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")
@@ -386,20 +556,25 @@ int run(const LaunchOptions& o) {
                                            logger_summary.value("samples_missed_at_start", 0LL))
                           : nlohmann::json(nullptr);
   j["state_digest"] = plant_summary.is_object() ? plant_summary.value("state_digest", "") : "";
+  // Without the plant here (--summary-here), the digest recomputed from the states in the log.
+  j["state_digest_source"] = plant_summary.is_object() ? nlohmann::json("plant") : nlohmann::json(nullptr);
+  if (plant == nullptr && here("logger")) {
+    try {
+      j["state_digest"] = mission_log::stateDigestOfLog(mission_log::LogFile(log_path));
+      j["state_digest_source"] = "log";
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "[launch] no state digest from the log: {}\n", e.what());
+    }
+  }
+  if (!elsewhere.empty()) j["elsewhere"] = hosts;
   j["controller"] = controller_summary;  // the controller's own figures (its summary line)
   j["profile"] = stepProfile(plant_summary, controller_summary);
-  nlohmann::ordered_json codes;
-  for (auto& p : procs) codes[p->name()] = p->exitCode();
-  nlohmann::ordered_json signals;  // the signal that ended a participant, by name (null: it exited)
-  for (auto& p : procs)
-    signals[p->name()] = p->exitSignal() > 0 ? nlohmann::json(fmt::format("SIG{}", sigabbrev_np(p->exitSignal())))
-                                             : nlohmann::json(nullptr);
   j["exit_codes"] = codes;
   j["exit_signals"] = signals;
 
   // The summary goes into the log too (table `summary`), so a log alone tells the run
   // (grapple-analyze report); the logger has closed it by now.
-  if (started("logger") && std::filesystem::exists(log_path)) {
+  if (here("logger") && std::filesystem::exists(log_path)) {
     try {
       mission_log::LogFile::writeSummary(log_path, j.dump());
     } catch (const std::exception& e) {
@@ -414,8 +589,7 @@ int run(const LaunchOptions& o) {
                   it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
   }
   std::fflush(stdout);
-  if (interrupted) return 130;
-  return outcome == "STABILIZED" || (outcome == "CAPTURED" && !sc.has_detumble) ? 0 : 1;
+  return exitCode();
 }
 
 }  // namespace grapple::launch

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "grapple/bus/bus.hpp"
+
 namespace grapple::launch {
 
 // Participant names, in start order (the plant last: it steps once the others listen).
@@ -27,6 +29,17 @@ struct LaunchOptions {
   std::string bin_dir;     // empty: the directory of the grapple-launch executable
   double timeout_s = 0.0;  // wall-clock limit; 0: 120 s + 30 x sim.end_time_s (lockstep) or the paced time
   std::vector<std::string> without;  // participants not started (debugging)
+  // Part of a mission per host (docs/distributed.md): start only these here; the others are
+  // started by launchers on other hosts with the same --run-id and domain. Before starting
+  // anything this launcher waits (up to wait_others_s) until every other participant is
+  // announced on the bus, by itself or by the launcher that starts it. Empty: all here.
+  std::vector<std::string> only;
+  double wait_others_s = 300.0;
+  // The mission summary is printed by the launcher that runs the plant; a launcher without the
+  // plant prints a short summary of its part, or with summary_here the mission's (from the bus
+  // and, when its logger runs here, the log: the state digest recomputed from the logged states).
+  bool summary_here = false;
+  bus::NetworkOptions net;  // --iface / --peers, passed to every participant started here
   // Nice increment of the participants off the lockstep step path (logger, capture planner,
   // detumbler): on a machine with fewer cores than runnable threads, their wake-ups then queue
   // behind the plant's and the controller's instead of beside them (docs/performance.md).

@@ -1,10 +1,14 @@
 // grapple-launch SCENARIO [--dds V] [--dds-of NAME=V,...] [--domain N] [--run-id ID] [--log FILE]
-//   [--realtime X] [--json]: every participant as its own process (mission.md "Command line").
+//   [--realtime X] [--json] [--only NAME,... [--summary-here]] [--iface I] [--peers H,...]: every
+//   participant as its own process (mission.md "Command line"; several hosts: docs/distributed.md).
 // Bad flags -> one line on stderr, exit 2; set-up errors -> one line, exit 1; the mission's
 // outcome -> exit 0 only on STABILIZED (130 when interrupted).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <map>
 
 #include "grapple/bus/bus.hpp"
 #include "grapple/participant/cli.hpp"
@@ -35,10 +39,39 @@ int main(int argc, char** argv) {
                  "wait for (default 10; 0: none)")
       ->check(CLI::Range(0, 19));
   app.add_option("--without", without, "participants not to start, comma-separated (debugging)");
+  app.add_option("--only", o.only,
+                 "start only these participants here, comma-separated; launchers on other hosts start the others "
+                 "(same --run-id and --domain; docs/distributed.md)")
+      ->delimiter(',');
+  app.add_option("--wait-others", o.wait_others_s,
+                 "with --only: how long to wait for the other participants to appear on the bus [s] (default 300)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--summary-here", o.summary_here,
+               "with --only and the plant elsewhere: print the mission summary here too (from the bus and the log "
+               "of a logger started here)");
+  bool print_dds_config = false;
+  grapple::participant::addNetworkFlags(app, o.net, print_dds_config);
   grapple::bus::Vendor vendor{};
   if (const auto code = grapple::participant::parse(app, argc, argv, "grapple-launch", dds, vendor)) return *code;
   return grapple::participant::run("grapple-launch", [&] {
     o.dds = std::string(grapple::bus::vendorName(vendor));
+    if (print_dds_config) {
+      // The configuration of each vendor this launcher's participants use (and its own).
+      std::map<std::string, std::string> vendors{{o.dds, "launch"}};
+      const auto of = dds_of.empty() ? std::map<std::string, std::string>{} : gl::parseDdsOf(dds_of);
+      for (const std::string& n : gl::kParticipants) {
+        if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), n) == o.only.end()) continue;
+        std::string& who = vendors[of.count(n) ? of.at(n) : o.dds];
+        who += (who.empty() ? "" : ", ") + n;
+      }
+      for (const auto& [v, who] : vendors) {
+        std::printf("<!-- %s: %s -->\n", v.c_str(), who.c_str());
+        std::printf("%s\n", grapple::bus::ddsConfig({.vendor = grapple::bus::parseVendor(v), .domain = o.domain,
+                                                     .run_id = o.run_id, .name = "launch", .net = o.net, .starts = {}})
+                                .c_str());
+      }
+      return 0;
+    }
     if (!dds_of.empty()) o.dds_of = gl::parseDdsOf(dds_of);
     std::size_t pos = 0;
     while (!without.empty() && pos <= without.size()) {

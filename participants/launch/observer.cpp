@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -31,26 +32,63 @@ bool Observer::measureFromLog(const std::string& path) {
   }
 }
 
-std::string Observer::liveRun(std::chrono::milliseconds settle) {
+std::vector<bus::Announcement> Observer::runAnnouncements() {
+  std::vector<bus::Announcement> out;
+  for (const bus::ParticipantInfo& p : participant_->discoverParticipants(std::chrono::milliseconds(0)))
+    if (p.announcement && p.announcement->run_id == participant_->options().run_id) out.push_back(*p.announcement);
+  return out;
+}
+
+namespace {
+bool contains(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+std::string describe(const bus::Announcement& a) {
+  return fmt::format("{} ({}, host {}, pid {})", a.name, a.vendor, a.host, a.pid);
+}
+}  // namespace
+
+std::string Observer::liveRun(std::chrono::milliseconds settle, const std::vector<std::string>& here) {
   const auto deadline = std::chrono::steady_clock::now() + settle;
-  bool seen = false;
-  while (!seen && std::chrono::steady_clock::now() < deadline) {  // discovery, in 10 ms slices
-    seen = status_r_->waitForMatch(1, std::chrono::milliseconds(10)) || contact_r_->matchedWriters() > 0;
-  }
-  if (!seen) return "";
-  const std::string run = participant_->options().run_id;
+  const bool steps_here = contains(here, "plant") || contains(here, "controller");
+  bool writer_seen = false;
   std::set<std::string> who;
-  for (const bus::TopicInfo& t : participant_->discoverTopics(std::chrono::milliseconds(100))) {
-    for (const bus::EndpointInfo& e : t.endpoints) {
-      if (!e.is_writer || std::find(e.qos.partitions.begin(), e.qos.partitions.end(), run) == e.qos.partitions.end())
-        continue;
-      who.insert(fmt::format("{} ({}, participant {})", e.participant_name.empty() ? "?" : e.participant_name, e.vendor,
-                             e.participant_guid));
+  bool settled = false;  // once a clash is seen, 100 ms more so the message names all of them
+  while (who.empty() ? !writer_seen && std::chrono::steady_clock::now() < deadline : !settled) {  // 10 ms slices
+    if (!who.empty()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      settled = true;
+    }
+    for (const bus::Announcement& a : runAnnouncements()) {
+      if (contains(here, a.name)) who.insert(describe(a));
+      if (a.name == "launch") {
+        std::string overlap;
+        for (const std::string& s : a.starts)
+          if (contains(here, s)) overlap += (overlap.empty() ? "" : "+") + s;
+        if (!overlap.empty()) who.insert(fmt::format("the launcher of {} (host {}, pid {})", overlap, a.host, a.pid));
+      }
+    }
+    if (who.empty() && steps_here)
+      writer_seen = status_r_->waitForMatch(1, std::chrono::milliseconds(10)) || contact_r_->matchedWriters() > 0;
+    else if (who.empty())
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (who.empty() && writer_seen) {
+    const std::string run = participant_->options().run_id;
+    for (const bus::TopicInfo& t : participant_->discoverTopics(std::chrono::milliseconds(100))) {
+      for (const bus::EndpointInfo& e : t.endpoints) {
+        // Announced participants were judged above by their names (a launcher on another host
+        // runs the controller of this very run); here only the ones that do not announce.
+        if (!e.is_writer || !contains(e.qos.partitions, run) || !e.participant_host.empty()) continue;
+        if (e.topic != bus::kMissionStatus.name && e.topic != bus::kContactEvent.name) continue;
+        who.insert(fmt::format("{} ({}, participant {})", e.participant_name.empty() ? "?" : e.participant_name,
+                               e.vendor, e.participant_guid));
+      }
     }
   }
   std::string list;
   for (const std::string& w : who) list += (list.empty() ? "" : ", ") + w;
-  return list.empty() ? std::string("a controller or plant (discovery named no writer)") : list;
+  return list;
 }
 
 bool Observer::poll() {

@@ -7,6 +7,7 @@
 // summary is then by construction what the log holds.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,11 +36,15 @@ class Observer {
   bool measureFromLog(const std::string& path);
   const std::vector<std::string>& filledFromLog() const { return filled_from_log_; }
   const Observations& observations() const { return mission_.observations(); }
-  // Before this launcher starts anything: another run already live in this run's partition
-  // (a writer of mission_status or contact_event, i.e. a controller or a plant, matched within
-  // `settle`). Returns "" when none, else what discovery says of its writers (participant name,
-  // vendor, GUID prefix). [blocks up to settle]
-  std::string liveRun(std::chrono::milliseconds settle);
+  // Before this launcher starts anything: participants of this run already live that clash
+  // with the ones it starts (`here`): a participant of one of those names, or another
+  // launcher announcing one of them; without announcements (not grapple's own), a writer of
+  // mission_status or contact_event (a controller or a plant) when `here` holds those. Waits up
+  // to `settle` for discovery. Returns "" when none, else who (name, vendor, host, pid).
+  std::string liveRun(std::chrono::milliseconds settle, const std::vector<std::string>& here);
+  // The announcements of this run's grapple participants (launchers included) discovery sees
+  // now. [no block] [allocates]
+  std::vector<bus::Announcement> runAnnouncements();
 
  private:
   mission_log::MissionObserver mission_;

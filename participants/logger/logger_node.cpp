@@ -287,18 +287,58 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   po.domain = o.domain;
   po.run_id = o.run_id;
   po.name = "logger";
+  po.net = o.net;
   const std::unique_ptr<bus::Participant> participant = bus::Participant::open(po);
   std::vector<std::unique_ptr<TopicSink>> sinks;
-  for (const monitor::TopicEntry* e : entries) {
+  const monitor::TopicEntry* gate = nullptr;  // contact_trace: created last, see wait_writers
+  const auto addSink = [&](const monitor::TopicEntry* e) {
     if (e->name == bus::kStepState.name) {
       sinks.push_back(std::make_unique<StepStateSink>(*participant, true, true, true));
-      continue;
+      return;
     }
     monitor::visitTopic(*e, [&](const auto& topic) {
       using T = typename std::decay_t<decltype(topic)>::Message;
       sinks.push_back(std::make_unique<TypedSink<T>>(*participant, topic));
     });
+  };
+  for (const monitor::TopicEntry* e : entries) {
+    if (e->name == bus::kContactTrace.name && !o.wait_writers.empty()) {
+      gate = e;
+      continue;
+    }
+    addSink(e);
   }
+  // The writers the run will have, matched as this logger sees them (NodeOptions::wait_writers),
+  // before the contact_trace reader exists: the plant waits for that reader before step 0
+  // (--trace-readers), so no step runs before this logger has the writers. Samples arriving
+  // meanwhile are logged.
+  if (!o.wait_writers.empty()) {
+    std::vector<std::pair<bus::ReaderBase*, int>> wanted;
+    for (const auto& [name, count] : o.wait_writers) {
+      const std::string full(monitor::resolveTopic(name).name);
+      const bool is_step_state = full == bus::kStepState.name;  // its sink's parts are the three contract topics
+      const auto it = std::find_if(sinks.begin(), sinks.end(), [&](const auto& sk) {
+        if (is_step_state) return dynamic_cast<const StepStateSink*>(sk.get()) != nullptr;
+        return std::any_of(sk->parts.begin(), sk->parts.end(), [&](const TopicPart& part) { return part.topic == full; });
+      });
+      if (it == sinks.end()) throw std::invalid_argument("--wait-writers: topic " + full + " is not logged (--topics)");
+      wanted.emplace_back(&(*it)->reader(), count);
+    }
+    const double until = monotonicS() + o.wait_s;
+    const auto matched = [&] {
+      return std::all_of(wanted.begin(), wanted.end(), [](const auto& w) { return w.first->matchedWriters() >= w.second; });
+    };
+    while (!matched() && monotonicS() < until && !stop.load()) {
+      for (const auto& sk : sinks) sk->drain(store, kPerPass);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    for (const auto& [r, count] : wanted)
+      if (r->matchedWriters() < count)
+        std::fprintf(stderr, "grapple-logger: warning: %d of %d writer(s) matched within --wait-s %g s (%s): logging "
+                             "anyway; what they sent before is counted as missed at start\n",
+                     r->matchedWriters(), count, o.wait_s, r->describe().c_str());
+  }
+  if (gate != nullptr) addSink(gate);
   std::size_t logged_topics = 0;
   for (const auto& sk : sinks) logged_topics += sk->parts.size();
   std::fprintf(stderr, "grapple-logger: logging %zu topics (%s, domain %d, run id '%s') to %s\n",

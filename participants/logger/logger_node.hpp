@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,8 +21,15 @@ struct NodeOptions {
   bus::Vendor vendor = bus::Vendor::kCycloneDds;
   int domain = 0;
   std::string run_id;
+  bus::NetworkOptions net;  // --iface / --peers
   double realtime = 0.0;         // accepted with the common flags; recorded nowhere, unused
-  double wait_s = 0.0;           // accepted with the common flags; unused
+  double wait_s = 30.0;          // with wait_writers: how long to wait for them [s wall]
+  // Before the logger reads contact_trace (which the plant waits for before step 0, with
+  // --trace-readers): this many writers matched on these topics (names as resolveTopic accepts),
+  // as the logger sees them. A writer's own wait for its readers is one-sided: across hosts the
+  // writer can see the logger's reader well before the logger sees the writer, and a volatile
+  // topic's first samples then never reach the log (seen: 200-600 actuator commands). Empty: none.
+  std::map<std::string, int> wait_writers;
   std::string log;               // "" = defaultLogPath(run_id)
   std::vector<std::string> topics;  // names as resolveTopic accepts; empty = all (monitor::topicTable())
   bool until_terminal = false;   // stop drain_s after a terminal MissionStatus

@@ -4,6 +4,7 @@
 // line on stderr, exit 1. SIGINT/SIGTERM flush and close the file and still print the line.
 #include <cstdio>
 
+#include "grapple/monitor/topic_table.hpp"
 #include "grapple/participant/cli.hpp"
 #include "logger_node.hpp"
 
@@ -13,8 +14,9 @@ int main(int argc, char** argv) {
   CLI::App app{"grapple-logger: log every topic of a run (partition = run id) to SQLite"};
   ln::NodeOptions o;
   std::string dds;
-  gp::addCommonFlags(app, o, dds, "accepted for a uniform command line; the logger does not pace",
-                     "accepted for a uniform command line; unused (see --timeout)");
+  bool print_dds_config = false;
+  gp::addCommonFlags(app, o, dds, print_dds_config, "accepted for a uniform command line; the logger does not pace",
+                     "with --wait-writers: how long to wait for those writers [s] (default 30)");
   app.get_option("--scenario")->required(false)->description("Scenario YAML file (optional; recorded in the run table)");
   app.add_option("--log", o.log, "SQLite file to create (default: grapple-<run-id>.sqlite here)");
   app.add_flag("--overwrite", o.store.overwrite, "replace an existing --log file");
@@ -30,7 +32,27 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   double batch_ms = o.store.batch_s * 1e3;
   app.add_option("--batch-ms", batch_ms, "... or every T ms, whichever first")->check(CLI::PositiveNumber);
+  std::vector<std::string> wait_writers;
+  app.add_option("--wait-writers", wait_writers,
+                 "TOPIC=N,...: before reading step_state (the plant waits for that reader), wait until N writers "
+                 "of each TOPIC match as the logger sees them (e.g. actuator_command=1)")
+      ->delimiter(',')
+      ->check([](const std::string& v) -> std::string {
+        const std::size_t eq = v.find('=');
+        if (eq == std::string::npos || eq == 0) return "'" + v + "' is not TOPIC=N";
+        try {
+          grapple::monitor::resolveTopic(v.substr(0, eq));
+          std::size_t used = 0;
+          const int n = std::stoi(v.substr(eq + 1), &used);
+          if (used != v.size() - eq - 1 || n < 1) return "'" + v + "': N must be a positive integer";
+        } catch (const std::exception& e) {
+          return "'" + v + "': " + e.what();
+        }
+        return "";
+      });
   if (const auto code = gp::parse(app, argc, argv, "grapple-logger", dds, o.vendor)) return *code;
+  for (const std::string& w : wait_writers) o.wait_writers[w.substr(0, w.find('='))] = std::stoi(w.substr(w.find('=') + 1));
+  if (const auto code = gp::printDdsConfigIf(print_dds_config, "grapple-logger", o, "logger")) return *code;
   o.store.batch_s = batch_ms / 1e3;
   const std::atomic<bool>& stop = gp::installStopHandlers();
   return gp::run("grapple-logger", [&] {

@@ -16,8 +16,9 @@ int main(int argc, char** argv) {
   CLI::App app{"grapple-plant: the Bullet plant (robot, target, contact, latch) on the bus"};
   pn::NodeOptions o;
   std::string dds;
+  bool print_dds_config = false;
   bool json = false;
-  gp::addCommonFlags(app, o, dds, "pace at X times wall clock (default: lockstep)",
+  gp::addCommonFlags(app, o, dds, print_dds_config, "pace at X times wall clock (default: lockstep)",
                      "lockstep: how long to wait for a command (and a command writer) [s]");
   app.add_option("--end-time", o.end_time_s, "end of the run [s sim] (default: the scenario's sim.end_time_s)")
       ->check(CLI::NonNegativeNumber);
@@ -34,7 +35,10 @@ int main(int argc, char** argv) {
                  "wait (up to --wait-s) for this many readers of contact_trace before step 0 (default 0)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--json", json, "print the run summary as one JSON object on the last line of stdout");
+  app.add_flag("--strict-writers", o.strict_writers,
+               "take inputs only from writers announced as their role in this run (grapple-launch sets it)");
   if (const auto code = gp::parse(app, argc, argv, "grapple-plant", dds, o.vendor)) return *code;
+  if (const auto code = gp::printDdsConfigIf(print_dds_config, "grapple-plant", o, "plant")) return *code;
   o.stop = &gp::installStopHandlers();
   return gp::run("grapple-plant", [&] {
     const pn::RunSummary s = pn::run(o);

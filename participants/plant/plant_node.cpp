@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <set>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -17,6 +16,7 @@
 #include "grapple/participant/discovery.hpp"
 #include "grapple/mission_log/state_digest.hpp"
 #include "grapple/participant/acks.hpp"
+#include "grapple/participant/one_writer.hpp"
 #include "grapple/scenario/scenario.hpp"
 
 namespace grapple::plant_node {
@@ -191,7 +191,7 @@ RunSummary run(const NodeOptions& o) {
   if (!(std::isfinite(o.wait_s) && o.wait_s > 0)) throw std::invalid_argument(fmt::format("--wait-s must be > 0, got {}", o.wait_s));
   if (!(std::isfinite(end_time) && end_time >= 0)) throw std::invalid_argument(fmt::format("--end-time must be >= 0, got {}", end_time));
 
-  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "plant"});
+  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "plant", .net = o.net, .starts = {}});
   auto step_w = participant->createWriter(bus::kStepState);
   auto clock_w = participant->createWriter(bus::kClock);
   auto robot_w = participant->createWriter(bus::kRobotState);
@@ -249,10 +249,10 @@ RunSummary run(const NodeOptions& o) {
   std::uint64_t seq_step = 0, seq_clock = 0, seq_robot = 0, seq_target = 0, seq_contact = 0, seq_trace = 0, seq_status = 0;
   // One sample per step for the mission's participants (grapple/step_state); its parts are the
   // samples of the three contract topics, written there too for whoever reads them.
-  msg::StepState step;
-  msg::Clock& clk = step.step_clock;
-  msg::RobotState& rs = step.robot;
-  msg::TargetState& ts = step.target;
+  msg::StepState step_sample;
+  msg::Clock& clk = step_sample.step_clock;
+  msg::RobotState& rs = step_sample.robot;
+  msg::TargetState& ts = step_sample.target;
   clk.dt_s = period;
   clk.mode = realtime ? msg::ClockMode::kRealtime : msg::ClockMode::kLockstep;
   clk.realtime_factor = realtime ? o.realtime : 0.0;
@@ -296,7 +296,7 @@ RunSummary run(const NodeOptions& o) {
   // reads them: volatile samples nobody has matched are not kept, so skipping them changes
   // nothing on the wire and saves their serialization.
   auto writeState = [&] {
-    step_w->write(step);
+    step_w->write(step_sample);
     if (clock_w->matchedReaders() > 0) clock_w->write(clk);
     if (robot_w->matchedReaders() > 0) robot_w->write(rs);
     if (target_w->matchedReaders() > 0) target_w->write(ts);
@@ -309,7 +309,7 @@ RunSummary run(const NodeOptions& o) {
     header(rs.header, k, t, seq_robot);
     fillTargetState(plant, ts);
     header(ts.header, k, t, seq_target);
-    header(step.header, k, t, seq_step);
+    header(step_sample.header, k, t, seq_step);
     digest.add(rs);
     digest.add(ts);
     writeState();
@@ -363,24 +363,19 @@ RunSummary run(const NodeOptions& o) {
     }
   };
   // Commands from the run's one controller only (RunSummary::foreign_commands).
-  std::uint64_t controller_writer = 0;
-  std::set<std::uint64_t> strangers;
+  participant::OneWriter controller_writer(std::string(bus::kActuatorCommand.name), "actuator commands", "the plant",
+                                           "controller", o.strict_writers);
   auto fromTheController = [&](const msg::ActuatorCommand& c) {
-    const std::uint64_t w = cmd_r->lastWriter();
-    if (w == controller_writer) return true;
-    if (controller_writer == 0 || cmd_r->matchedWriters() <= 1) {
-      if (controller_writer != 0)
-        log->warn("actuator commands now from another writer ('{}'): the previous one has left", c.header.writer_id);
-      controller_writer = w;
-      return true;
+    const participant::OneWriter::Verdict v =
+        controller_writer.judge(cmd_r->lastWriter(), cmd_r->matchedWriters(), c.header.writer_id, [&] {
+          return participant::writerIdentity(*participant, cmd_r->lastWriterParticipant(), "controller");
+        });
+    if (!v.note.empty()) {
+      if (v.error) log->error("{}", v.note);
+      else log->warn("{}", v.note);
     }
-    ++sum.foreign_commands;
-    if (strangers.insert(w).second) {
-      log->error("refused actuator commands from a second writer of grapple/actuator_command (it calls itself '{}'; "
-                 "{} writers matched): the plant takes commands from its run's one controller only",
-                 c.header.writer_id, cmd_r->matchedWriters());
-    }
-    return false;
+    sum.foreign_commands = controller_writer.refused();
+    return v.accept;
   };
   auto applyCommand = [&](const msg::ActuatorCommand& c, std::uint64_t k) -> bool {
     plant::Actuation a;

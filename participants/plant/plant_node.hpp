@@ -19,6 +19,10 @@ struct NodeOptions {
   bus::Vendor vendor = bus::Vendor::kCycloneDds;
   int domain = 0;
   std::string run_id;
+  bus::NetworkOptions net;  // --iface / --peers
+  // Take inputs only from writers whose participant announces the expected role in this run
+  // (participant/one_writer.hpp; grapple-launch sets it). false: the first writer binds.
+  bool strict_writers = false;
   double realtime = 0.0;   // 0: lockstep; X > 0: paced at X times wall clock
   double end_time_s = 0.0; // 0: scenario sim end
   double wait_s = 10.0;    // lockstep: longest wait for a command (and for a command writer)

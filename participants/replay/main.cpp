@@ -25,7 +25,10 @@ int main(int argc, char** argv) {
   app.add_option("--wait-readers", o.wait_readers, "wait for this many readers on every topic before the first sample")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--wait-s", o.wait_s, "... within this long [s]")->check(CLI::NonNegativeNumber);
+  bool print_dds_config = false;
+  gp::addNetworkFlags(app, o.net, print_dds_config);
   if (const auto code = gp::parse(app, argc, argv, "grapple-replay", dds, o.vendor)) return *code;
+  if (const auto code = gp::printDdsConfigIf(print_dds_config, "grapple-replay", o, "replay")) return *code;
   const std::atomic<bool>& stop = gp::installStopHandlers();
   return gp::run("grapple-replay", [&] {
     const rn::RunSummary s = rn::run(o, stop);

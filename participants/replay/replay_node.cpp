@@ -124,6 +124,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   po.domain = o.domain;
   po.run_id = o.run_id.empty() ? log.run().run_id : o.run_id;
   po.name = "replay";
+  po.net = o.net;
   const std::unique_ptr<bus::Participant> participant = bus::Participant::open(po);
   std::map<std::string, std::unique_ptr<TopicWriter>, std::less<>> writers;
   for (const monitor::TopicEntry* e : entries) {

@@ -19,6 +19,7 @@ struct NodeOptions {
   bus::Vendor vendor = bus::Vendor::kCycloneDds;
   int domain = 0;
   std::string run_id;              // "": the log's own run id
+  bus::NetworkOptions net;         // --iface / --peers
   double rate = 1.0;               // x the logged timing; 0: as fast as possible
   std::vector<std::string> topics; // subset (names as grapple-monitor takes them); empty: all
   int wait_readers = 0;            // before the first sample: this many readers on every topic

@@ -190,9 +190,16 @@ TEST_P(Conformance, LastWriterTellsTwoWritersOfOneNameApart) {
   auto p = open(pair.reader, run_);
   auto r = p->createReader(kActuatorCommand);
   EXPECT_EQ(r->lastWriter(), 0u);
-  Child a(probePath(), probeArgs("write", pair.writer, topic, run_, {"--count", "5", "--writer-id", "controller"}));
+  Child a(probePath(), probeArgs("write", pair.writer, topic, run_, {"--count", "5", "--writer-id", "controller", "--go"}));
   Child b(probePath(), probeArgs("write", pair.writer, topic, run_,
-                                 {"--count", "5", "--first", "100", "--writer-id", "controller"}));
+                                 {"--count", "5", "--first", "100", "--writer-id", "controller", "--go"}));
+  // Volatile samples are safe only once both sides matched (the writer's match alone is not:
+  // a reader that has not matched it yet starts after them, seen under load).
+  r->requireMatch(2, 15s);
+  ASSERT_TRUE(expectLine(a, "MATCHED", 15s));
+  ASSERT_TRUE(expectLine(b, "MATCHED", 15s));
+  a.writeLine("GO");
+  b.writeLine("GO");
   std::map<std::uint64_t, std::vector<std::uint64_t>> by_writer;  // lastWriter -> header.seq
   msg::ActuatorCommand c;
   for (int i = 0; i < 10; ++i) {

@@ -70,6 +70,7 @@ int write(bus::Participant& p, const bus::Topic<T>& topic, const Flags& f) {
     T s = bus::testing::makeSample<T>(f.first + static_cast<std::uint64_t>(k), sizeOf(f, topic, k));
     if (!f.writer_id.empty()) s.header.writer_id = f.writer_id;
     w->write(s);
+    if (f.slow_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(f.slow_us));  // a slow writer
   }
   if (!w->waitForAcknowledgments(20s)) throw bus::BusError(w->describe() + ": no acknowledgments");
   std::printf("WROTE %ld\n", f.count);
@@ -164,7 +165,7 @@ int main(int argc, char** argv) {
   app.add_option("--first", f.first);
   app.add_option("--wait-readers", f.wait_readers);
   app.add_option("--writer-id", f.writer_id);
-  app.add_option("--slow-us", f.slow_us);
+  app.add_option("--slow-us", f.slow_us, "read: pause after each sample; write: between samples");
   app.add_option("--timeout-ms", f.timeout_ms);
   app.add_option("--max-state-size", f.max_state_size, "cap sizes on state/command topics");
   app.add_flag("--go", f.go, "write: print MATCHED, then wait for a GO line on stdin");

@@ -45,8 +45,10 @@ class WaitableReader {
   virtual bool hasSample() = 0;
 };
 
-// The domain XML of bus.hpp's "Transport defaults" for one domain id.
-std::string domainConfigXml(int domain);
+// The domain XML of bus.hpp's "Transport defaults" for one domain id and network.
+std::string domainConfigXml(int domain, const Network& net);
+// True when CYCLONEDDS_URI names the user's own configuration.
+bool userConfig();
 
 class CycloneParticipant final : public Participant {
  public:
@@ -58,11 +60,14 @@ class CycloneParticipant final : public Participant {
   Vendor vendor() const override { return Vendor::kCycloneDds; }
   const ParticipantOptions& options() const override { return options_; }
   std::vector<TopicInfo> discoverTopics(std::chrono::milliseconds settle) override;
+  std::vector<ParticipantInfo> discoverParticipants(std::chrono::milliseconds settle) override;
   std::unique_ptr<WaitSet> createWaitSet() override;
 
   dds_entity_t handle() const { return participant_; }
 
  private:
+  std::vector<ParticipantInfo> readParticipants();
+
   ParticipantOptions options_;
   dds_entity_t participant_ = 0;
   // Built-in readers, created at open so discovery accumulates from the start.

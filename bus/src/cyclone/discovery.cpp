@@ -53,16 +53,38 @@ void readAlive(dds_entity_t reader, F&& f) {
 
 }  // namespace
 
-std::vector<TopicInfo> CycloneParticipant::discoverTopics(std::chrono::milliseconds settle) {
-  std::this_thread::sleep_for(settle);
-  std::map<std::string, std::string> names;  // participant guid prefix -> name
+std::vector<ParticipantInfo> CycloneParticipant::readParticipants() {
+  std::vector<ParticipantInfo> out;
   readAlive<dds_builtintopic_participant_t>(participants_, [&](const dds_builtintopic_participant_t& p) {
+    if (std::memcmp(p.key.v, guid_.v, 12) == 0) return;  // ourselves
+    ParticipantInfo info;
+    info.guid = detail::hexBytes(p.key.v, 12);
+    info.vendor = detail::vendorFromGuidPrefix(p.key.v[0], p.key.v[1]);
     char* name = nullptr;
     if (p.qos != nullptr && dds_qget_entity_name(p.qos, &name) && name != nullptr) {
-      names[detail::hexBytes(p.key.v, 12)] = name;
+      info.name = name;
       dds_free(name);
     }
+    void* data = nullptr;
+    size_t size = 0;
+    if (p.qos != nullptr && dds_qget_userdata(p.qos, &data, &size) && data != nullptr) {
+      info.announcement = decodeAnnouncement(std::string_view(static_cast<const char*>(data), size));
+      dds_free(data);
+    }
+    out.push_back(std::move(info));
   });
+  return out;
+}
+
+std::vector<ParticipantInfo> CycloneParticipant::discoverParticipants(std::chrono::milliseconds settle) {
+  std::this_thread::sleep_for(settle);
+  return readParticipants();
+}
+
+std::vector<TopicInfo> CycloneParticipant::discoverTopics(std::chrono::milliseconds settle) {
+  std::this_thread::sleep_for(settle);
+  std::map<std::string, ParticipantInfo> owners;  // participant guid prefix -> what it announced
+  for (ParticipantInfo& p : readParticipants()) owners[p.guid] = std::move(p);
   std::vector<EndpointInfo> endpoints;
   const auto collect = [&](bool is_writer) {
     return [&, is_writer](const dds_builtintopic_endpoint_t& e) {
@@ -73,8 +95,11 @@ std::vector<TopicInfo> CycloneParticipant::discoverTopics(std::chrono::milliseco
       info.is_writer = is_writer;
       info.vendor = detail::vendorFromGuidPrefix(e.participant_key.v[0], e.participant_key.v[1]);
       info.participant_guid = detail::hexBytes(e.participant_key.v, 12);
-      const auto it = names.find(info.participant_guid);
-      if (it != names.end()) info.participant_name = it->second;
+      const auto it = owners.find(info.participant_guid);
+      if (it != owners.end()) {
+        info.participant_name = it->second.name;
+        if (it->second.announcement) info.participant_host = it->second.announcement->host;
+      }
       info.qos = summarize(e.qos);
       // Cyclone fills policies a peer did not send with defaults; only Cyclone sends HISTORY.
       if (info.vendor != "cyclonedds") info.qos.history_depth = 0;

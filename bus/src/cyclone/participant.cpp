@@ -54,19 +54,25 @@ QosPtr groupQos(const std::string& run_id) {
   return q;
 }
 
-std::string domainConfigXml(int domain) {
+std::string domainConfigXml(int domain, const Network& net) {
   // SPDP unicast port of participant index i (RTPS 9.6.1.1): PB + DG*domain + d1 + PG*i.
   std::string peers;
-  for (int i = 0; i <= kMaxParticipantIndex; ++i) {
-    peers += fmt::format("<Peer address=\"127.0.0.1:{}\"/>", 7400 + 250 * domain + 10 + 2 * i);
+  for (const std::string& host : net.peer_addresses) {
+    for (int i = 0; i <= kMaxParticipantIndex; ++i) {
+      peers += fmt::format("<Peer address=\"{}:{}\"/>", host, 7400 + 250 * domain + 10 + 2 * i);
+    }
   }
+  const std::string iface = net.loopback ? fmt::format("name=\"{}\"", net.interface_name)
+                                         : fmt::format("address=\"{}\"", net.address);
   return fmt::format(
       "<CycloneDDS><Domain id=\"any\">"
-      "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
-      "<AllowMulticast>false</AllowMulticast></General>"
+      "<General><Interfaces><NetworkInterface {}/></Interfaces>"
+      // Multicast for discovery only (data goes unicast) when no peers are given on a real
+      // interface; else none at all (Cyclone does not multicast on lo).
+      "<AllowMulticast>{}</AllowMulticast></General>"
       "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
-      "<Peers>{}</Peers></Discovery>"
+      "{}</Discovery>"
       "<Compatibility><ExplicitlyPublishQosSetToDefault>true</ExplicitlyPublishQosSetToDefault>"
       "</Compatibility>"
       // Room for a burst of fragments of a multi-MB sample (capped by net.core.rmem_max).
@@ -76,20 +82,27 @@ std::string domainConfigXml(int domain) {
       "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
       "<WriterLingerDuration>100 ms</WriterLingerDuration></Internal>"
       "</Domain></CycloneDDS>",
-      kMaxParticipantIndex, peers);
+      iface, net.multicast ? "spdp" : "false", kMaxParticipantIndex,
+      peers.empty() ? std::string() : "<Peers>" + peers + "</Peers>");
+}
+
+bool userConfig() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  return uri != nullptr && *uri != '\0';
 }
 
 namespace {
 
-// A Cyclone domain is configured once per process and id; later participants share it.
-void ensureDomain(int domain) {
-  const char* uri = std::getenv("CYCLONEDDS_URI");
-  if (uri != nullptr && *uri != '\0') return;  // the user's config wins (bus.hpp)
+// A Cyclone domain is configured once per process and id; later participants share it (and
+// its network: the first participant's options decide).
+void ensureDomain(int domain, const ParticipantOptions& options) {
+  if (userConfig()) return;  // the user's config wins (bus.hpp)
+  const Network net = resolveNetwork(options);
   static std::mutex mutex;
   static std::map<int, dds_entity_t> domains;
   std::lock_guard<std::mutex> lock(mutex);
   if (domains.count(domain) != 0) return;
-  const std::string xml = domainConfigXml(domain);
+  const std::string xml = domainConfigXml(domain, net);
   const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain), xml.c_str());
   if (d == DDS_RETCODE_PRECONDITION_NOT_MET) return;  // already created in this process
   check(d, fmt::format("creating domain {}", domain));
@@ -99,9 +112,11 @@ void ensureDomain(int domain) {
 }  // namespace
 
 CycloneParticipant::CycloneParticipant(const ParticipantOptions& options) : options_(options) {
-  ensureDomain(options.domain);
+  ensureDomain(options.domain, options);
   QosPtr qos(dds_create_qos());
   if (!options.name.empty()) dds_qset_entity_name(qos.get(), options.name.c_str());
+  const std::string announcement = encodeAnnouncement(selfAnnouncement(options));
+  dds_qset_userdata(qos.get(), announcement.data(), announcement.size());
   participant_ = check(dds_create_participant(static_cast<dds_domainid_t>(options.domain),
                                               qos.get(), nullptr),
                        fmt::format("creating participant on domain {}", options.domain));
@@ -127,6 +142,14 @@ CycloneParticipant::~CycloneParticipant() { dds_delete(participant_); }
 }  // namespace cyclone
 
 namespace detail {
+std::string cycloneConfig(const ParticipantOptions& options) {
+  if (cyclone::userConfig()) {
+    return fmt::format("<!-- CYCLONEDDS_URI is set ({}): that configuration applies, not grapple's -->",
+                       std::getenv("CYCLONEDDS_URI"));
+  }
+  return cyclone::domainConfigXml(options.domain, resolveNetwork(options));
+}
+
 std::unique_ptr<Participant> openCyclone(const ParticipantOptions& options) {
   return std::make_unique<cyclone::CycloneParticipant>(options);
 }

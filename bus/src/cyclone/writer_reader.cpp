@@ -157,6 +157,15 @@ class CycloneReader final : public Reader<T>, public WaitableReader {
   std::string describe() const override { return description_; }
   std::uint64_t lastWriter() const override { return last_writer_; }
 
+  std::string lastWriterParticipant() const override {
+    if (last_writer_ == 0) return "";
+    dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(e_.endpoint, last_writer_);
+    if (e == nullptr) return "";
+    std::string prefix = detail::hexBytes(e->participant_key.v, 12);
+    dds_builtintopic_free_endpoint(e);
+    return prefix;
+  }
+
   dds_entity_t readerHandle() const override { return e_.endpoint; }
 
   bool hasSample() override {

@@ -52,9 +52,14 @@ void DiscoveryListener::on_participant_discovery(dds::DomainParticipant*,
   const std::string prefix = prefixHex(info.info.m_guid);
   if (info.status == ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
       info.status == ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
-    names_[prefix] = info.info.m_participantName.to_string();
+    ParticipantInfo& p = participants_[prefix];
+    p.guid = prefix;
+    p.vendor = detail::vendorFromGuidPrefix(info.info.m_guid.guidPrefix.value[0], info.info.m_guid.guidPrefix.value[1]);
+    p.name = info.info.m_participantName.to_string();
+    const auto& data = info.info.m_userData.data_vec();
+    p.announcement = decodeAnnouncement(std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));
   } else {
-    names_.erase(prefix);
+    participants_.erase(prefix);
     // A participant gone takes its endpoints with it, whether or not they were announced.
     for (auto it = endpoints_.begin(); it != endpoints_.end();) {
       it = it->second.participant_guid == prefix ? endpoints_.erase(it) : std::next(it);
@@ -90,10 +95,26 @@ std::vector<EndpointInfo> DiscoveryListener::endpoints(const std::string& self) 
   for (const auto& [key, e] : endpoints_) {
     if (e.participant_guid == self) continue;
     out.push_back(e);
-    const auto it = names_.find(e.participant_guid);
-    if (it != names_.end()) out.back().participant_name = it->second;
+    const auto it = participants_.find(e.participant_guid);
+    if (it != participants_.end()) {
+      out.back().participant_name = it->second.name;
+      if (it->second.announcement) out.back().participant_host = it->second.announcement->host;
+    }
   }
   return out;
+}
+
+std::vector<ParticipantInfo> DiscoveryListener::participants(const std::string& self) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<ParticipantInfo> out;
+  for (const auto& [prefix, p] : participants_)
+    if (prefix != self) out.push_back(p);
+  return out;
+}
+
+std::vector<ParticipantInfo> FastDdsParticipant::discoverParticipants(std::chrono::milliseconds settle) {
+  std::this_thread::sleep_for(settle);
+  return listener_.participants(prefix_);
 }
 
 std::vector<TopicInfo> FastDdsParticipant::discoverTopics(std::chrono::milliseconds settle) {

@@ -62,11 +62,13 @@ class DiscoveryListener final : public dds::DomainParticipantListener {
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
   // Alive remote endpoints, participant names filled in, own prefix `self` excluded.
   std::vector<EndpointInfo> endpoints(const std::string& self) const;
+  // Alive remote participants, own prefix `self` excluded.
+  std::vector<ParticipantInfo> participants(const std::string& self) const;
 
  private:
   mutable std::mutex mutex_;
   std::map<std::string, EndpointInfo> endpoints_;  // by endpoint GUID
-  std::map<std::string, std::string> names_;       // participant prefix -> name
+  std::map<std::string, ParticipantInfo> participants_;  // by participant prefix
 };
 
 class FastDdsParticipant final : public Participant {
@@ -79,6 +81,7 @@ class FastDdsParticipant final : public Participant {
   Vendor vendor() const override { return Vendor::kFastDds; }
   const ParticipantOptions& options() const override { return options_; }
   std::vector<TopicInfo> discoverTopics(std::chrono::milliseconds settle) override;
+  std::vector<ParticipantInfo> discoverParticipants(std::chrono::milliseconds settle) override;
   std::unique_ptr<WaitSet> createWaitSet() override;
 
   dds::DomainParticipant* handle() const { return participant_; }

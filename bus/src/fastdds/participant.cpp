@@ -1,11 +1,12 @@
 // Fast DDS participant: loopback UDPv4 transport with initial peers (or the user's XML
 // profile), topics, and the explicit QoS of every profile.
 #include <cstdlib>
+#include <functional>
+#include <mutex>
+#include <set>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 #include <fmt/format.h>
 
 #include "../backend.hpp"
@@ -15,8 +16,6 @@ namespace grapple::bus {
 namespace fastdds {
 
 using eprosima::fastrtps::Duration_t;
-using eprosima::fastrtps::rtps::IPLocator;
-using eprosima::fastrtps::rtps::Locator_t;
 
 void fail(const ReturnCode_t& rc, std::string_view what) {
   throw BusError(fmt::format("fastdds: {}: return code {}", what, rc()));
@@ -96,30 +95,85 @@ dds::TopicQos topicQos(const detail::QosSpec& spec) {
   return q;
 }
 
+namespace {
+
+bool userProfiles() {
+  const char* profiles = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  return profiles != nullptr && *profiles != '\0';
+}
+
+std::string profileName(int domain, const Network& net) {
+  // One profile per distinct configuration in this process (profiles cannot be reloaded).
+  std::size_t h = std::hash<std::string>{}(net.address + "/" + (net.multicast ? "m" : "u"));
+  for (const std::string& p : net.peer_addresses) h = h * 31 + std::hash<std::string>{}(p);
+  return fmt::format("grapple_d{}_{:016x}", domain, h);
+}
+
+// The participant profile of bus.hpp's "Transport defaults" for one domain and network: the
+// participant loads exactly this text (load_XML_profiles_string), so what --print-dds-config
+// shows is what runs. The flow controller of plans and events is added in code.
+std::string profileXml(int domain, const Network& net, const std::string& name) {
+  std::string peers;
+  // Initial peers: the SPDP unicast port of every participant index on each peer host, so a
+  // Fast DDS participant finds Cyclone ones started before it (Cyclone does not multicast on lo).
+  for (const std::string& host : net.peer_addresses) {
+    for (int i = 0; i <= kMaxParticipantIndex; ++i) {
+      peers += fmt::format("          <locator><udpv4><address>{}</address><port>{}</port></udpv4></locator>\n",
+                           host, 7400 + 250 * domain + 10 + 2 * i);
+    }
+  }
+  return fmt::format(
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">\n"
+      "<profiles>\n"
+      "  <transport_descriptors>\n"
+      "    <!-- UDPv4 only: Fast DDS's SHM transport never reaches another vendor. Buffers: room for a\n"
+      "         burst of fragments of a multi-MB sample (capped by net.core.rmem_max). -->\n"
+      "    <transport_descriptor>\n"
+      "      <transport_id>{0}_udp</transport_id>\n"
+      "      <type>UDPv4</type>\n"
+      "      <sendBufferSize>4194304</sendBufferSize>\n"
+      "      <receiveBufferSize>4194304</receiveBufferSize>\n"
+      "      <interfaceWhiteList><address>{1}</address></interfaceWhiteList>\n"
+      "    </transport_descriptor>\n"
+      "  </transport_descriptors>\n"
+      "  <participant profile_name=\"{0}\" is_default_profile=\"true\">\n"
+      "    <rtps>\n"
+      "      <userTransports><transport_id>{0}_udp</transport_id></userTransports>\n"
+      "      <useBuiltinTransports>false</useBuiltinTransports>\n"
+      "{2}"
+      "    </rtps>\n"
+      "  </participant>\n"
+      "</profiles>\n"
+      "</dds>\n",
+      name, net.address,
+      net.multicast ? "      <!-- no initial peers: discovery by multicast (239.255.0.1) -->\n"
+                    : "      <builtin>\n        <initialPeersList>\n" + peers + "        </initialPeersList>\n      </builtin>\n");
+}
+
+}  // namespace
+
 FastDdsParticipant::FastDdsParticipant(const ParticipantOptions& options) : options_(options) {
   dds::DomainParticipantFactory* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
-  const char* profiles = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
-  if (profiles != nullptr && *profiles != '\0') {
-    factory->get_default_participant_qos(qos);  // the user's XML default profile wins (bus.hpp)
+  if (userProfiles()) {
+    // The user's XML default profile wins (bus.hpp). The factory reads that file only in
+    // load_profiles() (create_participant calls it, after our QoS was taken): before it, the
+    // default participant QoS is the built-in one (SHM + multicast), which never finds Cyclone.
+    check(factory->load_profiles(), "loading FASTRTPS_DEFAULT_PROFILES_FILE");
+    factory->get_default_participant_qos(qos);
   } else {
-    qos = dds::PARTICIPANT_QOS_DEFAULT;
-    // UDPv4 only: Fast DDS's SHM transport never reaches another vendor (platform-notes.md).
-    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    udp->interfaceWhiteList.emplace_back("127.0.0.1");
-    // Room for a burst of fragments of a multi-MB sample (capped by net.core.rmem_max).
-    udp->receiveBufferSize = 4u << 20;
-    udp->sendBufferSize = 4u << 20;
-    qos.transport().use_builtin_transports = false;
-    qos.transport().user_transports.push_back(udp);
-    // Initial peers: the SPDP unicast port of every participant index on 127.0.0.1, so a Fast
-    // DDS participant finds Cyclone ones started before it (Cyclone does not multicast on lo).
-    for (int i = 0; i <= kMaxParticipantIndex; ++i) {
-      Locator_t peer;
-      IPLocator::setIPv4(peer, 127, 0, 0, 1);
-      peer.port = static_cast<uint32_t>(7400 + 250 * options.domain + 10 + 2 * i);
-      qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+    const Network net = resolveNetwork(options);
+    const std::string name = profileName(options.domain, net);
+    static std::mutex mutex;
+    static std::set<std::string> loaded;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (loaded.count(name) == 0) {
+      const std::string xml = profileXml(options.domain, net, name);
+      check(factory->load_XML_profiles_string(xml.c_str(), xml.size()), "loading the generated XML profile " + name);
+      loaded.insert(name);
     }
+    check(factory->get_participant_qos_from_profile(name, qos), "participant profile " + name);
   }
   // Paces large samples (see writerQos): at most 64 KiB per millisecond per writer.
   auto paced = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
@@ -128,6 +182,8 @@ FastDdsParticipant::FastDdsParticipant(const ParticipantOptions& options) : opti
   paced->period_ms = 1;
   qos.flow_controllers().push_back(paced);
   if (!options.name.empty()) qos.name(options.name);
+  const std::string announcement = encodeAnnouncement(selfAnnouncement(options));
+  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(announcement.begin(), announcement.end()));
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain), qos,
                                              &listener_, dds::StatusMask::none());
   if (participant_ == nullptr) {
@@ -160,6 +216,16 @@ dds::Topic* FastDdsParticipant::topic(const std::string& name, dds::TypeSupport 
 }  // namespace fastdds
 
 namespace detail {
+std::string fastddsConfig(const ParticipantOptions& options) {
+  if (fastdds::userProfiles()) {
+    return fmt::format("<!-- FASTRTPS_DEFAULT_PROFILES_FILE is set ({}): its default participant profile applies, "
+                       "not grapple's -->",
+                       std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"));
+  }
+  const Network net = resolveNetwork(options);
+  return fastdds::profileXml(options.domain, net, fastdds::profileName(options.domain, net));
+}
+
 std::unique_ptr<Participant> openFastDds(const ParticipantOptions& options) {
   return std::make_unique<fastdds::FastDdsParticipant>(options);
 }

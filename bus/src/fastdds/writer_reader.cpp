@@ -1,4 +1,6 @@
 // Fast DDS typed writer and reader over the fastddsgen bindings.
+#include <array>
+#include <cstring>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
@@ -146,6 +148,7 @@ class FastDdsReader final : public Reader<T>, public WaitableReader {
         for (std::size_t i = 0; i < 16; ++i)
           h = (h ^ static_cast<std::uint8_t>(info.publication_handle.value[i])) * 1099511628211ull;
         last_writer_ = h != 0 ? h : 1;
+        std::memcpy(last_writer_prefix_.data(), info.publication_handle.value, last_writer_prefix_.size());
         return true;
       }
       if (rc != ReturnCode_t::RETCODE_NO_DATA) check(rc, description_, "take");
@@ -168,6 +171,11 @@ class FastDdsReader final : public Reader<T>, public WaitableReader {
 
   std::uint64_t lastWriter() const override { return last_writer_; }
 
+  // Fast DDS's instance handle of a writer is its GUID: the first 12 bytes are the prefix.
+  std::string lastWriterParticipant() const override {
+    return last_writer_ == 0 ? std::string() : detail::hexBytes(last_writer_prefix_.data(), 12);
+  }
+
   std::string describe() const override { return description_; }
 
   dds::DataReader* dataReader() const override { return reader_; }
@@ -186,6 +194,7 @@ class FastDdsReader final : public Reader<T>, public WaitableReader {
 
  private:
   std::uint64_t last_writer_ = 0;
+  std::array<std::uint8_t, 12> last_writer_prefix_{};
   dds::DomainParticipant* participant_;
   std::string description_;
   dds::Subscriber* subscriber_ = nullptr;

@@ -10,6 +10,26 @@ std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
 }  // namespace
 
+void addNetworkFlags(CLI::App& app, bus::NetworkOptions& net, bool& print) {
+  app.add_option("--iface", net.iface,
+                 "network interface (name or this host's IPv4 address) for DDS (default: $GRAPPLE_DDS_IFACE, else "
+                 "loopback)");
+  app.add_option("--peers", net.peers,
+                 "hosts whose participants to discover by unicast, comma-separated (default: $GRAPPLE_DDS_PEERS, "
+                 "else multicast on --iface)")
+      ->delimiter(',');
+  app.add_flag("--print-dds-config", print,
+               "print the DDS vendor configuration generated for these flags (to adapt and pass back as "
+               "CYCLONEDDS_URI / FASTRTPS_DEFAULT_PROFILES_FILE) and exit");
+}
+
+int printDdsConfig(const char* program, const bus::ParticipantOptions& options) {
+  return run(program, [&] {
+    std::printf("%s\n", bus::ddsConfig(options).c_str());
+    return 0;
+  });
+}
+
 std::optional<int> parse(CLI::App& app, int argc, char** argv, const char* program,
                          const std::string& dds, bus::Vendor& vendor) {
   try {

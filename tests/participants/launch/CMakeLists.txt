@@ -20,6 +20,14 @@ if(TARGET grapple-launch)
       LABELS bus)
     add_dependencies(grapple_launch_force_limit_test grapple-launch grapple-plant grapple-capture-planner
                      grapple-controller grapple-logger)
+    # Two network namespaces as two hosts (root only; skipped otherwise): docs/distributed.md.
+    grapple_test(grapple_launch_distributed_test
+      SOURCES launch_distributed_test.cpp
+      DEPS nlohmann_json::nlohmann_json grapple_test_support
+      TIMEOUT 300
+      LABELS bus)
+    add_dependencies(grapple_launch_distributed_test grapple-launch grapple-plant grapple-capture-planner
+                     grapple-detumbler grapple-controller grapple-logger)
     grapple_test(grapple_launch_realtime_test
       SOURCES launch_realtime_test.cpp
       DEPS nlohmann_json::nlohmann_json grapple_test_support

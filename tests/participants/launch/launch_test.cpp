@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -53,11 +54,52 @@ TEST(LaunchFlags, BadInputNamesIt) {
                         Case{kScenario + " --without plant", "plant"},
                         Case{kScenario + " --realtime -1", "--realtime"},
                         Case{kScenario + " --run-id '*'", "partition wildcard"},
-                        Case{kScenario + " --run-id 'my run'", "' ' is not allowed"}}) {
+                        Case{kScenario + " --run-id 'my run'", "' ' is not allowed"},
+                        Case{kScenario + " --only rover", "rover"},
+                        Case{kScenario + " --only plant --without logger", "--only and --without"},
+                        Case{kScenario + " --iface nosuch0", "interface 'nosuch0'"},
+                        Case{kScenario + " --iface 203.0.113.77", "interface '203.0.113.77'"},
+                        Case{kScenario + " --peers 203.0.113.7", "need a network interface, not loopback"},
+                        Case{kScenario + " --iface lo --peers no-such-host.invalid", "no-such-host.invalid"}}) {
     const auto r = grapple::test_support::runCommand(kBin + "/grapple-launch " + c.args);
     EXPECT_NE(r.exit_code, 0) << c.args;
     EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << ": " << r.err;
   }
+}
+
+// --print-dds-config prints the vendor configuration the participants would generate, and that
+// text, handed back as the user's own file, flies the mission (what a user adapting it starts from).
+TEST(LaunchFlags, PrintedDdsConfigIsWhatRunsAndWorksAsTheUsersOwnFile) {
+  const std::string dir = "/tmp/grapple_launch_test_" + std::to_string(getpid()) + "_config";
+  std::filesystem::create_directories(dir);
+  const std::string domain = domainFor("config");
+  const auto cy = grapple::test_support::runCommand(kBin + "/grapple-plant --scenario " + kScenario +
+                                                   " --print-dds-config --domain " + domain);
+  ASSERT_EQ(cy.exit_code, 0) << cy.err;
+  EXPECT_NE(cy.out.find("<NetworkInterface name=\"lo\"/>"), std::string::npos) << cy.out;
+  const std::string spdp0 = std::to_string(7400 + 250 * std::stoi(domain) + 10);
+  EXPECT_NE(cy.out.find("127.0.0.1:" + spdp0), std::string::npos) << "SPDP port of index 0:\n" << cy.out;
+  const auto fd = grapple::test_support::runCommand(kBin + "/grapple-launch " + kScenario +
+                                                   " --dds fastdds --print-dds-config --domain " + domain);
+  ASSERT_EQ(fd.exit_code, 0) << fd.err;
+  EXPECT_NE(fd.out.find("<interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>"), std::string::npos)
+      << fd.out;
+  EXPECT_NE(fd.out.find("<port>" + spdp0 + "</port>"), std::string::npos) << fd.out;
+  {
+    std::ofstream(dir + "/cyclone.xml") << cy.out;
+    std::ofstream(dir + "/fastdds.xml") << fd.out.substr(fd.out.find("<?xml"));
+  }
+  const auto tail = [&](const std::string& cmd) { return cmd + " --json --domain " + domain + " --log " + dir + "/log.sqlite"; };
+  std::remove((dir + "/log.sqlite").c_str());
+  const auto r = grapple::test_support::runCommand(
+      tail("CYCLONEDDS_URI=file://" + dir + "/cyclone.xml FASTRTPS_DEFAULT_PROFILES_FILE=" + dir + "/fastdds.xml " +
+           kBin + "/grapple-launch " + kScenario + " --dds-of plant=fastdds,controller=fastdds"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(lastJson(r.out)["outcome"], "STABILIZED") << r.out;
+  const auto said = grapple::test_support::runCommand("CYCLONEDDS_URI=file://" + dir + "/cyclone.xml " + kBin +
+                                                     "/grapple-monitor --print-dds-config");
+  EXPECT_NE(said.out.find("CYCLONEDDS_URI is set"), std::string::npos) << said.out;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(LaunchFlags, ParseDdsOf) {
@@ -147,12 +189,91 @@ TEST(LaunchSupervision, ARunIdAlreadyLiveIsRefused) {
                                                    ".second.sqlite");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("run id '" + m.run_id + "' is already live on domain"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("controller (cyclonedds"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" (cyclonedds, host "), std::string::npos) << "names the live participants and host:\n" << r.err;
   EXPECT_EQ(r.err.find("[plant]"), std::string::npos) << "nothing started:\n" << r.err;
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
   EXPECT_EQ(processesOfRun(m.run_id), 6) << "the live run is untouched";
   m.launch->signal(SIGINT);
   ASSERT_TRUE(m.launch->wait(20s).has_value());
+}
+
+// Strangers in a running mission (test tools with the run's id, writing the plant's states and
+// events and a capture plan, as a hostile or confused peer would): every participant takes its
+// inputs from its run's announced participant of that role only, refuses the others' samples,
+// counts them (summary foreign_samples) and the mission goes on.
+TEST(LaunchSupervision, StrangersSamplesAreRefusedByEveryParticipant) {
+  RunningMission m("strangers");
+  std::vector<std::unique_ptr<grapple::test_support::ChildProcess>> strangers;
+  // Each written slowly (50 samples over a second), so every reader has matched the stranger
+  // for most of them whatever the discovery order.
+  // Readers of each topic in the mission: the strangers wait for all of them.
+  const std::vector<std::pair<std::string, std::string>> topics = {{"grapple/step_state", "3"},      // controller, capture planner, logger
+                                                                   {"grapple/capture_event", "4"},   // + detumbler, launcher
+                                                                   {"grapple/capture_plan", "3"},    // controller, logger, launcher
+                                                                   {"grapple/actuator_command", "2"}};  // plant, logger
+  for (const auto& [topic, readers] : topics) {
+    strangers.push_back(std::make_unique<grapple::test_support::ChildProcess>(
+        std::vector<std::string>{kBin + "/grapple-bus-probe", "write", "--dds", "fastdds", "--domain",
+                                 domainFor("strangers"), "--run-id", m.run_id, "--topic", topic, "--count", "50",
+                                 "--slow-us", "20000", "--first", "100000", "--writer-id", "plant", "--wait-readers",
+                                 readers},
+        grapple::test_support::ChildOptions{.stdout_path = m.log + "." + std::to_string(strangers.size()) + ".probe",
+                                            .stderr_path = "", .env = {}, .unset_env = {}}));
+  }
+  for (auto& s : strangers) EXPECT_EQ(s->waitOrKill(30s), 0) << s->out();
+  ASSERT_TRUE(m.launch->wait(90s).has_value()) << "the mission runs to its end";
+  const nlohmann::json j = lastJson(m.launch->out());
+  EXPECT_EQ(j["outcome"], "STABILIZED") << m.launch->err();
+  // Every participant reading a stranger's topic refused its samples (states, capture events and
+  // plans for the controller; states for the capture planner; capture events for the detumbler;
+  // commands for the plant).
+  for (const char* p : {"controller", "capture-planner", "detumbler", "plant"})
+    EXPECT_GT(j["foreign_samples"][p].get<int>(), 0) << p << " " << j["foreign_samples"];
+  EXPECT_EQ(j["foreign_commands"], j["foreign_samples"]["plant"]);
+  EXPECT_FALSE(j["foreign_samples"].contains("logger")) << "the recorder logs every writer";
+  const std::string err = m.launch->err();
+  for (const char* who : {"refused states from a writer of grapple/step_state that is another participant's",
+                          "refused capture events from a writer of grapple/capture_event",
+                          "refused capture plans from a writer of grapple/capture_plan",
+                          "the controller takes them", "the capture planner takes them", "the detumbler takes them",
+                          "the plant takes them"})
+    EXPECT_NE(err.find(who), std::string::npos) << who << "\n" << err;
+  EXPECT_NE(err.find("is another participant's"), std::string::npos) << err;
+}
+
+// Two launches at once on one domain, with different run ids, one per vendor: neither sees
+// the other (partitions), both end STABILIZED with the digest of the same mission flown alone,
+// nothing lost, nothing refused.
+TEST(LaunchSupervision, TwoRunsOnOneDomainNeverMix) {
+  const std::string domain = domainFor("tworuns");
+  const std::string base = "/tmp/grapple_launch_test_" + std::to_string(getpid()) + "_tworuns";
+  const auto cmd = [&](const std::string& tag, const std::string& dds) {
+    return std::vector<std::string>{kBin + "/grapple-launch", kScenario, "--json", "--domain", domain, "--dds", dds,
+                                    "--run-id", grapple::test_support::testRunId("tworuns-" + tag, "launch-test-"),
+                                    "--log", base + "_" + tag + ".sqlite"};
+  };
+  const auto opts = [&](const std::string& tag) {
+    return grapple::test_support::ChildOptions{.stdout_path = base + "_" + tag + ".out",
+                                               .stderr_path = base + "_" + tag + ".err", .env = {}, .unset_env = {}};
+  };
+  for (const char* t : {"solo", "a", "b"}) std::remove((base + "_" + t + ".sqlite").c_str());
+  grapple::test_support::ChildProcess solo(cmd("solo", "cyclonedds"), opts("solo"));
+  ASSERT_EQ(solo.waitOrKill(120s), 0) << solo.err();
+  const std::string digest = lastJson(solo.out())["state_digest"];
+  grapple::test_support::ChildProcess a(cmd("a", "cyclonedds"), opts("a"));
+  grapple::test_support::ChildProcess b(cmd("b", "fastdds"), opts("b"));
+  ASSERT_EQ(a.waitOrKill(120s), 0) << a.err();
+  ASSERT_EQ(b.waitOrKill(120s), 0) << b.err();
+  for (const auto* c : {&a, &b}) {
+    const nlohmann::json j = lastJson(c->out());
+    EXPECT_EQ(j["outcome"], "STABILIZED");
+    EXPECT_EQ(j["state_digest"], digest) << "the run alone: " << digest;
+    EXPECT_EQ(j["samples_lost"], 0);
+    EXPECT_EQ(j["foreign_commands"], 0);
+    for (const auto& [who, n] : j["foreign_samples"].items()) EXPECT_EQ(n, 0) << who;
+  }
+  for (const char* t : {"solo", "a", "b"})
+    for (const char* ext : {".sqlite", ".out", ".err"}) std::remove((base + "_" + t + ext).c_str());
 }
 
 // A closed terminal (SIGHUP) ends the run like Ctrl-C: the summary, exit 130, nobody left.

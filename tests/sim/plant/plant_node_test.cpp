@@ -129,7 +129,7 @@ TEST_P(PlantNode, CommandsFromASecondWriterAreRefused) {
   EXPECT_EQ(j["ended_by"], "end_time") << p.err();
   EXPECT_GT(j["foreign_commands"].get<int>(), 0) << p.err();
   EXPECT_EQ(j["rejected_commands"], 0);
-  EXPECT_NE(p.err().find("refused actuator commands from a second writer"), std::string::npos) << p.err();
+  EXPECT_NE(p.err().find("refused actuator commands from a writer of grapple/actuator_command that is a second one"), std::string::npos) << p.err();
   first->terminate();
   stranger->terminate();
   first->waitOrKill(10s);

@@ -6,7 +6,8 @@
 // object must not be used from two threads at once; distinct objects may.
 // Every vendor failure surfaces as BusError (one error type at the boundary, style.md 6).
 //
-// Transport defaults (work on loopback for every vendor pair, ~25 participants per host):
+// Transport defaults (work on loopback for every vendor pair, ~25 participants per host; on
+// another interface see ParticipantOptions::iface/peers and docs/distributed.md):
 //  * Cyclone: dds_create_domain with generated XML: interface lo, unicast peers 127.0.0.1 on the
 //    SPDP ports of participant indices 0..kMaxParticipantIndex, MaxAutoParticipantIndex raised,
 //    ExplicitlyPublishQosSetToDefault. Set CYCLONEDDS_URI to replace all of it with your own
@@ -67,11 +68,74 @@ std::string_view vendorName(Vendor v);
 // GRAPPLE_DDS if set (validated by parseVendor), else cyclonedds.
 Vendor defaultVendor();
 
+// The network (docs/distributed.md). iface: an interface name ("eth0") or one of this host's
+// IPv4 addresses; "" = $GRAPPLE_DDS_IFACE, else loopback. peers: host names or IPv4 addresses
+// whose participants discovery reaches by unicast (this host's own address is always one);
+// {} = $GRAPPLE_DDS_PEERS (comma-separated), else multicast discovery on a non-loopback
+// interface. Peers need a non-loopback interface.
+struct NetworkOptions {
+  std::string iface;
+  std::vector<std::string> peers;
+};
+
 struct ParticipantOptions {
   Vendor vendor = Vendor::kCycloneDds;
   int domain = 0;              // DDS domain id, 0..232
   std::string run_id;          // DDS partition for every writer/reader ("" = default partition)
   std::string name;            // participant name, e.g. "plant"; appears in discovery
+  NetworkOptions net;
+  // A launcher's participant: the participants it starts, announced (Announcement::starts) so
+  // launchers on other hosts know who runs where before anything starts.
+  std::vector<std::string> starts;
+};
+
+// The network of a participant, resolved (interface and peers looked up on this host).
+struct Network {
+  bool loopback = true;
+  std::string interface_name;           // "lo", "eth0", ...
+  std::string address;                  // its IPv4 address, dotted
+  std::vector<std::string> peer_addresses;  // dotted IPv4, this host's first, no duplicates
+  bool multicast = false;               // discovery by multicast (no peers on a real interface)
+};
+// Resolves options.net (or the GRAPPLE_DDS_IFACE / GRAPPLE_DDS_PEERS
+// environment) on this host. Throws BusError naming the interface (listing this host's) or the
+// peer that does not resolve. [allocates] [thread-safe]
+Network resolveNetwork(const ParticipantOptions& options);
+// Splits "a,b,c" (empty items dropped).
+std::vector<std::string> splitList(std::string_view text);
+
+// The vendor configuration Participant::open generates for `options` (Cyclone: the domain XML;
+// Fast DDS: the XML profile it loads), as a user would adapt it and pass it back through
+// CYCLONEDDS_URI / FASTRTPS_DEFAULT_PROFILES_FILE; when that variable is already set, a line
+// saying the user's file applies. Throws BusError like resolveNetwork. [allocates]
+std::string ddsConfig(const ParticipantOptions& options);
+
+// What every grapple participant announces in discovery (its participant USER_DATA): who it is
+// and where it runs, so a launcher on another host can wait for it and a refusal can name it.
+struct Announcement {
+  std::string name;     // "plant", "controller", ...
+  std::string vendor;   // "cyclonedds" | "fastdds"
+  std::string host;     // gethostname()
+  long pid = 0;
+  std::string version;  // grapple's version
+  std::string run_id;
+  std::vector<std::string> starts;  // a launcher's: the participants it starts
+};
+// "grapple/1;name=plant;vendor=...;host=...;pid=...;version=...;run=...[;starts=a+b]" and back (nullopt
+// for user data that is not a grapple announcement).
+std::string encodeAnnouncement(const Announcement& a);
+std::optional<Announcement> decodeAnnouncement(std::string_view data);
+// The announcement of a participant opened with `options` in this process.
+Announcement selfAnnouncement(const ParticipantOptions& options);
+// grapple's version (CMake project version).
+std::string_view grappleVersion();
+
+// A participant seen in discovery.
+struct ParticipantInfo {
+  std::string guid;    // hex GUID prefix
+  std::string vendor;  // from the GUID
+  std::string name;    // entity name, "" when discovery lacks it
+  std::optional<Announcement> announcement;  // a grapple participant's
 };
 
 // QoS as seen on the wire, for discovery / `grapple-monitor info`.
@@ -90,6 +154,7 @@ struct EndpointInfo {
   std::string vendor;            // "cyclonedds", "fastdds", or "unknown (0xVVVV)" from the GUID
   std::string participant_guid;  // hex GUID prefix of the owning participant
   std::string participant_name;  // when discovery carries it, else ""
+  std::string participant_host;  // from the owner's announcement, else ""
   QosSummary qos;
 };
 
@@ -164,6 +229,10 @@ class Reader : public ReaderBase {
   // 0 before the first take. Unlike header.writer_id (plain data, anyone can write any name),
   // this is what the middleware says. [no block] [no alloc]
   virtual std::uint64_t lastWriter() const = 0;
+  // The participant that owns the writer of the last sample taken: its hex GUID prefix, as in
+  // ParticipantInfo::guid (so its Announcement can be looked up); "" before the first take or
+  // when the middleware no longer knows the writer. [no block] [allocates]
+  virtual std::string lastWriterParticipant() const = 0;
 };
 
 // Which readers of a WaitSet have a sample to take: bit i is the reader attach() numbered i.
@@ -250,6 +319,9 @@ class Participant {
   // Everything discovery has seen on this domain (all partitions), this participant's own
   // endpoints excluded. [blocks for `settle` so discovery can run] [allocates] [thread-safe]
   virtual std::vector<TopicInfo> discoverTopics(std::chrono::milliseconds settle) = 0;
+  // Every participant discovery has seen on this domain (any partition), this one excluded.
+  // [blocks for `settle`] [allocates] [thread-safe]
+  virtual std::vector<ParticipantInfo> discoverParticipants(std::chrono::milliseconds settle) = 0;
 
   // An empty wait-set over readers of this participant's vendor. [allocates] [thread-safe]
   // Throws BusError. Must not outlive the participant.

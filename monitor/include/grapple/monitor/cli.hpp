@@ -14,6 +14,7 @@
 #include <variant>
 #include <vector>
 
+#include "grapple/bus/bus.hpp"
 #include "grapple/monitor/json.hpp"
 
 #include "grapple/bus/bus.hpp"
@@ -41,6 +42,8 @@ struct Options {
   std::optional<FieldPath> field;     // echo --field
   std::size_t max_array = 0;          // echo --max-array (YAML only)
   std::size_t window = 1000;          // hz --window (periods)
+  bus::NetworkOptions net;            // --iface / --peers (docs/distributed.md)
+  bool print_dds_config = false;      // --print-dds-config: print it, no subcommand needed
 };
 
 // Parses argv. Returns Options, or an exit code after printing: --help to `out` (0), or a

@@ -14,12 +14,21 @@
 
 namespace grapple::participant {
 
-// Adds --scenario (required), --dds, --domain, --run-id, --realtime and --wait-s to `app`,
-// writing into any options struct with the fields scenario, domain, run_id, realtime, wait_s.
+// --iface NAME|ADDRESS and --peers HOST,... into `net` (docs/distributed.md), and
+// --print-dds-config into `print`: every participant, the launcher and the monitor take them.
+void addNetworkFlags(CLI::App& app, bus::NetworkOptions& net, bool& print);
+
+// The --print-dds-config action: ddsConfig(options) on stdout. Returns the exit code (0; 1 with
+// "<program>: error: ..." for an interface or peer that does not resolve).
+int printDdsConfig(const char* program, const bus::ParticipantOptions& options);
+
+// Adds --scenario (required), --dds, --domain, --run-id, --realtime, --wait-s and the network
+// flags to `app`, writing into any options struct with the fields scenario, domain, run_id,
+// realtime, wait_s and net (bus::NetworkOptions).
 // The vendor is resolved by parse() below (flag, else $GRAPPLE_DDS, else cyclonedds).
 template <class Options>
-void addCommonFlags(CLI::App& app, Options& o, std::string& dds, const std::string& realtime_help,
-                    const std::string& wait_help) {
+void addCommonFlags(CLI::App& app, Options& o, std::string& dds, bool& print_dds_config,
+                    const std::string& realtime_help, const std::string& wait_help) {
   app.add_option("--scenario", o.scenario, "Scenario YAML file")->required();
   app.add_option("--dds", dds, "cyclonedds | fastdds (default: $GRAPPLE_DDS, else cyclonedds)");
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
@@ -27,6 +36,16 @@ void addCommonFlags(CLI::App& app, Options& o, std::string& dds, const std::stri
       ->check([](const std::string& v) { return grapple::bus::runIdProblem(v); });
   app.add_option("--realtime", o.realtime, realtime_help)->check(CLI::PositiveNumber);
   app.add_option("--wait-s", o.wait_s, wait_help)->check(CLI::NonNegativeNumber);
+  addNetworkFlags(app, o.net, print_dds_config);
+}
+
+// For a participant main after parse(): nullopt to go on, else the exit code of
+// --print-dds-config (printed for a participant of `name` with o's vendor, domain and run id).
+template <class Options>
+std::optional<int> printDdsConfigIf(bool print, const char* program, const Options& o, const char* name) {
+  if (!print) return std::nullopt;
+  return printDdsConfig(program, {.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = name,
+                                  .net = o.net, .starts = {}});
 }
 
 // Parses argv and resolves `dds` into `vendor`. Returns std::nullopt on success, else the exit
