@@ -155,7 +155,9 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   auto ws = participant->createWaitSet();
   ws->attach(*step_r);
   // States from the run's one plant only (RunSummary::foreign_samples).
-  participant::OneWriter from_plant(std::string(bus::kStepState.name), "states", "the capture planner", "plant", o.strict_writers);
+  participant::OneWriter from_plant(std::string(bus::kStepState.name), "states", "the capture planner", "plant",
+                                    o.strict_writers);
+  const auto report = participant::stderrReport("grapple-capture-planner");
   std::string done;  // why no plan can follow any more ("" while one may)
   while (!stop) {
     const bus::ReadySet ready = ws->wait(std::chrono::milliseconds(100));
@@ -170,13 +172,9 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     // Cyclone planner's deleted reader matched at times, and blocked 1000 samples later.)
     const bool was_done = !done.empty();
     while (step_r->take(ss, std::chrono::nanoseconds(0))) {
-      const participant::OneWriter::Verdict v =
-          from_plant.judge(step_r->lastWriter(), step_r->matchedWriters(), ss.header.writer_id, [&] {
-            return participant::writerIdentity(*participant, step_r->lastWriterParticipant(), "plant");
-          });
-      if (!v.note.empty()) std::fprintf(stderr, "grapple-capture-planner: %s%s\n", v.error ? "error: " : "", v.note.c_str());
+      const bool ours = from_plant.accept(*participant, *step_r, ss.header.writer_id, report);
       summary.foreign_samples = from_plant.refused();
-      if (!v.accept) continue;
+      if (!ours) continue;
       if (!done.empty()) continue;
       robot = ss.robot;
       target = ss.target;

@@ -570,16 +570,12 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
       {step_r.get(), &from_plant_states},      {contact_r.get(), &from_plant_contacts},
       {capture_r.get(), &from_plant_captures}, {cplan_r.get(), &from_capture_planner},
       {dplan_r.get(), &from_detumbler}};
+  const auto report = participant::stderrReport("grapple-controller");
   // Takes every sample a reader holds, handing each of its run's writer to `handle`.
   auto drain = [&](auto& reader, auto& sample, const auto& handle) {
     participant::OneWriter& guard = *guards.at(reader.get());
     while (reader->take(sample, no_wait)) {
-      const participant::OneWriter::Verdict v =
-          guard.judge(reader->lastWriter(), reader->matchedWriters(), sample.header.writer_id, [&] {
-            return participant::writerIdentity(*participant, reader->lastWriterParticipant(), guard.role());
-          });
-      if (!v.note.empty()) std::fprintf(stderr, "grapple-controller: %s%s\n", v.error ? "error: " : "", v.note.c_str());
-      if (!v.accept) {
+      if (!guard.accept(*participant, *reader, sample.header.writer_id, report)) {
         ++sum.foreign_samples;
         continue;
       }

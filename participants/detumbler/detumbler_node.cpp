@@ -100,7 +100,9 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   };
 
   // Capture events from the run's one plant only (RunSummary::foreign_samples).
-  participant::OneWriter from_plant(std::string(bus::kCaptureEvent.name), "capture events", "the detumbler", "plant", o.strict_writers);
+  participant::OneWriter from_plant(std::string(bus::kCaptureEvent.name), "capture events", "the detumbler", "plant",
+                                    o.strict_writers);
+  const auto report = participant::stderrReport("grapple-detumbler");
   while (!stop) {
     if (!event_r->take(ev, std::chrono::milliseconds(50))) {
       if (answered.empty() && o.wait_s > 0.0 && wall() > o.wait_s)
@@ -109,13 +111,9 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
             o.run_id));
       continue;
     }
-    const participant::OneWriter::Verdict v =
-        from_plant.judge(event_r->lastWriter(), event_r->matchedWriters(), ev.header.writer_id, [&] {
-          return participant::writerIdentity(*participant, event_r->lastWriterParticipant(), "plant");
-        });
-    if (!v.note.empty()) std::fprintf(stderr, "grapple-detumbler: %s%s\n", v.error ? "error: " : "", v.note.c_str());
+    const bool ours = from_plant.accept(*participant, *event_r, ev.header.writer_id, report);
     summary.foreign_samples = from_plant.refused();
-    if (!v.accept) continue;
+    if (!ours) continue;
     if (const auto it = answered.find(ev.capture_id); it != answered.end()) {
       publish(it->second);  // same capture: the same plan, not a new solve
       ++summary.republished;

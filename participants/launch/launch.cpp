@@ -113,6 +113,63 @@ nlohmann::json stepProfile(const nlohmann::json& plant, const nlohmann::json& co
   return out;
 }
 
+// The summary on stdout: one JSON object on one line, or "key value" lines.
+void printSummary(const nlohmann::ordered_json& j, bool json) {
+  if (json) {
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      std::printf("%-24s %s\n", it.key().c_str(),
+                  it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
+  }
+  std::fflush(stdout);
+}
+
+// Part of a mission per host: waits until every participant of `elsewhere_names` is announced in
+// this run, by itself or by the launcher that starts it, up to `wait_s` (then throws naming the
+// missing ones and the command that starts them). Returns them by name, as announced (a pid 0:
+// its launcher's announcement); nullopt when stopped.
+std::optional<std::map<std::string, bus::Announcement>> waitForOthers(Observer& observer,
+                                                                      const std::vector<std::string>& elsewhere_names,
+                                                                      const std::string& run_id, int domain,
+                                                                      double wait_s, const std::atomic<bool>& stop) {
+  const auto isElsewhere = [&](const std::string& n) {
+    return std::find(elsewhere_names.begin(), elsewhere_names.end(), n) != elsewhere_names.end();
+  };
+  const auto wait_start = Clock::now();
+  auto last_note = Clock::now() - std::chrono::hours(1);
+  while (true) {
+    std::map<std::string, bus::Announcement> seen;
+    for (const bus::Announcement& a : observer.runAnnouncements()) {
+      if (isElsewhere(a.name)) seen[a.name] = a;
+      if (a.name == "launch")
+        for (const std::string& n : a.starts)
+          if (isElsewhere(n) && !seen.count(n)) {
+            bus::Announcement by = a;
+            by.name = n;
+            by.pid = 0;  // its launcher's, not its own (yet)
+            seen[n] = by;
+          }
+    }
+    std::string missing;
+    for (const std::string& n : elsewhere_names)
+      if (!seen.count(n)) missing += (missing.empty() ? "" : ", ") + n;
+    if (missing.empty()) return seen;
+    if (stop.load()) return std::nullopt;
+    if (std::chrono::duration<double>(Clock::now() - wait_start).count() > wait_s) {
+      throw std::runtime_error(fmt::format(
+          "run {} on domain {}: {} did not appear on the bus within {:.0f} s (--wait-others): is a launcher "
+          "with --only {} --run-id {} --domain {} running, on the same network (--iface, --peers)?",
+          run_id, domain, missing, wait_s, missing, run_id, domain));
+    }
+    if (Clock::now() - last_note > std::chrono::seconds(5)) {
+      last_note = Clock::now();
+      fmt::print(stderr, "[launch] waiting for {} (run {}, domain {}) on the bus\n", missing, run_id, domain);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 }  // namespace
 
 std::map<std::string, std::string> parseDdsOf(const std::string& text) {
@@ -206,44 +263,10 @@ int run(const LaunchOptions& o) {
   // Part of a mission per host: nothing starts before every other participant is on the bus,
   // announced by itself or by the launcher that starts it (which waits for ours the same way).
   std::map<std::string, bus::Announcement> elsewhere;  // by participant name, as announced
-  const auto lookElsewhere = [&] {
-    std::map<std::string, bus::Announcement> seen;
-    for (const bus::Announcement& a : observer.runAnnouncements()) {
-      if (std::find(elsewhere_names.begin(), elsewhere_names.end(), a.name) != elsewhere_names.end()) seen[a.name] = a;
-      if (a.name == "launch")
-        for (const std::string& n : a.starts)
-          if (std::find(elsewhere_names.begin(), elsewhere_names.end(), n) != elsewhere_names.end() && !seen.count(n)) {
-            bus::Announcement by = a;
-            by.name = n;
-            by.pid = 0;  // its launcher's, not its own (yet)
-            seen[n] = by;
-          }
-    }
-    return seen;
-  };
   if (!elsewhere_names.empty()) {
-    const auto wait_start = Clock::now();
-    auto last_note = Clock::now() - std::chrono::hours(1);
-    while (true) {
-      elsewhere = lookElsewhere();
-      std::string missing;
-      for (const std::string& n : elsewhere_names)
-        if (!elsewhere.count(n)) missing += (missing.empty() ? "" : ", ") + n;
-      if (missing.empty()) break;
-      if (stop.load()) return 130;
-      const double waited = std::chrono::duration<double>(Clock::now() - wait_start).count();
-      if (waited > o.wait_others_s) {
-        throw std::runtime_error(fmt::format(
-            "run {} on domain {}: {} did not appear on the bus within {:.0f} s (--wait-others): is a launcher "
-            "with --only {} --run-id {} --domain {} running, on the same network (--iface, --peers)?",
-            run_id, o.domain, missing, o.wait_others_s, missing, run_id, o.domain));
-      }
-      if (Clock::now() - last_note > std::chrono::seconds(5)) {
-        last_note = Clock::now();
-        fmt::print(stderr, "[launch] waiting for {} (run {}, domain {}) on the bus\n", missing, run_id, o.domain);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    const auto seen = waitForOthers(observer, elsewhere_names, run_id, o.domain, o.wait_others_s, stop);
+    if (!seen) return 130;
+    elsewhere = *seen;
     for (const auto& [n, a] : elsewhere) {
       fmt::print(stderr, "[launch] {} runs on host {} ({}, grapple {})\n", n, a.host, a.vendor, a.version);
       if (a.version != bus::grappleVersion())
@@ -511,14 +534,7 @@ int run(const LaunchOptions& o) {
                                elsewhere.count("plant") ? elsewhere["plant"].host : "?");
     j["exit_codes"] = codes;
     j["exit_signals"] = signals;
-    if (o.json) {
-      std::printf("%s\n", j.dump().c_str());
-    } else {
-      for (auto it = j.begin(); it != j.end(); ++it)
-        std::printf("%-24s %s\n", it.key().c_str(),
-                    it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
-    }
-    std::fflush(stdout);
+    printSummary(j, o.json);
     return exitCode();
   }
   j["run_id"] = run_id;
@@ -581,14 +597,7 @@ int run(const LaunchOptions& o) {
       fmt::print(stderr, "[launch] summary not written into the log: {}\n", e.what());
     }
   }
-  if (o.json) {
-    std::printf("%s\n", j.dump().c_str());
-  } else {
-    for (auto it = j.begin(); it != j.end(); ++it)
-      std::printf("%-24s %s\n", it.key().c_str(),
-                  it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
-  }
-  std::fflush(stdout);
+  printSummary(j, o.json);
   return exitCode();
 }
 

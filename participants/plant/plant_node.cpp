@@ -366,16 +366,13 @@ RunSummary run(const NodeOptions& o) {
   participant::OneWriter controller_writer(std::string(bus::kActuatorCommand.name), "actuator commands", "the plant",
                                            "controller", o.strict_writers);
   auto fromTheController = [&](const msg::ActuatorCommand& c) {
-    const participant::OneWriter::Verdict v =
-        controller_writer.judge(cmd_r->lastWriter(), cmd_r->matchedWriters(), c.header.writer_id, [&] {
-          return participant::writerIdentity(*participant, cmd_r->lastWriterParticipant(), "controller");
-        });
-    if (!v.note.empty()) {
-      if (v.error) log->error("{}", v.note);
-      else log->warn("{}", v.note);
-    }
+    const bool ours = controller_writer.accept(*participant, *cmd_r, c.header.writer_id,
+                                               [&](bool error, const std::string& line) {
+                                                 if (error) log->error("{}", line);
+                                                 else log->warn("{}", line);
+                                               });
     sum.foreign_commands = controller_writer.refused();
-    return v.accept;
+    return ours;
   };
   auto applyCommand = [&](const msg::ActuatorCommand& c, std::uint64_t k) -> bool {
     plant::Actuation a;

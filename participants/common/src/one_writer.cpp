@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstdio>
 #include <utility>
 
 namespace grapple::participant {
@@ -46,6 +47,12 @@ OneWriter::Verdict OneWriter::judge(std::uint64_t writer, int matched, std::stri
     return v;
   }
   return refuse(writer, matched, claimed, "is a second one");
+}
+
+std::function<void(bool, const std::string&)> stderrReport(std::string program) {
+  return [program = std::move(program)](bool error, const std::string& line) {
+    std::fprintf(stderr, "%s: %s%s\n", program.c_str(), error ? "error: " : "", line.c_str());
+  };
 }
 
 WriterIdentity writerIdentity(bus::Participant& p, const std::string& writer_participant, std::string_view role) {

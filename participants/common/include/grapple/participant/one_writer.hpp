@@ -43,6 +43,12 @@ class OneWriter {
   Verdict judge(std::uint64_t writer, int matched, std::string_view claimed,
                 const std::function<WriterIdentity()>& identity);
 
+  // judge() for the sample `reader` (a bus::Reader<T>) just took from `p`'s bus, the identity from
+  // p's discovery; a note goes to `report(error, line)`. Returns whether to take the sample.
+  template <class Reader>
+  bool accept(bus::Participant& p, const Reader& reader, std::string_view claimed,
+              const std::function<void(bool error, const std::string& line)>& report);
+
   std::uint64_t refused() const { return refused_; }
   const std::string& role() const { return role_; }
 
@@ -61,5 +67,17 @@ class OneWriter {
 // Reader::lastWriterParticipant) as announced on `p`'s domain, judged against `role` in p's run.
 // [allocates]
 WriterIdentity writerIdentity(bus::Participant& p, const std::string& writer_participant, std::string_view role);
+
+// A report for OneWriter::accept: "<program>: [error: ]<line>" on stderr.
+std::function<void(bool, const std::string&)> stderrReport(std::string program);
+
+template <class Reader>
+bool OneWriter::accept(bus::Participant& p, const Reader& reader, std::string_view claimed,
+                       const std::function<void(bool error, const std::string& line)>& report) {
+  const Verdict v = judge(reader.lastWriter(), reader.matchedWriters(), claimed,
+                          [&] { return writerIdentity(p, reader.lastWriterParticipant(), role_); });
+  if (!v.note.empty()) report(v.error, v.note);
+  return v.accept;
+}
 
 }  // namespace grapple::participant
