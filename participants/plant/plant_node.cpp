@@ -414,7 +414,12 @@ RunSummary run(const NodeOptions& o) {
       sum.ended_by = "signal";
       break;
     }
-    if (!realtime) {
+    if (!realtime && safe) {
+      // Lockstep in SAFE (the commands stopped): zero actuation for the rest of the run, no
+      // waiting; whatever still arrives is taken and dropped.
+      while (cmd_r->take(cmd, std::chrono::nanoseconds(0))) {
+      }
+    } else if (!realtime) {
       // Lockstep: the command of step k; stale ones (earlier steps) are discarded.
       const auto deadline = Clock::now() + wait;
       auto resend = Clock::now() + std::chrono::milliseconds(500);
@@ -422,8 +427,12 @@ RunSummary run(const NodeOptions& o) {
       while (!got && !stopRequested()) {
         const auto now = Clock::now();
         if (now >= deadline) {
-          throw std::runtime_error(fmt::format(
-              "lockstep: no actuator command for step {} (t = {} s) within --wait-s {} s", k, plant.time_s(), o.wait_s));
+          // The commands stopped (a controller that died or hangs): SAFE, as the real-time
+          // watchdog does, and the run goes on to its end without commands; the summary says so.
+          const std::string why = fmt::format("lockstep: no actuator command for step {} (t = {} s) within --wait-s {} s",
+                                              k, plant.time_s(), o.wait_s);
+          enterSafe(k, why);  // logs "SAFE: <why>"
+          break;
         }
         if (k == 0 && now >= resend) {  // a reader may have matched after the first write
           resendState();
@@ -439,7 +448,7 @@ RunSummary run(const NodeOptions& o) {
         applyCommand(cmd, k);
         got = true;
       }
-      if (!got) {  // stopped while waiting: step k's state is the last one
+      if (!got && !safe) {  // stopped while waiting: step k's state is the last one
         sum.ended_by = "signal";
         break;
       }

@@ -210,15 +210,24 @@ TEST_P(PlantNode, RealTimeWithoutAControllerRunsAndGoesSafe) {
   EXPECT_NE(p.err().find("no writer of grapple/actuator_command"), std::string::npos) << p.err();
 }
 
-TEST_P(PlantNode, LockstepWithoutACommandExitsNonZeroNamingTheStep) {
+// The commands stop in lockstep (the commander answers steps 0..4 only): after --wait-s the plant
+// goes SAFE naming the step, runs on to its end with zero actuation, and prints its summary.
+TEST_P(PlantNode, LockstepCommandsStoppingPutThePlantInSafeNamingTheStep) {
   const Ids ids = idsFor();
   Child c({kBin + "/grapple-test-zero-commander", "--dds", GetParam(), "--domain", ids.domain, "--run-id",
            ids.run_id, "--idle-s", "3", "--answer", "5"}, logs("to_cmd"));
   Child p({kBin + "/grapple-plant", "--scenario", kScenario, "--dds", GetParam(), "--domain", ids.domain, "--run-id",
-           ids.run_id, "--wait-s", "1.5", "--end-time", "2"}, logs("to_plant"));
-  EXPECT_EQ(p.waitOrKill(30s), 1);
+           ids.run_id, "--wait-s", "1.5", "--end-time", "2", "--json"}, logs("to_plant"));
+  EXPECT_EQ(p.waitOrKill(30s), 0) << p.err();
   EXPECT_NE(p.err().find("no actuator command for step 5"), std::string::npos) << p.err();
+  EXPECT_NE(p.err().find("SAFE: lockstep: no actuator command for step 5"), std::string::npos) << p.err();
+  const nlohmann::json j = nlohmann::json::parse(lastLine(p.out()));
+  EXPECT_EQ(j["safe"], true);
+  EXPECT_EQ(j["ended_by"], "end_time");
+  EXPECT_EQ(j["steps"], 201) << "on to the end, 2 s at 100 Hz";
+  // The MissionStatus SAFE reached the commander, naming the step.
   c.waitOrKill(30s);
+  EXPECT_NE(c.out().find("no actuator command for step 5"), std::string::npos) << c.out();
 }
 
 TEST_P(PlantNode, BadCommandsAreRejectedAndNotApplied) {
