@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "grapple/detumble/euler.hpp"
+#include "demand.hpp"
 
 namespace grapple::detumble {
 
@@ -30,7 +31,8 @@ void bernsteinBasis(int n, double s, double* out) {
 }
 
 Eigen::Vector3d BezierPath::derivativeS(int k, double s) const {
-  if (degree < k || k < 0 || k > 3 || degree > kMaxDegree) std::abort();  // invariant
+  GRAPPLE_DEMAND(degree >= k && k >= 0 && k <= 3 && degree <= kMaxDegree,
+                 "a derivative order 0..3 of a path of degree <= kMaxDegree");
   // d^k/ds^k = m!/(m-k)! sum_j B_j^(m-k)(s) Delta^k P_j.
   Eigen::Matrix<double, 3, kMaxDegree + 1> d;
   const int m = degree;

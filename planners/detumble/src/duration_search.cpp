@@ -8,6 +8,7 @@
 #include "simd_clones.hpp"
 #include "grapple/detumble/detumble.hpp"
 #include "grapple/detumble/euler.hpp"
+#include "demand.hpp"
 
 namespace grapple::detumble {
 namespace detail {
@@ -648,7 +649,7 @@ int resolvedSamples(const PsoOptions& options, int degree) {
 void designBox(const DetumbleProblem& problem, Eigen::Ref<Eigen::VectorXd> lower,
                Eigen::Ref<Eigen::VectorXd> upper) {
   const int n = designSize(problem.degree);
-  if (lower.size() != n || upper.size() != n) std::abort();  // caller's invariant
+  GRAPPLE_DEMAND(lower.size() == n && upper.size() == n, "bounds of the design size");
   lower.head<3>() = problem.phi_f_lower_rad;
   upper.head<3>() = problem.phi_f_upper_rad;
   for (int j = 3; j < n; j += 3) {
@@ -662,7 +663,7 @@ BezierPath makePath(const DetumbleProblem& problem, const Eigen::Ref<const Eigen
   PsoOptions options;
   options.constraint_samples = 8;  // tables unused here, keep them small
   detail::Evaluator ev(problem, options);
-  if (design.size() != ev.designSize()) std::abort();  // caller's invariant
+  GRAPPLE_DEMAND(design.size() == ev.designSize(), "a design of the evaluator's size");
   ev.setDesign(design.data());
   BezierPath path;
   path.degree = problem.degree;

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "grapple/detumble/euler.hpp"
+#include "demand.hpp"
 
 namespace grapple::detumble {
 namespace {
@@ -16,7 +17,7 @@ struct PathDerivatives {
   Eigen::Matrix<double, 3, kMaxDegree + 1> d[4];
 
   explicit PathDerivatives(const BezierPath& path) : m(path.degree), T(path.duration_s) {
-    if (m < 3 || m > kMaxDegree || !(T > 0.0)) std::abort();  // invariant of a built path
+    GRAPPLE_DEMAND(m >= 3 && m <= kMaxDegree && T > 0.0, "a built path: degree 3..kMaxDegree, duration > 0");
     for (int j = 0; j <= m; ++j) d[0].col(j) = path.control_points.col(j);
     for (int k = 1; k <= 3; ++k) {
       const int deg_prev = m - k + 1;  // degree of level k-1 (deg_prev + 1 points)
