@@ -9,13 +9,6 @@
 
 namespace grapple::detumble {
 
-Eigen::Vector3d eulerZyxFromQuaternion(const Eigen::Quaterniond& q_IT) {
-  const Eigen::Matrix3d R = q_IT.normalized().toRotationMatrix();
-  // R = Rz(a) Ry(b) Rx(g): R(2,0) = -sin b, R(1,0)/R(0,0) = tan a, R(2,1)/R(2,2) = tan g.
-  const double sb = std::max(-1.0, std::min(1.0, -R(2, 0)));
-  return {std::atan2(R(1, 0), R(0, 0)), std::asin(sb), std::atan2(R(2, 1), R(2, 2))};
-}
-
 Eigen::Vector3d eulerRatesFromAngularVelocity(const Eigen::Vector3d& phi_rad,
                                               const Eigen::Vector3d& w_I_rad_s) {
   if (!(std::abs(std::cos(phi_rad.y())) >= 1e-9))

@@ -63,7 +63,7 @@ Orientation readOrientation(MapReader& m, const std::string& prefix = "") {
   if (m.has(kq)) o.q = readQuaternion(m, kq);
   if (m.has(kr)) o.euler_zyx_rad = m.vector3(kr, std::nullopt);
   if (m.has(kd)) o.euler_zyx_rad = Eigen::Vector3d(m.vector3(kd, std::nullopt) * kDeg);
-  if (o.euler_zyx_rad) o.q = quaternionFromEulerZYX(*o.euler_zyx_rad);
+  if (o.euler_zyx_rad) o.q = quaternionFromEulerZyx(*o.euler_zyx_rad);
   return o;
 }
 
@@ -463,22 +463,6 @@ Scenario loadScenario(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return loadScenarioFromString(ss.str(), path);
-}
-
-Eigen::Quaterniond quaternionFromEulerZYX(const Eigen::Vector3d& e) {
-  const Eigen::Quaterniond q = Eigen::AngleAxisd(e[0], Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(e[1], Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(e[2], Eigen::Vector3d::UnitX());
-  return q.normalized();
-}
-
-Eigen::Vector3d angularVelocityFromEulerRates(const Eigen::Vector3d& e, const Eigen::Vector3d& rates) {
-  const double ca = std::cos(e[0]), sa = std::sin(e[0]), cb = std::cos(e[1]), sb = std::sin(e[1]);
-  Eigen::Matrix3d J;
-  J << 0.0, -sa, ca * cb,
-       0.0, ca, sa * cb,
-       1.0, 0.0, -sb;
-  return J * rates;
 }
 
 }  // namespace grapple::scenario

@@ -58,7 +58,7 @@ msg::CaptureEvent captureEvent(const scenario::Scenario& s, std::uint32_t id, do
   e.robot.base_pose_I.orientation = {st.q_IB.w(), st.q_IB.x(), st.q_IB.y(), st.q_IB.z()};
   e.robot.q_rad.assign(st.theta_rad.data(), st.theta_rad.data() + st.theta_rad.size());
   e.robot.qd_rad_s.assign(static_cast<std::size_t>(m.nj()), 0.0);
-  const Eigen::Quaterniond q = scenario::quaternionFromEulerZYX(phi);
+  const Eigen::Quaterniond q = scenario::quaternionFromEulerZyx(phi);
   e.target.header = e.header;
   e.target.pose_I.orientation = {q.w(), q.x(), q.y(), q.z()};
   e.target.pose_I.position_m = arr(X_IE.translation() - q.toRotationMatrix() * s.target.p_TG_T_m);

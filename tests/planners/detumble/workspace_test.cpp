@@ -47,7 +47,7 @@ double reachBound(const gm::Model& m) {
 
 TEST(FromScenario, EulerAnglesAndRatesRoundTrip) {
   const Eigen::Vector3d phi(0.3, -0.4, 1.1), rates(-0.06, 0.02, 0.03);
-  const Eigen::Quaterniond q = gs::quaternionFromEulerZYX(phi);
+  const Eigen::Quaterniond q = gs::quaternionFromEulerZyx(phi);
   EXPECT_LT((gd::eulerZyxFromQuaternion(q) - phi).norm(), 1e-12);
   // Euler rates from w_I, against the scenario library's w_I of the rates.
   const Eigen::Vector3d w = gs::angularVelocityFromEulerRates(phi, rates);

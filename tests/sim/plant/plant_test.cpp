@@ -327,7 +327,7 @@ TEST(PlantImpact, ReproducesThePapersTable3) {
 TEST(PlantImpact, AgreesWithTheReducedModelForEveryDampingModel) {
   const scenario::Scenario s = zhang();
   double worst = 0;
-  for (const Eigen::Vector3d deg : {Eigen::Vector3d(36, 30, -4), Eigen::Vector3d(0, 90, -90), Eigen::Vector3d(46, -45, 0)}) {
+  for (const Eigen::Vector3d& deg : {Eigen::Vector3d(36, 30, -4), Eigen::Vector3d(0, 90, -90), Eigen::Vector3d(46, -45, 0)}) {
     for (contact::DampingModel dm : contact::kAllDampingModels) {
       for (double c_r : {0.9, 0.5}) {
         contact::ContactLaw law = s.contact.law;

@@ -308,7 +308,7 @@ TEST_F(ScenarioFiles, MissingScenarioFile) {
 // central finite difference of the attitude.
 TEST(Euler, QuaternionIsRzRyRx) {
   const Eigen::Vector3d e(0.3, -0.7, 1.1);
-  const Eigen::Matrix3d R = quaternionFromEulerZYX(e).toRotationMatrix();
+  const Eigen::Matrix3d R = quaternionFromEulerZyx(e).toRotationMatrix();
   auto rz = [](double a) { Eigen::Matrix3d m; m << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1; return m; };
   auto ry = [](double a) { Eigen::Matrix3d m; m << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a); return m; };
   auto rx = [](double a) { Eigen::Matrix3d m; m << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a); return m; };
@@ -318,9 +318,9 @@ TEST(Euler, QuaternionIsRzRyRx) {
 TEST(Euler, RatesMapToInertialAngularVelocity) {
   const Eigen::Vector3d e(-0.1124, -0.6708, 0.3707), rates(-0.0786, -0.0270, 0.0325);
   const double h = 1e-6;
-  const Eigen::Matrix3d Rp = quaternionFromEulerZYX(e + h * rates).toRotationMatrix();
-  const Eigen::Matrix3d Rm = quaternionFromEulerZYX(e - h * rates).toRotationMatrix();
-  const Eigen::Matrix3d R = quaternionFromEulerZYX(e).toRotationMatrix();
+  const Eigen::Matrix3d Rp = quaternionFromEulerZyx(e + h * rates).toRotationMatrix();
+  const Eigen::Matrix3d Rm = quaternionFromEulerZyx(e - h * rates).toRotationMatrix();
+  const Eigen::Matrix3d R = quaternionFromEulerZyx(e).toRotationMatrix();
   const Eigen::Matrix3d W = (Rp - Rm) / (2 * h) * R.transpose();  // skew(w_I)
   const Eigen::Vector3d w_fd(W(2, 1), W(0, 2), W(1, 0));
   EXPECT_LT((angularVelocityFromEulerRates(e, rates) - w_fd).norm(), 1e-9);

@@ -4,15 +4,13 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "grapple/detumble/euler.hpp"
 #include "grapple/detumble/problem.hpp"
 #include "grapple/scenario/scenario.hpp"
 
 namespace grapple::detumble {
 
-// Z-Y-X Euler angles [alpha, beta, gamma] of R_IT = Rz(alpha) Ry(beta) Rx(gamma); alpha, gamma
-// in (-pi, pi], beta in [-pi/2, pi/2].
-Eigen::Vector3d eulerZyxFromQuaternion(const Eigen::Quaterniond& q_IT);
-
+// eulerZyxFromQuaternion: grapple/model/euler_zyx.hpp (via euler.hpp).
 // Euler-angle rates from the inertial angular velocity: phi_dot = J_phi(phi)^-1 w_I
 // (detumble.md §2). Throws DetumbleError at gimbal lock (|cos beta| < 1e-9).
 Eigen::Vector3d eulerRatesFromAngularVelocity(const Eigen::Vector3d& phi_rad,

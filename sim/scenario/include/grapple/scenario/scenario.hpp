@@ -17,6 +17,7 @@
 #include <string>
 
 #include "grapple/contact/contact_law.hpp"
+#include "grapple/model/euler_zyx.hpp"
 #include "grapple/model/model.hpp"
 
 namespace grapple::scenario {
@@ -201,11 +202,9 @@ Scenario loadScenario(const std::string& path);
 // Same from text: `file` is used in messages and its folder resolves relative paths.
 Scenario loadScenarioFromString(const std::string& yaml_text, const std::string& file);
 
-// Z-Y-X Euler angles [alpha, beta, gamma] to a quaternion, R = Rz(alpha) Ry(beta) Rx(gamma).
-Eigen::Quaterniond quaternionFromEulerZYX(const Eigen::Vector3d& euler_rad);
-
-// Angular velocity in I from Z-Y-X Euler rates: w = J_phi(alpha, beta) phi_dot (detumble.md §2).
-Eigen::Vector3d angularVelocityFromEulerRates(const Eigen::Vector3d& euler_rad,
-                                              const Eigen::Vector3d& euler_rates_rad_s);
+// Z-Y-X Euler conversions (quaternion from angles, angular velocity from rates): one home,
+// grapple/model/euler_zyx.hpp.
+using model::angularVelocityFromEulerRates;
+using model::quaternionFromEulerZyx;
 
 }  // namespace grapple::scenario
