@@ -11,6 +11,9 @@ namespace grapple::bus::detail {
 
 std::unique_ptr<Participant> openCyclone(const ParticipantOptions& options);
 std::unique_ptr<Participant> openFastDds(const ParticipantOptions& options);
+// The SPDP unicast port of participant index i on `domain` (RTPS 9.6.1.1: PB + DG*domain + d1 +
+// PG*i), where both backends' generated configurations send discovery to each peer host.
+inline int spdpUnicastPort(int domain, int index) { return 7400 + 250 * domain + 10 + 2 * index; }
 // Each backend's generated configuration text (bus.hpp ddsConfig).
 std::string cycloneConfig(const ParticipantOptions& options);
 std::string fastddsConfig(const ParticipantOptions& options);

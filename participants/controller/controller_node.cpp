@@ -566,14 +566,9 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
       from_capture_planner(std::string(bus::kCapturePlan.name), "capture plans", "the controller", "capture-planner",
                            strict),
       from_detumbler(std::string(bus::kDetumblePlan.name), "detumble plans", "the controller", "detumbler", strict);
-  const std::map<const bus::ReaderBase*, participant::OneWriter*> guards = {
-      {step_r.get(), &from_plant_states},      {contact_r.get(), &from_plant_contacts},
-      {capture_r.get(), &from_plant_captures}, {cplan_r.get(), &from_capture_planner},
-      {dplan_r.get(), &from_detumbler}};
   const auto report = participant::stderrReport("grapple-controller");
-  // Takes every sample a reader holds, handing each of its run's writer to `handle`.
-  auto drain = [&](auto& reader, auto& sample, const auto& handle) {
-    participant::OneWriter& guard = *guards.at(reader.get());
+  // Takes every sample a reader holds, handing each of its run's writer (`guard`) to `handle`.
+  auto drain = [&](auto& reader, participant::OneWriter& guard, auto& sample, const auto& handle) {
     while (reader->take(sample, no_wait)) {
       if (!guard.accept(*participant, *reader, sample.header.writer_id, report)) {
         ++sum.foreign_samples;
@@ -583,10 +578,10 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     }
   };
   auto drainInputs = [&] {  // events and plans
-    drain(contact_r, ce, handleContact);
-    drain(capture_r, cap, storeCapture);
-    drain(cplan_r, cp, acceptCapturePlan);
-    drain(dplan_r, dp, storeDetumblePlan);
+    drain(contact_r, from_plant_contacts, ce, handleContact);
+    drain(capture_r, from_plant_captures, cap, storeCapture);
+    drain(cplan_r, from_capture_planner, cp, acceptCapturePlan);
+    drain(dplan_r, from_detumbler, dp, storeDetumblePlan);
   };
   // Every input on one wait-set (the vendor's own wait primitive: a sample on any reader wakes
   // it at once; never a sleep or a timed poll). waitFor blocks until ready() holds, taking and
@@ -596,11 +591,11 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const int in_step = ws->attach(*step_r), in_contact = ws->attach(*contact_r),
             in_capture = ws->attach(*capture_r), in_cplan = ws->attach(*cplan_r), in_dplan = ws->attach(*dplan_r);
   auto takeReady = [&](const bus::ReadySet& ready) {
-    if (ready.contains(in_step)) drain(step_r, ss, storeStep);
-    if (ready.contains(in_contact)) drain(contact_r, ce, handleContact);
-    if (ready.contains(in_capture)) drain(capture_r, cap, storeCapture);
-    if (ready.contains(in_cplan)) drain(cplan_r, cp, acceptCapturePlan);
-    if (ready.contains(in_dplan)) drain(dplan_r, dp, storeDetumblePlan);
+    if (ready.contains(in_step)) drain(step_r, from_plant_states, ss, storeStep);
+    if (ready.contains(in_contact)) drain(contact_r, from_plant_contacts, ce, handleContact);
+    if (ready.contains(in_capture)) drain(capture_r, from_plant_captures, cap, storeCapture);
+    if (ready.contains(in_cplan)) drain(cplan_r, from_capture_planner, cp, acceptCapturePlan);
+    if (ready.contains(in_dplan)) drain(dplan_r, from_detumbler, dp, storeDetumblePlan);
   };
   auto waitFor = [&](const auto& ready, Clock::duration limit) {
     const auto deadline = Clock::now() + limit;
@@ -618,14 +613,14 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   participant::StepProfile& prof = sum.profile;
   while (!stop) {
     prof.start();
-    drain(step_r, ss, storeStep);
+    drain(step_r, from_plant_states, ss, storeStep);
     // The step to answer. Lockstep: step k (waiting on every input at once).
     // Real time: the newest state not older than k.
     std::optional<std::uint64_t> step;
     if (!realtime) {
       if (waitFor([&] { return steps.count(k) > 0; }, wait)) step = k;
     } else if (waitFor([&] { return !steps.empty(); }, wait)) {
-      drain(step_r, ss, storeStep);
+      drain(step_r, from_plant_states, ss, storeStep);
       step = steps.rbegin()->first;
     }
     if (stop) break;

@@ -317,8 +317,11 @@ int run(const LaunchOptions& o) {
     procs.push_back(std::make_unique<Process>(n, argv, off_path ? o.off_path_nice : 0));
   }
   Process* plant = nullptr;  // when the plant runs here
-  for (auto& p : procs)
+  Process* ctl = nullptr;    // when the controller runs here
+  for (auto& p : procs) {
     if (p->name() == "plant") plant = p.get();
+    if (p->name() == "controller") ctl = p.get();
+  }
   fmt::print(stderr, "[launch] {} run {} on domain {}: {}\n", sc.name, run_id, o.domain,
              [&] {
                std::string s;
@@ -365,9 +368,6 @@ int run(const LaunchOptions& o) {
       // The mission is over for this host when the controller here has ended it (terminal phase,
       // END sent, exited 0) or the plant has left the bus (a participant that leaves cleanly is
       // gone at once; one that died, after its lease: 10 s on Cyclone, 20 s on Fast DDS).
-      Process* ctl = nullptr;
-      for (auto& p : procs)
-        if (p->name() == "controller") ctl = p.get();
       if (ctl != nullptr && observer.observations().terminal && !ctl->running() && ctl->exitCode() == 0) {
         remote_plant_left = true;  // as good as gone: its controller ended the run
         break;

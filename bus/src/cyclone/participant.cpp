@@ -55,11 +55,10 @@ QosPtr groupQos(const std::string& run_id) {
 }
 
 std::string domainConfigXml(int domain, const Network& net) {
-  // SPDP unicast port of participant index i (RTPS 9.6.1.1): PB + DG*domain + d1 + PG*i.
   std::string peers;
   for (const std::string& host : net.peer_addresses) {
     for (int i = 0; i <= kMaxParticipantIndex; ++i) {
-      peers += fmt::format("<Peer address=\"{}:{}\"/>", host, 7400 + 250 * domain + 10 + 2 * i);
+      peers += fmt::format("<Peer address=\"{}:{}\"/>", host, detail::spdpUnicastPort(domain, i));
     }
   }
   const std::string iface = net.loopback ? fmt::format("name=\"{}\"", net.interface_name)

@@ -119,7 +119,7 @@ std::string profileXml(int domain, const Network& net, const std::string& name) 
   for (const std::string& host : net.peer_addresses) {
     for (int i = 0; i <= kMaxParticipantIndex; ++i) {
       peers += fmt::format("          <locator><udpv4><address>{}</address><port>{}</port></udpv4></locator>\n",
-                           host, 7400 + 250 * domain + 10 + 2 * i);
+                           host, detail::spdpUnicastPort(domain, i));
     }
   }
   return fmt::format(
