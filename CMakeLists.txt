@@ -34,6 +34,7 @@ set(GRAPPLE_COMPONENTS
   planners/capture
   planners/detumble
   planners/control
+  planners/mission
   participants
   monitor
   tools)

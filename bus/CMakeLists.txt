@@ -16,6 +16,7 @@ grapple_library(grapple_bus
     src/fastdds/waitset.cpp
   PUBLIC_DEPS
     Threads::Threads
+    grapple_mission_phase
   PRIVATE_DEPS
     grapple_idl_fastdds
     grapple_idl_cyclone

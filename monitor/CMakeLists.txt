@@ -7,7 +7,7 @@ grapple_library(grapple_introspect
     src/field.cpp
     src/rate.cpp
     src/topic_table.cpp
-  PUBLIC_DEPS nlohmann_json::nlohmann_json)
+  PUBLIC_DEPS nlohmann_json::nlohmann_json grapple_mission_phase)
 target_include_directories(grapple_introspect PUBLIC ${PROJECT_SOURCE_DIR}/bus/include)
 
 # grapple_monitor: the CLI's logic. Only src/run.cpp touches the bus; the rest (flags, loops,

@@ -47,16 +47,13 @@ constexpr std::array<std::pair<msg::CommandMode, std::string_view>, 4> kCommandM
     {msg::CommandMode::kEnd, "END"}}};
 constexpr std::array<std::pair<msg::TaskMode, std::string_view>, 2> kTaskModes{{
     {msg::TaskMode::kPosition, "POSITION"}, {msg::TaskMode::kPose, "POSE"}}};
-constexpr std::array<std::pair<msg::Phase, std::string_view>, 9> kPhases{{
-    {msg::Phase::kInit, "INIT"},
-    {msg::Phase::kApproach, "APPROACH"},
-    {msg::Phase::kContact, "CONTACT"},
-    {msg::Phase::kCaptured, "CAPTURED"},
-    {msg::Phase::kDetumbling, "DETUMBLING"},
-    {msg::Phase::kStabilized, "STABILIZED"},
-    {msg::Phase::kAborted, "ABORTED"},
-    {msg::Phase::kSafe, "SAFE"},
-    {msg::Phase::kTimeout, "TIMEOUT"}}};
+// The phase names from their one table (grapple/mission/phase.hpp).
+constexpr std::array<std::pair<msg::Phase, std::string_view>, std::size(mission::kPhases)> phaseTable() {
+  std::array<std::pair<msg::Phase, std::string_view>, std::size(mission::kPhases)> t{};
+  for (std::size_t i = 0; i < t.size(); ++i) t[i] = {mission::kPhases[i], mission::phaseName(mission::kPhases[i])};
+  return t;
+}
+constexpr auto kPhases = phaseTable();
 
 // ---- reading: strict, every error names the key path -------------------------------------
 

@@ -37,7 +37,7 @@ struct ReportData {
   std::string log_path;
   mission_log::RunRow run;
   nlohmann::ordered_json launcher_summary;  // null: no launcher wrote one
-  nlohmann::ordered_json measured;          // mission_log::addMeasuredKeys of this log
+  nlohmann::ordered_json measured;          // mission::addMeasuredKeys of this log
   std::string outcome, reason;
   bool outcome_from_summary = false;
   std::string state_digest_of_log;  // recomputed from the logged states (mission_log/state_digest.hpp)

@@ -12,7 +12,7 @@
 #include "grapple/bus/topics.hpp"
 #include "grapple/contact/impact.hpp"
 #include "grapple/mission_log/state_digest.hpp"
-#include "grapple/mission_log/summary_keys.hpp"
+#include "grapple/mission/summary_keys.hpp"
 #include "grapple/participant/convert.hpp"
 #include "report.hpp"
 
@@ -231,7 +231,7 @@ ReportData readReport(const std::string& log_path) {
   observer.applyEventsFromLog(log);
   if (!observer.measureStatesFromLog(log)) throw std::runtime_error(observer.observations().log_error);
   d.obs = observer.observations();
-  mission_log::addMeasuredKeys(d.obs, *d.scenario, d.measured);
+  mission::addMeasuredKeys(d.obs, *d.scenario, d.measured);
   readEventsAndPlans(log, d);
   series.into(d);
   if (d.base_rate.empty() && d.target_rate.empty())

@@ -1,4 +1,8 @@
-# grapple-capture-planner: thin main + the node (bus <-> planners/capture).
-grapple_executable(grapple-capture-planner
-  SOURCES main.cpp capture_planner_node.cpp
-  DEPS grapple_capture grapple_scenario grapple_bus grapple_participant_cli grapple_participant_convert grapple_participant_one_writer fmt::fmt)
+# grapple-capture-planner: the participant library (bus <-> planners/capture: conversions, when
+# to re-plan, the loop) and a thin main.
+grapple_library(grapple_capture_planner_node
+  SOURCES capture_planner_node.cpp
+  PUBLIC_DEPS grapple_capture grapple_scenario grapple_bus
+  PRIVATE_DEPS grapple_participant_convert grapple_participant_one_writer fmt::fmt)
+target_include_directories(grapple_capture_planner_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+grapple_executable(grapple-capture-planner SOURCES main.cpp DEPS grapple_capture_planner_node grapple_participant_cli)

@@ -34,10 +34,10 @@ int main(int argc, char** argv) {
   std::atomic<bool>& stop = gp::installStopHandlers();
   return gp::run("grapple-controller", [&] {
     const cn::RunSummary s = cn::run(o, stop);
-    std::string final_json = cn::metricsJson(s.metrics, s.phase, s.reason);
-    final_json.pop_back();  // the closing brace: the loop's profile joins the metrics
-    final_json += ",\"foreign_samples\":" + std::to_string(s.foreign_samples) + ",\"profile\":" + s.profile.json() + "}";
-    std::printf("grapple-controller: final %s\n", final_json.c_str());
+    nlohmann::ordered_json final_json = s.mission;  // the loop's counts and profile join the mission's
+    final_json["foreign_samples"] = s.foreign_samples;
+    final_json["profile"] = nlohmann::json::parse(s.profile.json());
+    std::printf("grapple-controller: final %s\n", final_json.dump().c_str());
     std::fflush(stdout);
     if (s.phase == grapple::msg::Phase::kAborted) {
       std::fprintf(stderr, "grapple-controller: error: ABORTED: %s\n", s.reason.c_str());

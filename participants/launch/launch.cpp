@@ -19,7 +19,7 @@
 #include "grapple/scenario/scenario.hpp"
 #include "grapple/mission_log/log_file.hpp"
 #include "grapple/mission_log/state_digest.hpp"
-#include "grapple/mission_log/summary_keys.hpp"
+#include "grapple/mission/summary_keys.hpp"
 #include "observer.hpp"
 #include "process.hpp"
 
@@ -562,7 +562,7 @@ int run(const LaunchOptions& o) {
     foreign[p->name()] = n;
   }
   j["foreign_samples"] = foreign;
-  mission_log::addMeasuredKeys(ob, sc, j);
+  mission::addMeasuredKeys(ob, sc, j);
   j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
   j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")
                             ? logger_summary["samples_logged"] : nlohmann::json(nullptr);

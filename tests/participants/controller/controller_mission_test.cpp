@@ -223,8 +223,8 @@ TEST(ControllerMission, Wang7dof20ReachesStabilizedWithinThePapersBounds) {
   for (const auto& st : m.statuses) EXPECT_EQ(st.header.writer_id, "controller");
   // Contact and latch came from the approach (tip sphere one radius before the grasp point).
   EXPECT_GT(s["contact_time_s"].get<double>(), 0.0);
-  EXPECT_GT(s["contact_v0_m_s"].get<double>(), 0.0);
-  EXPECT_LE(s["contact_time_s"].get<double>(), s["predicted_capture_time_s"].get<double>());
+  EXPECT_GT(s["contact_onset_velocity_m_s"].get<double>(), 0.0);
+  EXPECT_LE(s["contact_time_s"].get<double>(), s["predicted_contact_time_s"].get<double>());
   EXPECT_NEAR(s["capture_time_s"].get<double>(), m.capture_t, 0.011);  // latch within the step before
   // The paper's bounds (detumble.md §5, docs/control.md): ee |dr_e| <= 2e-3 m, |d eps_e| <= 1e-3,
   // base rate below 1e-3 rad/s (from 1 s after the latch: at the latch the paper itself has
@@ -252,9 +252,11 @@ TEST(ControllerMission, Wang7dof20ReachesStabilizedWithinThePapersBounds) {
   // (measured 0.65 / 0.58 N m off-axis in the first 0.3 s).
   EXPECT_NEAR(m.max_tau_T_after_50ms.z(), 0.6 / 1.2, 0.1 * 0.6 / 1.2);
   EXPECT_LT(m.max_tau_T_after_50ms.maxCoeff(), 1.2 * 0.6);
-  // The controller's own view of the torque (its final line, every step) agrees with the test's.
+  // The controller's measure of the torque (its final line, every step; the mission library's
+  // Measures, the latch step apart) agrees with the test's own reading of the plant's states.
   ASSERT_FALSE(m.final.is_null()) << dump(m);
-  EXPECT_NEAR(m.final["max_abs_ee_torque_nm"][2].get<double>(), m.max_tau_T.z(), 1e-12);
+  EXPECT_NEAR(std::max(m.final["max_abs_ee_torque_nm"][2].get<double>(), m.final["latch_peak_ee_torque_nm"][2].get<double>()),
+              m.max_tau_T.z(), 1e-12);
   EXPECT_EQ(m.digest.size(), 16u);
 }
 

@@ -1,6 +1,6 @@
-// grapple-controller's library without DDS: input checks name the field, the capture plan's
-// interpolation reproduces its samples, and the phase machine's transitions (plan -> APPROACH,
-// contact -> CONTACT, NaN -> ABORTED with a SAFE command, end time -> TIMEOUT).
+// grapple-controller's library without DDS: the input checks name the topic, step, writer,
+// field and index. (The phase machine and the plan interpolation it wraps are tested on their
+// own types in tests/planners/mission.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,73 +99,4 @@ TEST(ControllerChecks, NanInTargetStateAndPlansIsNamed) {
   d.T_s = 2;
   d.control_points_rad.pop_back();
   EXPECT_NE(cn::checkDetumblePlan(d).find("14 control point values, expected 15"), std::string::npos);
-}
-
-TEST(ControllerJointPlan, InterpolatesThroughTheSamplesAndHoldsAfterTheEnd) {
-  const msg::CapturePlan p = sinePlan(7, 6);
-  const cn::JointPlan plan(p);
-  grapple::control::JointReference ref;
-  ref.theta_rad = ref.theta_dot_rad_s = ref.theta_ddot_rad_s2 = Eigen::VectorXd::Zero(7);
-  double max_err = 0;
-  for (int i = 0; i <= 500; ++i) {
-    const double t = 5.0 * i / 500.0;
-    plan.sample(t, ref);
-    for (int j = 0; j < 7; ++j) {
-      const double w = 0.3 + 0.1 * j;
-      max_err = std::max(max_err, std::abs(ref.theta_rad[j] - 0.2 * std::sin(w * t)));
-      if (i % 100 == 0 && i < 500) {  // at the samples before the last: exact
-        EXPECT_NEAR(ref.theta_rad[j], p.q_rad[static_cast<std::size_t>(i / 100 * 7 + j)], 1e-12);
-        EXPECT_NEAR(ref.theta_dot_rad_s[j], p.qd_rad_s[static_cast<std::size_t>(i / 100 * 7 + j)], 1e-12);
-      }
-    }
-  }
-  EXPECT_LT(max_err, 1e-4);  // quintic Hermite of a slow sine at 1 s spacing
-  EXPECT_GT(max_err, 0.0);
-  plan.sample(7.0, ref);
-  for (int j = 0; j < 7; ++j) {
-    EXPECT_DOUBLE_EQ(ref.theta_rad[j], p.q_rad[static_cast<std::size_t>(5 * 7 + j)]);
-    EXPECT_EQ(ref.theta_dot_rad_s[j], 0.0);
-  }
-}
-
-TEST(ControllerPhases, PlanContactNanAndTimeout) {
-  // The free-floating approach (capture.base free); the held one is checked below.
-  grapple::scenario::Scenario s = scenario();
-  s.capture.base_attitude_held = false;
-  {
-    cn::Controller c(s);
-    EXPECT_EQ(c.phase(), msg::Phase::kInit);
-    EXPECT_TRUE(c.setCapturePlan(sinePlan(7, 30)));
-    EXPECT_EQ(c.phase(), msg::Phase::kApproach);
-    msg::ActuatorCommand cmd;
-    c.step(robotAtRest(s, 0, 0.0), targetAt(0, 0.0), cmd);
-    EXPECT_EQ(cmd.mode, msg::CommandMode::kTorque);
-    ASSERT_EQ(cmd.joint_torque_Nm.size(), 7u);
-    EXPECT_EQ(cmd.base_force_I_N, (msg::Vec3{0, 0, 0}));  // free base: no base force or torque
-    EXPECT_EQ(cmd.base_torque_I_Nm, (msg::Vec3{0, 0, 0}));
-    msg::ContactEvent e;
-    e.contact_id = 1;
-    e.in_contact = true;
-    e.header.sim_time_s = 0.5;
-    c.onContact(e);
-    EXPECT_EQ(c.phase(), msg::Phase::kContact);
-    msg::RobotState bad = robotAtRest(s, 1, 0.01);
-    bad.qd_rad_s[4] = NAN;
-    c.step(bad, targetAt(1, 0.01), cmd);
-    EXPECT_EQ(c.phase(), msg::Phase::kAborted);
-    EXPECT_NE(c.reason().find("qd_rad_s[4] is nan"), std::string::npos) << c.reason();
-    EXPECT_EQ(cmd.mode, msg::CommandMode::kSafe);
-    c.step(robotAtRest(s, 2, 0.02), targetAt(2, 0.02), cmd);  // stays aborted, keeps answering SAFE
-    EXPECT_EQ(cmd.mode, msg::CommandMode::kSafe);
-    EXPECT_EQ(cmd.header.step, 2u);
-  }
-  {
-    cn::Controller c(s);
-    c.setCapturePlan(sinePlan(7, 30));
-    msg::ActuatorCommand cmd;
-    c.step(robotAtRest(s, 9000, s.sim.end_time_s), targetAt(9000, s.sim.end_time_s), cmd);
-    EXPECT_EQ(c.phase(), msg::Phase::kTimeout);
-    EXPECT_EQ(cmd.mode, msg::CommandMode::kTorque);  // the hold law
-    for (double x : cmd.joint_torque_Nm) EXPECT_TRUE(std::isfinite(x));
-  }
 }

@@ -117,6 +117,23 @@ inline void expectContactTraces(const std::string& db) {
                     "max(peak_force_N) from contact_event e where e.contact_id = t.contact_id) from contact_trace t");
 }
 
+// The controller measured the mission online, from the states it stepped on, with the same
+// code (the mission library's Measures) the launcher ran on the plant's states in the log: in
+// lockstep both saw every step, so every figure agrees to the last bit but the ones the state
+// after the END command can move (it reaches the log, not the controller).
+inline void expectControllerAgrees(const nlohmann::json& s) {
+  const nlohmann::json& c = s["controller"];
+  ASSERT_TRUE(c.is_object()) << s.dump();
+  for (const char* key : {"capture_time_s", "predicted_iem_kg", "predicted_fmax_n", "measured_fmax_n", "contact_duration_s",
+                          "contact_time_s", "predicted_contact_time_s", "contact_onset_velocity_m_s", "fmax_error",
+                          "detumble_T_s", "detumble_time_s", "max_abs_ee_torque_nm", "latch_peak_ee_torque_nm",
+                          "max_base_rate_rad_s", "max_base_rate_settled_rad_s", "max_ee_pos_err_m", "max_ee_att_err",
+                          "max_approach_joint_torque_nm"})
+    EXPECT_EQ(c[key], s[key]) << key << ": the controller's online measure against the launcher's from the log";
+  EXPECT_EQ(c["states_measured"].get<long long>() + 2, s["states_measured"].get<long long>())
+      << "the log holds one state more than the controller stepped on (the one after END)";
+}
+
 inline void expectBounds(const Launched& l, const Bounds& b, double period, bool lockstep = true) {
   const nlohmann::json& s = l.summary;
   ASSERT_EQ(s["outcome"], "STABILIZED") << s.dump() << "\n" << l.err;
@@ -148,6 +165,7 @@ inline void expectBounds(const Launched& l, const Bounds& b, double period, bool
   for (const char* topic : {"grapple/robot_state", "grapple/target_state", "grapple/clock"})
     EXPECT_EQ(sqliteCount(l.log, topic), steps) << topic;
   EXPECT_EQ(sqliteCount(l.log, "grapple/actuator_command"), steps - 1);
+  expectControllerAgrees(s);
 }
 
 }  // namespace mission_checks

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "grapple/mission/phase.hpp"
+
 namespace grapple::msg {
 
 using Vec3 = std::array<double, 3>;
@@ -210,33 +212,11 @@ struct DetumblePlan {
   bool operator==(const DetumblePlan&) const = default;
 };
 
-enum class Phase : std::uint8_t {
-  kInit = 0, kApproach = 1, kContact = 2, kCaptured = 3, kDetumbling = 4,
-  kStabilized = 5, kAborted = 6, kSafe = 7, kTimeout = 8,
-};
-
-// The mission.md name of a phase ("STABILIZED", ...), "UNKNOWN" for a value out of range.
-inline const char* phaseName(Phase p) {
-  switch (p) {
-    case Phase::kInit: return "INIT";
-    case Phase::kApproach: return "APPROACH";
-    case Phase::kContact: return "CONTACT";
-    case Phase::kCaptured: return "CAPTURED";
-    case Phase::kDetumbling: return "DETUMBLING";
-    case Phase::kStabilized: return "STABILIZED";
-    case Phase::kAborted: return "ABORTED";
-    case Phase::kSafe: return "SAFE";
-    case Phase::kTimeout: return "TIMEOUT";
-  }
-  return "UNKNOWN";
-}
-
-// A phase after which the mission is over: STABILIZED, ABORTED, SAFE, TIMEOUT, and CAPTURED when
-// the scenario has no detumble phase (capture_ends_mission; mission.md "Phases").
-inline bool isTerminal(Phase p, bool capture_ends_mission) {
-  return p == Phase::kStabilized || p == Phase::kAborted || p == Phase::kSafe || p == Phase::kTimeout ||
-         (p == Phase::kCaptured && capture_ends_mission);
-}
+// The mission's phases, their names and which end a mission: the mission library's vocabulary
+// (planners/mission/include/grapple/mission/phase.hpp, header only), carried by MissionStatus.
+using mission::Phase;
+using mission::phaseName;
+using mission::isTerminal;
 
 struct MissionStatus {
   Header header;

@@ -1,6 +1,6 @@
-#include "grapple/mission_log/summary_keys.hpp"
+#include "grapple/mission/summary_keys.hpp"
 
-namespace grapple::mission_log {
+namespace grapple::mission {
 namespace {
 template <class T>
 nlohmann::json opt(const std::optional<T>& v) {
@@ -40,4 +40,4 @@ void addMeasuredKeys(const Observations& ob, const scenario::Scenario& sc, nlohm
   j["states_measured"] = ob.states_measured ? nlohmann::json(ob.robot_states + ob.target_states) : nlohmann::json(nullptr);
 }
 
-}  // namespace grapple::mission_log
+}  // namespace grapple::mission
