@@ -77,8 +77,10 @@ std::string ddsConfig(const ParticipantOptions& options) {
 
 template <class T>
 std::unique_ptr<Writer<T>> Participant::createWriter(const Topic<T>& topic) {
-  return vendor() == Vendor::kFastDds ? detail::fastddsWriter(*this, topic)
-                                      : detail::cycloneWriter(*this, topic);
+  std::unique_ptr<Writer<T>> w = vendor() == Vendor::kFastDds ? detail::fastddsWriter(*this, topic)
+                                                              : detail::cycloneWriter(*this, topic);
+  w->writer_id_ = options().name;
+  return w;
 }
 
 template <class T>

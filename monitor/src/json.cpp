@@ -1,7 +1,10 @@
-// Message <-> JSON. toJson destructures each struct with a structured binding of exactly its
-// member count, so a field added to messages.hpp breaks the build here instead of going
-// silently missing from every log.
+// Message <-> JSON, generated for every struct from its one field list (grapple/bus/fields.hpp);
+// a static_assert checks each list against its struct's member count.
 #include "grapple/monitor/json.hpp"
+
+#include <type_traits>
+
+#include "grapple/bus/fields.hpp"
 
 #include <array>
 #include <cmath>
@@ -177,13 +180,47 @@ class Fields {
 
 // ---- writing ------------------------------------------------------------------------------
 
-json arr(const msg::Vec3& v) { return json::array({v[0], v[1], v[2]}); }
-json arr(const msg::Quat& v) { return json::array({v[0], v[1], v[2], v[3]}); }
-json arr(const std::vector<double>& v) { return json(v); }
-json arr(const std::vector<std::uint8_t>& v) {
+json put(double v) { return v; }
+json put(std::uint64_t v) { return v; }
+json put(std::uint32_t v) { return v; }
+json put(bool v) { return v; }
+json put(const std::string& v) { return v; }
+template <std::size_t N>
+json put(const std::array<double, N>& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(x);
+  return a;
+}
+json put(const std::vector<double>& v) { return json(v); }
+json put(const std::vector<std::uint8_t>& v) {
   json a = json::array();
   for (std::uint8_t x : v) a.push_back(static_cast<unsigned>(x));
   return a;
+}
+template <class E>
+  requires std::is_enum_v<E>
+json put(E v) {
+  return std::string(toName(v));
+}
+// Nested message structs go through the public toJson overloads.
+template <class T>
+auto put(const T& v) -> decltype(toJson(v)) {
+  return toJson(v);
+}
+
+// The number of members of an aggregate (each initialized from one `Any`): checks that a
+// struct and its field list agree, so a field added to messages.hpp alone breaks the build
+// here instead of going silently missing from every log.
+struct Any {
+  template <class T>
+  operator T() const;  // declared only: used in unevaluated contexts
+};
+template <class T, class... A>
+constexpr std::size_t memberCount(A... a) {
+  if constexpr (requires { T{a..., Any{}}; })
+    return memberCount<T>(a..., Any{});
+  else
+    return sizeof...(A);
 }
 
 }  // namespace
@@ -199,259 +236,36 @@ msg::CommandMode parseCommandMode(std::string_view n) {
 msg::TaskMode parseTaskMode(std::string_view n) { return parseName(n, kTaskModes, "task mode"); }
 msg::Phase parsePhase(std::string_view n) { return parseName(n, kPhases, "phase"); }
 
-json toJson(const msg::Header& v) {
-  const auto& [step, sim_time_s, writer_id, seq] = v;
-  return {{"step", step}, {"sim_time_s", sim_time_s}, {"writer_id", writer_id}, {"seq", seq}};
-}
+// ---- every struct from its one field list (grapple/bus/fields.hpp) ---------------------------
 
-json toJson(const msg::Pose& v) {
-  const auto& [position_m, orientation] = v;
-  return {{"position_m", arr(position_m)}, {"orientation", arr(orientation)}};
-}
+#define GRAPPLE_JSON_PUT(f) j[#f] = put(v.f);
+#define GRAPPLE_JSON_GET(f) fields(#f, o.f);
+#define GRAPPLE_JSON_COUNT(f) +1
+#define GRAPPLE_JSON_DEFINE(M, X)                                                                  \
+  static_assert(memberCount<msg::M>() == 0 GRAPPLE_FIELDS_##M(GRAPPLE_JSON_COUNT),                  \
+                "msg::" #M " and its field list in grapple/bus/fields.hpp differ in member count"); \
+  json toJson(const msg::M& v) {                                                                   \
+    json j = json::object();                                                                       \
+    GRAPPLE_FIELDS_##M(GRAPPLE_JSON_PUT) return j;                                                 \
+  }                                                                                                \
+  void fromJson(const json& jv, msg::M& o, std::string_view path) {                                \
+    Fields fields(jv, path);                                                                       \
+    GRAPPLE_FIELDS_##M(GRAPPLE_JSON_GET) fields.done();                                            \
+  }
+GRAPPLE_FOR_EACH_STRUCT(GRAPPLE_JSON_DEFINE)
+#undef GRAPPLE_JSON_DEFINE
+#undef GRAPPLE_JSON_COUNT
+#undef GRAPPLE_JSON_GET
+#undef GRAPPLE_JSON_PUT
 
-json toJson(const msg::Twist& v) {
-  const auto& [linear_m_s, angular_rad_s] = v;
-  return {{"linear_m_s", arr(linear_m_s)}, {"angular_rad_s", arr(angular_rad_s)}};
+#define GRAPPLE_JSON_NAME(f) #f,
+#define GRAPPLE_JSON_FIELD_LIST(M, X) \
+  if (message_type == "grapple::msg::" #M) return {GRAPPLE_FIELDS_##M(GRAPPLE_JSON_NAME)};
+std::vector<std::string_view> fieldNames(std::string_view message_type) {
+  GRAPPLE_FOR_EACH_STRUCT(GRAPPLE_JSON_FIELD_LIST)
+  throw IntrospectError("no field list for message type '" + std::string(message_type) + "'");
 }
-
-json toJson(const msg::Clock& v) {
-  const auto& [header, dt_s, mode, realtime_factor, wall_time_s] = v;
-  return {{"header", toJson(header)},
-          {"dt_s", dt_s},
-          {"mode", toName(mode)},
-          {"realtime_factor", realtime_factor},
-          {"wall_time_s", wall_time_s}};
-}
-
-json toJson(const msg::RobotState& v) {
-  const auto& [header, base_pose_I, base_twist_I, q_rad, qd_rad_s, tau_applied_Nm, at_limit,
-               ee_pose_I, ee_twist_I, system_com_I_m, linear_momentum_I_Ns,
-               angular_momentum_I_Nms] = v;
-  return {{"header", toJson(header)},
-          {"base_pose_I", toJson(base_pose_I)},
-          {"base_twist_I", toJson(base_twist_I)},
-          {"q_rad", arr(q_rad)},
-          {"qd_rad_s", arr(qd_rad_s)},
-          {"tau_applied_Nm", arr(tau_applied_Nm)},
-          {"at_limit", arr(at_limit)},
-          {"ee_pose_I", toJson(ee_pose_I)},
-          {"ee_twist_I", toJson(ee_twist_I)},
-          {"system_com_I_m", arr(system_com_I_m)},
-          {"linear_momentum_I_Ns", arr(linear_momentum_I_Ns)},
-          {"angular_momentum_I_Nms", arr(angular_momentum_I_Nms)}};
-}
-
-json toJson(const msg::TargetState& v) {
-  const auto& [header, pose_I, twist_I, grasp_pose_I, grasp_twist_I, euler_torque_T_Nm, latched] =
-      v;
-  return {{"header", toJson(header)},
-          {"pose_I", toJson(pose_I)},
-          {"twist_I", toJson(twist_I)},
-          {"grasp_pose_I", toJson(grasp_pose_I)},
-          {"grasp_twist_I", toJson(grasp_twist_I)},
-          {"euler_torque_T_Nm", arr(euler_torque_T_Nm)},
-          {"latched", latched}};
-}
-
-json toJson(const msg::ActuatorCommand& v) {
-  const auto& [header, mode, base_force_I_N, base_torque_I_Nm, joint_torque_Nm, capture_plan_id,
-               detumble_plan_id] = v;
-  return {{"header", toJson(header)},
-          {"mode", toName(mode)},
-          {"base_force_I_N", arr(base_force_I_N)},
-          {"base_torque_I_Nm", arr(base_torque_I_Nm)},
-          {"joint_torque_Nm", arr(joint_torque_Nm)},
-          {"capture_plan_id", capture_plan_id},
-          {"detumble_plan_id", detumble_plan_id}};
-}
-
-json toJson(const msg::ContactEvent& v) {
-  const auto& [header, contact_id, in_contact, penetration_m, penetration_rate_m_s, normal_I,
-               point_I_m, force_N, peak_force_N, impulse_N_s, onset_velocity_m_s, duration_s] = v;
-  return {{"header", toJson(header)},
-          {"contact_id", contact_id},
-          {"in_contact", in_contact},
-          {"penetration_m", penetration_m},
-          {"penetration_rate_m_s", penetration_rate_m_s},
-          {"normal_I", arr(normal_I)},
-          {"point_I_m", arr(point_I_m)},
-          {"force_N", force_N},
-          {"peak_force_N", peak_force_N},
-          {"impulse_N_s", impulse_N_s},
-          {"onset_velocity_m_s", onset_velocity_m_s},
-          {"duration_s", duration_s}};
-}
-
-json toJson(const msg::StepState& v) {
-  const auto& [header, step_clock, robot, target] = v;
-  return {{"header", toJson(header)}, {"step_clock", toJson(step_clock)}, {"robot", toJson(robot)}, {"target", toJson(target)}};
-}
-
-json toJson(const msg::ContactTrace& v) {
-  const auto& [header, contact_id, start_time_s, end_time_s, onset_velocity_m_s, lambda,
-               ended_by_latch, truncated, t_s, penetration_m, penetration_rate_m_s, force_N] = v;
-  return {{"header", toJson(header)},
-          {"contact_id", contact_id},
-          {"start_time_s", start_time_s},
-          {"end_time_s", end_time_s},
-          {"onset_velocity_m_s", onset_velocity_m_s},
-          {"lambda", lambda},
-          {"ended_by_latch", ended_by_latch},
-          {"truncated", truncated},
-          {"t_s", arr(t_s)},
-          {"penetration_m", arr(penetration_m)},
-          {"penetration_rate_m_s", arr(penetration_rate_m_s)},
-          {"force_N", arr(force_N)}};
-}
-
-json toJson(const msg::CaptureEvent& v) {
-  const auto& [header, capture_id, capture_time_s, robot, target, grasp_in_ee] = v;
-  return {{"header", toJson(header)},
-          {"capture_id", capture_id},
-          {"capture_time_s", capture_time_s},
-          {"robot", toJson(robot)},
-          {"target", toJson(target)},
-          {"grasp_in_ee", toJson(grasp_in_ee)}};
-}
-
-json toJson(const msg::CapturePlan& v) {
-  const auto& [header, plan_id, task, gain, joint_count, t_s, q_rad, qd_rad_s, qdd_rad_s2,
-               capture_time_s, capture_q_rad, capture_grasp_pose_I, predicted_iem_kg,
-               predicted_fmax_N, baseline_capture_q_rad, baseline_iem_kg, baseline_fmax_N,
-               predicted_contact_velocity_m_s] = v;
-  return {{"header", toJson(header)},
-          {"plan_id", plan_id},
-          {"task", toName(task)},
-          {"gain", gain},
-          {"joint_count", joint_count},
-          {"t_s", arr(t_s)},
-          {"q_rad", arr(q_rad)},
-          {"qd_rad_s", arr(qd_rad_s)},
-          {"qdd_rad_s2", arr(qdd_rad_s2)},
-          {"capture_time_s", capture_time_s},
-          {"capture_q_rad", arr(capture_q_rad)},
-          {"capture_grasp_pose_I", toJson(capture_grasp_pose_I)},
-          {"predicted_iem_kg", predicted_iem_kg},
-          {"predicted_fmax_N", predicted_fmax_N},
-          {"baseline_capture_q_rad", arr(baseline_capture_q_rad)},
-          {"baseline_iem_kg", baseline_iem_kg},
-          {"baseline_fmax_N", baseline_fmax_N},
-          {"predicted_contact_velocity_m_s", predicted_contact_velocity_m_s}};
-}
-
-json toJson(const msg::DetumblePlan& v) {
-  const auto& [header, plan_id, capture_id, degree, control_points_rad, phi_f_rad, T_s,
-               start_time_s, cost, iterations, converged_iteration, solve_time_s, rejected_reason] = v;
-  return {{"header", toJson(header)},
-          {"plan_id", plan_id},
-          {"capture_id", capture_id},
-          {"degree", degree},
-          {"control_points_rad", arr(control_points_rad)},
-          {"phi_f_rad", arr(phi_f_rad)},
-          {"T_s", T_s},
-          {"start_time_s", start_time_s},
-          {"cost", cost},
-          {"iterations", iterations},
-          {"converged_iteration", converged_iteration},
-          {"solve_time_s", solve_time_s},
-          {"rejected_reason", rejected_reason}};
-}
-
-json toJson(const msg::MissionStatus& v) {
-  const auto& [header, phase, reason, target_rate_rad_s, base_rate_rad_s] = v;
-  return {{"header", toJson(header)},
-          {"phase", toName(phase)},
-          {"reason", reason},
-          {"target_rate_rad_s", target_rate_rad_s},
-          {"base_rate_rad_s", base_rate_rad_s}};
-}
-
-void fromJson(const json& j, msg::Header& o, std::string_view path) {
-  Fields(j, path)("step", o.step)("sim_time_s", o.sim_time_s)("writer_id", o.writer_id)(
-      "seq", o.seq).done();
-}
-
-void fromJson(const json& j, msg::Pose& o, std::string_view path) {
-  Fields(j, path)("position_m", o.position_m)("orientation", o.orientation).done();
-}
-
-void fromJson(const json& j, msg::Twist& o, std::string_view path) {
-  Fields(j, path)("linear_m_s", o.linear_m_s)("angular_rad_s", o.angular_rad_s).done();
-}
-
-void fromJson(const json& j, msg::Clock& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("dt_s", o.dt_s)("mode", o.mode)(
-      "realtime_factor", o.realtime_factor)("wall_time_s", o.wall_time_s).done();
-}
-
-void fromJson(const json& j, msg::RobotState& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("base_pose_I", o.base_pose_I)("base_twist_I", o.base_twist_I)(
-      "q_rad", o.q_rad)("qd_rad_s", o.qd_rad_s)("tau_applied_Nm", o.tau_applied_Nm)(
-      "at_limit", o.at_limit)("ee_pose_I", o.ee_pose_I)("ee_twist_I", o.ee_twist_I)(
-      "system_com_I_m", o.system_com_I_m)("linear_momentum_I_Ns", o.linear_momentum_I_Ns)(
-      "angular_momentum_I_Nms", o.angular_momentum_I_Nms).done();
-}
-
-void fromJson(const json& j, msg::TargetState& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("pose_I", o.pose_I)("twist_I", o.twist_I)(
-      "grasp_pose_I", o.grasp_pose_I)("grasp_twist_I", o.grasp_twist_I)(
-      "euler_torque_T_Nm", o.euler_torque_T_Nm)("latched", o.latched).done();
-}
-
-void fromJson(const json& j, msg::ActuatorCommand& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("mode", o.mode)("base_force_I_N", o.base_force_I_N)(
-      "base_torque_I_Nm", o.base_torque_I_Nm)("joint_torque_Nm", o.joint_torque_Nm)(
-      "capture_plan_id", o.capture_plan_id)("detumble_plan_id", o.detumble_plan_id).done();
-}
-
-void fromJson(const json& j, msg::ContactEvent& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("contact_id", o.contact_id)("in_contact", o.in_contact)(
-      "penetration_m", o.penetration_m)("penetration_rate_m_s", o.penetration_rate_m_s)(
-      "normal_I", o.normal_I)("point_I_m", o.point_I_m)("force_N", o.force_N)(
-      "peak_force_N", o.peak_force_N)("impulse_N_s", o.impulse_N_s)(
-      "onset_velocity_m_s", o.onset_velocity_m_s)("duration_s", o.duration_s).done();
-}
-
-void fromJson(const json& j, msg::StepState& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("step_clock", o.step_clock)("robot", o.robot)("target", o.target).done();
-}
-
-void fromJson(const json& j, msg::ContactTrace& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("contact_id", o.contact_id)("start_time_s", o.start_time_s)(
-      "end_time_s", o.end_time_s)("onset_velocity_m_s", o.onset_velocity_m_s)("lambda", o.lambda)(
-      "ended_by_latch", o.ended_by_latch)("truncated", o.truncated)("t_s", o.t_s)(
-      "penetration_m", o.penetration_m)("penetration_rate_m_s", o.penetration_rate_m_s)(
-      "force_N", o.force_N).done();
-}
-
-void fromJson(const json& j, msg::CaptureEvent& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("capture_id", o.capture_id)(
-      "capture_time_s", o.capture_time_s)("robot", o.robot)("target", o.target)(
-      "grasp_in_ee", o.grasp_in_ee).done();
-}
-
-void fromJson(const json& j, msg::CapturePlan& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("plan_id", o.plan_id)("task", o.task)("gain", o.gain)(
-      "joint_count", o.joint_count)("t_s", o.t_s)("q_rad", o.q_rad)("qd_rad_s", o.qd_rad_s)(
-      "qdd_rad_s2", o.qdd_rad_s2)("capture_time_s", o.capture_time_s)(
-      "capture_q_rad", o.capture_q_rad)("capture_grasp_pose_I", o.capture_grasp_pose_I)(
-      "predicted_iem_kg", o.predicted_iem_kg)("predicted_fmax_N", o.predicted_fmax_N)(
-      "baseline_capture_q_rad", o.baseline_capture_q_rad)("baseline_iem_kg", o.baseline_iem_kg)(
-      "baseline_fmax_N", o.baseline_fmax_N)(
-      "predicted_contact_velocity_m_s", o.predicted_contact_velocity_m_s).done();
-}
-
-void fromJson(const json& j, msg::DetumblePlan& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("plan_id", o.plan_id)("capture_id", o.capture_id)(
-      "degree", o.degree)("control_points_rad", o.control_points_rad)("phi_f_rad", o.phi_f_rad)(
-      "T_s", o.T_s)("start_time_s", o.start_time_s)("cost", o.cost)("iterations", o.iterations)(
-      "converged_iteration", o.converged_iteration)("solve_time_s", o.solve_time_s)(
-      "rejected_reason", o.rejected_reason).done();
-}
-
-void fromJson(const json& j, msg::MissionStatus& o, std::string_view path) {
-  Fields(j, path)("header", o.header)("phase", o.phase)("reason", o.reason)(
-      "target_rate_rad_s", o.target_rate_rad_s)("base_rate_rad_s", o.base_rate_rad_s).done();
-}
+#undef GRAPPLE_JSON_FIELD_LIST
+#undef GRAPPLE_JSON_NAME
 
 }  // namespace grapple::monitor

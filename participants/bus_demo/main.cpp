@@ -61,12 +61,6 @@ int run(const Flags& f) {
     const double t_s = static_cast<double>(k) * dt_s;
     if (f.duration_s > 0 && t_s >= f.duration_s) break;
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (grapple::msg::Header* h : {&clock.header, &robot.header, &status.header}) {
-      h->step = k;
-      h->sim_time_s = t_s;
-      h->writer_id = "bus-demo";
-      h->seq = k;
-    }
     clock.wall_time_s = wall_s;
     for (int j = 0; j < kJoints; ++j) {
       const double w = 0.5 + 0.1 * j;  // [rad/s]
@@ -74,9 +68,9 @@ int run(const Flags& f) {
       robot.qd_rad_s[j] = 0.5 * w * std::cos(w * t_s + j);
     }
     status.target_rate_rad_s = 0.1 * std::exp(-0.05 * t_s);
-    clock_w->write(clock);
-    robot_w->write(robot);
-    status_w->write(status);
+    clock_w->publish(clock, k, t_s);  // the bus stamps writer_id ("bus-demo") and seq
+    robot_w->publish(robot, k, t_s);
+    status_w->publish(status, k, t_s);
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(dt_s));
     std::this_thread::sleep_until(next);

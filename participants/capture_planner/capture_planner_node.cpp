@@ -17,7 +17,6 @@
 namespace grapple::capture_node {
 namespace {
 
-msg::Vec3 arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 using participant::quat;
 using participant::vec;
 
@@ -28,7 +27,6 @@ void flatten(const Eigen::MatrixXd& M, std::vector<double>& out) {  // nj x N ->
     for (int j = 0; j < M.rows(); ++j) out[k++] = M(j, i);
 }
 
-std::vector<double> toVector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 // Planned joint angles at t (linear between samples) -> end-effector position (base pose of
 // the robot state: the check is on the arm's tracking, the base is not commanded).
@@ -67,10 +65,8 @@ capture::TargetMotionState targetStateFromMsg(const msg::TargetState& m) {
 msg::CapturePlan planToMsg(const capture::Problem& p, const capture::PlanResult& r, std::uint64_t plan_id,
                            const msg::Header& answers) {
   msg::CapturePlan out;
-  out.header.step = answers.step;
+  out.header.step = answers.step;  // writer_id and seq: the bus stamps them (Writer::publish)
   out.header.sim_time_s = answers.sim_time_s;
-  out.header.writer_id = "capture-planner";
-  out.header.seq = plan_id - 1;
   out.plan_id = plan_id;
   out.task = p.task == capture::TaskMode::kPose ? msg::TaskMode::kPose : msg::TaskMode::kPosition;
   out.gain = r.optimized.gain_rho;
@@ -80,14 +76,13 @@ msg::CapturePlan planToMsg(const capture::Problem& p, const capture::PlanResult&
   flatten(r.optimized.trajectory.qd_rad_s, out.qd_rad_s);
   flatten(r.optimized.trajectory.qdd_rad_s2, out.qdd_rad_s2);
   out.capture_time_s = p.capture_time_s;
-  out.capture_q_rad = toVector(r.optimized.capture_q_rad);
-  out.capture_grasp_pose_I.position_m = arr(r.grasp_pose_I.translation());
-  const Eigen::Quaterniond q(r.grasp_pose_I.linear());
-  out.capture_grasp_pose_I.orientation = {q.w(), q.x(), q.y(), q.z()};
+  out.capture_q_rad = participant::stdVector(r.optimized.capture_q_rad);
+  out.capture_grasp_pose_I.position_m = participant::vec3Msg(r.grasp_pose_I.translation());
+  out.capture_grasp_pose_I.orientation = participant::quatMsg(Eigen::Quaterniond(r.grasp_pose_I.linear()));
   out.predicted_iem_kg = r.optimized.iem_kg;
   out.predicted_fmax_N = r.optimized.fmax_n;
   out.predicted_contact_velocity_m_s = r.optimized.v0_m_s;
-  out.baseline_capture_q_rad = toVector(r.baseline.capture_q_rad);
+  out.baseline_capture_q_rad = participant::stdVector(r.baseline.capture_q_rad);
   out.baseline_iem_kg = r.baseline.iem_kg;
   out.baseline_fmax_N = r.baseline.fmax_n;
   return out;
@@ -136,7 +131,8 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     have_plan = true;
     ++summary.plans;
     summary.last_status = capture::statusName(current.optimized.status);
-    plan_w->write(planToMsg(problem, current, summary.plans, robot->header));
+    msg::CapturePlan plan = planToMsg(problem, current, summary.plans, robot->header);
+    plan_w->publish(plan, plan.header.step, plan.header.sim_time_s);
     std::printf("grapple-capture-planner: plan %llu (%s) at t = %.3f s: capture at %.3f s, M_ie %.4f kg "
                 "(baseline %.4f), F_max %.1f N, approach %.6g m/s%s, status %s, %.3f s\n",
                 static_cast<unsigned long long>(summary.plans), why.c_str(), problem.start_time_s,

@@ -57,9 +57,8 @@ std::string rejectionReason(const scenario::Scenario& s, const msg::CaptureEvent
 msg::DetumblePlan planToMsg(const detumble::DetumbleResult& r, std::uint64_t plan_id,
                             const msg::CaptureEvent& event) {
   msg::DetumblePlan out;
-  out.header.step = event.header.step;
+  out.header.step = event.header.step;  // writer_id and seq: the bus stamps them (Writer::publish)
   out.header.sim_time_s = event.capture_time_s;
-  out.header.writer_id = "detumbler";
   out.plan_id = plan_id;
   out.capture_id = event.capture_id;
   const int m = r.path.degree;
@@ -88,16 +87,12 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
 
   RunSummary summary;
   std::map<std::uint32_t, msg::DetumblePlan> answered;  // capture_id -> its plan
-  std::uint64_t written = 0;
   msg::CaptureEvent ev;
   const auto start = std::chrono::steady_clock::now();
   const auto wall = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  const auto publish = [&](msg::DetumblePlan plan) {
-    plan.header.seq = written++;
-    plan_w->write(plan);
-  };
+  const auto publish = [&](msg::DetumblePlan plan) { plan_w->publish(plan, plan.header.step, plan.header.sim_time_s); };
 
   // Capture events from the run's one plant only (RunSummary::foreign_samples).
   participant::OneWriter from_plant(std::string(bus::kCaptureEvent.name), "capture events", "the detumbler", "plant",

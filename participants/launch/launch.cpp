@@ -193,158 +193,250 @@ std::map<std::string, std::string> parseDdsOf(const std::string& text) {
   return out;
 }
 
-int run(const LaunchOptions& o) {
-  const auto t0 = Clock::now();
-  const scenario::Scenario sc = scenario::loadScenario(o.scenario);
-  bus::parseVendor(o.dds);
-  for (const std::string& w : o.without)
+namespace {
+
+// One launch: the plan (who runs here, who elsewhere), the processes, their supervision, the
+// teardown and the summary. run() below makes one and calls run().
+class Launcher {
+ public:
+  explicit Launcher(const LaunchOptions& o);
+  int run();
+
+ private:
+  // In the mission (not --without), whether here or on another host ...
+  bool started(const std::string& n) const { return std::find(o_.without.begin(), o_.without.end(), n) == o_.without.end(); }
+  // ... and started by this launcher.
+  bool here(const std::string& n) const {
+    return started(n) && (o_.only.empty() || std::find(o_.only.begin(), o_.only.end(), n) != o_.only.end());
+  }
+  // A scenario without a detumble phase ends at the latch: no detumbler to start.
+  bool inRun(const std::string& n) const { return started(n) && (n != "detumbler" || sc_.has_detumble); }
+  bool runs(const std::string& n) const { return inRun(n) && here(n); }
+  void validate() const;
+  bool meetOthers(const std::atomic<bool>& stop);
+  std::vector<std::string> argvFor(const std::string& n) const;
+  void startProcesses();
+  void supervise(const std::atomic<bool>& stop);
+  bool remotePlantGone();
+  bool failedParticipant();
+  bool stalled();
+  void stopAll(bool include_logger);
+  void teardown();
+  void measureFromLog();
+  std::pair<std::string, std::string> outcome() const;
+  int summarize();
+  void addMissionKeys(nlohmann::ordered_json& j, const nlohmann::ordered_json& hosts) const;
+
+  const LaunchOptions& o_;
+  const Clock::time_point t0_ = Clock::now();
+  const scenario::Scenario sc_;
+  std::string run_id_, log_path_;
+  fs::path bin_;
+  double timeout_s_ = 0.0;
+  std::map<std::string, std::string> vendor_;
+  std::vector<std::string> here_names_, elsewhere_names_;
+  std::unique_ptr<Observer> observer_;
+  std::map<std::string, bus::Announcement> elsewhere_;  // by participant name, as announced
+  std::vector<std::unique_ptr<Process>> procs_;
+  Process* plant_ = nullptr;  // when the plant runs here
+  Process* ctl_ = nullptr;    // when the controller runs here
+
+  // What the supervision found.
+  std::string failure_;  // why the run was cut short, "" if it ended normally
+  bool interrupted_ = false;
+  bool stopped_plant_after_terminal_ = false;  // then its exit code 130 is ours, not a failure
+  bool remote_plant_seen_ = false, remote_plant_left_ = false;  // the plant on another host
+  std::optional<std::uint64_t> seen_step_;  // the mission's progress (the controller's status)
+  Clock::time_point last_advance_ = Clock::now();
+  double stall_s_ = 0.0;
+};
+
+Launcher::Launcher(const LaunchOptions& o) : o_(o), sc_(scenario::loadScenario(o.scenario)) {
+  validate();
+  run_id_ = o.run_id.empty() ? fmt::format("launch-{}-{}", getpid(),
+                                           std::chrono::duration_cast<std::chrono::milliseconds>(
+                                               std::chrono::system_clock::now().time_since_epoch())
+                                                   .count() %
+                                               100000000)
+                             : o.run_id;
+  log_path_ = o.log.empty() ? fmt::format("{}-{}.sqlite", sc_.name, run_id_) : o.log;
+  bin_ = o.bin_dir.empty() ? selfDirectory() : fs::path(o.bin_dir);
+  timeout_s_ = o.timeout_s > 0 ? o.timeout_s
+                               : (o.realtime > 0 ? 120.0 + 2.0 * sc_.sim.end_time_s / o.realtime
+                                                 : 120.0 + 30.0 * sc_.sim.end_time_s);
+  for (const std::string& n : kParticipants) vendor_[n] = o.dds_of.count(n) ? o.dds_of.at(n) : o.dds;
+  for (const std::string& n : kParticipants) {
+    if (runs(n)) here_names_.push_back(n);
+    else if (inRun(n)) elsewhere_names_.push_back(n);
+  }
+  if (here_names_.empty()) throw std::invalid_argument("--only: no participant of this scenario left to start here");
+  stall_s_ = o.stall_s > 0 ? o.stall_s : std::max(10.0, o.realtime > 0 ? 5.0 / o.realtime : 0.0);
+}
+
+void Launcher::validate() const {
+  bus::parseVendor(o_.dds);
+  for (const std::string& w : o_.without)
     if (std::find(kParticipants.begin(), kParticipants.end(), w) == kParticipants.end())
       throw std::invalid_argument(fmt::format("--without: unknown participant '{}'", w));
-  for (const std::string& w : o.only)
+  for (const std::string& w : o_.only)
     if (std::find(kParticipants.begin(), kParticipants.end(), w) == kParticipants.end())
       throw std::invalid_argument(fmt::format(
           "--only: unknown participant '{}' (plant, capture-planner, detumbler, controller, logger)", w));
-  if (!o.only.empty() && !o.without.empty())
+  if (!o_.only.empty() && !o_.without.empty())
     throw std::invalid_argument("--only and --without do not combine (--only: the others run on other hosts; "
                                 "--without: they do not run at all)");
-  // In the mission (not --without), whether here or on another host ...
-  const auto started = [&](const std::string& n) {
-    return std::find(o.without.begin(), o.without.end(), n) == o.without.end();
-  };
-  // ... and started by this launcher.
-  const auto here = [&](const std::string& n) {
-    return started(n) && (o.only.empty() || std::find(o.only.begin(), o.only.end(), n) != o.only.end());
-  };
   if (!started("plant")) throw std::invalid_argument("--without plant: a mission needs the plant");
-  const std::string run_id =
-      o.run_id.empty() ? fmt::format("launch-{}-{}", getpid(),
-                                     std::chrono::duration_cast<std::chrono::milliseconds>(
-                                         std::chrono::system_clock::now().time_since_epoch())
-                                             .count() %
-                                         100000000)
-                       : o.run_id;
-  const std::string log_path =
-      o.log.empty() ? fmt::format("{}-{}.sqlite", sc.name, run_id) : o.log;
-  const fs::path bin = o.bin_dir.empty() ? selfDirectory() : fs::path(o.bin_dir);
-  const double timeout_s =
-      o.timeout_s > 0 ? o.timeout_s
-                      : (o.realtime > 0 ? 120.0 + 2.0 * sc.sim.end_time_s / o.realtime
-                                        : 120.0 + 30.0 * sc.sim.end_time_s);
-  std::map<std::string, std::string> vendor;
-  for (const std::string& n : kParticipants) vendor[n] = o.dds_of.count(n) ? o.dds_of.at(n) : o.dds;
+}
 
-  // A scenario without a detumble phase ends at the latch: no detumbler to start.
-  const auto inRun = [&](const std::string& n) { return started(n) && (n != "detumbler" || sc.has_detumble); };
-  const auto runs = [&](const std::string& n) { return inRun(n) && here(n); };
-  std::vector<std::string> here_names, elsewhere_names;
-  for (const std::string& n : kParticipants) {
-    if (runs(n)) here_names.push_back(n);
-    else if (inRun(n)) elsewhere_names.push_back(n);
-  }
-  if (here_names.empty()) throw std::invalid_argument("--only: no participant of this scenario left to start here");
-
-  std::atomic<bool>& stop = participant::installStopHandlers();
-  // The observer listens before anything is published (plans and events are transient-local
-  // anyway; states are volatile). It announces what this launcher starts (bus Announcement).
-  Observer observer(sc, {.vendor = bus::parseVendor(o.dds), .domain = o.domain, .run_id = run_id,
-                         .name = "launch", .net = o.net, .starts = here_names});
-  // A run id given twice on one domain would mix two runs silently (each plant taking both
-  // controllers' commands): refuse before anything starts. A generated id is unique (pid, time).
-  if (!o.run_id.empty()) {
-    if (const std::string other = observer.liveRun(std::chrono::milliseconds(300), here_names); !other.empty()) {
+// Before anything starts: a run id given twice on one domain would mix two runs silently (each
+// plant taking both controllers' commands), refused; with parts elsewhere, nothing starts
+// before every other participant is on the bus, announced by itself or by the launcher that
+// starts it (which waits for ours the same way). Returns false when stopped meanwhile.
+bool Launcher::meetOthers(const std::atomic<bool>& stop) {
+  if (!o_.run_id.empty()) {  // a generated id is unique (pid, time)
+    if (const std::string other = observer_->liveRun(std::chrono::milliseconds(300), here_names_); !other.empty()) {
       throw std::runtime_error(fmt::format("run id '{}' is already live on domain {}: {}; give another --run-id "
-                                           "(or --domain)", run_id, o.domain, other));
+                                           "(or --domain)", run_id_, o_.domain, other));
     }
   }
-  if (!elsewhere_names.empty() && o.run_id.empty()) {
-    fmt::print(stderr, "[launch] run id {}: start the other hosts' launchers with --run-id {} --domain {}\n", run_id,
-               run_id, o.domain);
+  if (elsewhere_names_.empty()) return true;
+  if (o_.run_id.empty()) {
+    fmt::print(stderr, "[launch] run id {}: start the other hosts' launchers with --run-id {} --domain {}\n", run_id_,
+               run_id_, o_.domain);
   }
-  // Part of a mission per host: nothing starts before every other participant is on the bus,
-  // announced by itself or by the launcher that starts it (which waits for ours the same way).
-  std::map<std::string, bus::Announcement> elsewhere;  // by participant name, as announced
-  if (!elsewhere_names.empty()) {
-    const auto seen = waitForOthers(observer, elsewhere_names, run_id, o.domain, o.wait_others_s, stop);
-    if (!seen) return 130;
-    elsewhere = *seen;
-    for (const auto& [n, a] : elsewhere) {
-      fmt::print(stderr, "[launch] {} runs on host {} ({}, grapple {})\n", n, a.host, a.vendor, a.version);
-      if (a.version != bus::grappleVersion())
-        fmt::print(stderr, "[launch] warning: {} on host {} is grapple {}, this host's is {}: the wire types may "
-                           "differ\n", n, a.host, a.version, bus::grappleVersion());
-    }
+  const auto seen = waitForOthers(*observer_, elsewhere_names_, run_id_, o_.domain, o_.wait_others_s, stop);
+  if (!seen) return false;
+  elsewhere_ = *seen;
+  for (const auto& [n, a] : elsewhere_) {
+    fmt::print(stderr, "[launch] {} runs on host {} ({}, grapple {})\n", n, a.host, a.vendor, a.version);
+    if (a.version != bus::grappleVersion())
+      fmt::print(stderr, "[launch] warning: {} on host {} is grapple {}, this host's is {}: the wire types may "
+                         "differ\n", n, a.host, a.version, bus::grappleVersion());
   }
-  std::vector<std::unique_ptr<Process>> procs;
+  return true;
+}
+
+std::vector<std::string> Launcher::argvFor(const std::string& n) const {
+  std::vector<std::string> argv = {(bin_ / programName(n)).string(), "--scenario", o_.scenario,
+                                   "--dds", vendor_.at(n), "--domain", std::to_string(o_.domain),
+                                   "--run-id", run_id_};
+  // Inputs only from the run's announced participants of each role (one_writer.hpp); the
+  // logger records every writer of its run.
+  if (n != "logger") argv.push_back("--strict-writers");
+  if (!o_.net.iface.empty()) argv.insert(argv.end(), {"--iface", o_.net.iface});
+  if (!o_.net.peers.empty()) argv.insert(argv.end(), {"--peers", fmt::format("{}", fmt::join(o_.net.peers, ","))});
+  if (o_.realtime > 0) argv.insert(argv.end(), {"--realtime", fmt::format("{}", o_.realtime)});
+  if (n == "logger") {
+    argv.insert(argv.end(), {"--log", log_path_});
+    // Volatile topics: the logger must see their writers before step 0 (a writer's own match
+    // is one-sided; across hosts the controller's first hundreds of commands were lost). The
+    // plant waits for the logger's contact_trace reader, which the logger makes after these.
+    argv.insert(argv.end(), {"--wait-writers", started("controller") ? "step_state=1,actuator_command=1" : "step_state=1"});
+  }
+  if (n == "controller") {
+    const int logger = started("logger") ? 1 : 0;
+    argv.insert(argv.end(), {"--command-readers", std::to_string(1 + logger), "--status-readers",
+                             std::to_string(1 + logger)});
+  }
+  if (n == "plant") {
+    // Every state reader must match before step 0 (states are volatile): the capture
+    // planner's, controller's and logger's when they run, each one reader of grapple/step_state
+    // (which carries the clock too; the launcher reads states from the log).
+    int readers = 0;
+    for (const char* r : {"capture-planner", "controller", "logger"}) readers += started(r) ? 1 : 0;
+    // The launcher reads the events (not the states): it must have discovered the plant too.
+    int event_readers = 1;
+    for (const char* r : {"controller", "logger"}) event_readers += started(r) ? 1 : 0;
+    // The logger alone reads the contact traces (transient-local, but a short run could end
+    // before a late reader matched).
+    const std::string logger = started("logger") ? "1" : "0";
+    argv.insert(argv.end(), {"--json", "--readers", std::to_string(std::max(1, readers)), "--event-readers",
+                             std::to_string(event_readers), "--trace-readers", logger});
+  }
+  return argv;
+}
+
+void Launcher::startProcesses() {
   for (const std::string& n : kParticipants) {
     if (!runs(n)) continue;
-    std::vector<std::string> argv = {(bin / programName(n)).string(), "--scenario", o.scenario,
-                                     "--dds", vendor[n], "--domain", std::to_string(o.domain),
-                                     "--run-id", run_id};
-    // Inputs only from the run's announced participants of each role (one_writer.hpp); the
-    // logger records every writer of its run.
-    if (n != "logger") argv.push_back("--strict-writers");
-    if (!o.net.iface.empty()) argv.insert(argv.end(), {"--iface", o.net.iface});
-    if (!o.net.peers.empty()) argv.insert(argv.end(), {"--peers", fmt::format("{}", fmt::join(o.net.peers, ","))});
-    if (o.realtime > 0) argv.insert(argv.end(), {"--realtime", fmt::format("{}", o.realtime)});
-    if (n == "logger") {
-      argv.insert(argv.end(), {"--log", log_path});
-      // Volatile topics: the logger must see their writers before step 0 (a writer's own match
-      // is one-sided; across hosts the controller's first hundreds of commands were lost). The
-      // plant waits for the logger's contact_trace reader, which the logger makes after these.
-      argv.insert(argv.end(), {"--wait-writers", started("controller") ? "step_state=1,actuator_command=1" : "step_state=1"});
-    }
-    if (n == "controller") {
-      const int logger = started("logger") ? 1 : 0;
-      argv.insert(argv.end(), {"--command-readers", std::to_string(1 + logger), "--status-readers",
-                               std::to_string(1 + logger)});
-    }
-    if (n == "plant") {
-      // Every state reader must match before step 0 (states are volatile): the capture
-      // planner's, controller's and logger's when they run, each one reader of grapple/step_state
-      // (which carries the clock too; the launcher reads states from the log).
-      int readers = 0;
-      for (const char* r : {"capture-planner", "controller", "logger"}) readers += started(r) ? 1 : 0;
-      // The launcher reads the events (not the states): it must have discovered the plant too.
-      int event_readers = 1;
-      for (const char* r : {"controller", "logger"}) event_readers += started(r) ? 1 : 0;
-      // The logger alone reads the contact traces (transient-local, but a short run could end
-      // before a late reader matched).
-      const std::string logger = started("logger") ? "1" : "0";
-      argv.insert(argv.end(), {"--json", "--readers", std::to_string(std::max(1, readers)), "--event-readers",
-                               std::to_string(event_readers), "--trace-readers", logger});
-    }
     const bool off_path = std::find(kOffStepPath.begin(), kOffStepPath.end(), n) != kOffStepPath.end();
-    procs.push_back(std::make_unique<Process>(n, argv, off_path ? o.off_path_nice : 0));
+    procs_.push_back(std::make_unique<Process>(n, argvFor(n), off_path ? o_.off_path_nice : 0));
   }
-  Process* plant = nullptr;  // when the plant runs here
-  Process* ctl = nullptr;    // when the controller runs here
-  for (auto& p : procs) {
-    if (p->name() == "plant") plant = p.get();
-    if (p->name() == "controller") ctl = p.get();
+  std::string list;
+  for (auto& p : procs_) {
+    if (p->name() == "plant") plant_ = p.get();
+    if (p->name() == "controller") ctl_ = p.get();
+    list += fmt::format("{}{}={}", list.empty() ? "" : " ", p->name(), vendor_.at(p->name()));
   }
-  fmt::print(stderr, "[launch] {} run {} on domain {}: {}\n", sc.name, run_id, o.domain,
-             [&] {
-               std::string s;
-               for (const auto& p : procs) s += fmt::format("{}{}={}", s.empty() ? "" : " ", p->name(), vendor[p->name()]);
-               return s;
-             }());
+  fmt::print(stderr, "[launch] {} run {} on domain {}: {}\n", sc_.name, run_id_, o_.domain, list);
+}
 
-  std::string failure;  // why the run was cut short, "" if it ended normally
-  bool interrupted = false;
+// The plant on another host: seen on the bus, then gone (its run is over, or it died). The
+// mission is over for this host when the controller here has ended it (terminal phase, END
+// sent, exited 0) or the plant has left the bus (a participant that leaves cleanly is gone at
+// once; one that died, after its lease: 10 s on Cyclone, 20 s on Fast DDS).
+bool Launcher::remotePlantGone() {
+  bool present = false;
+  for (const bus::Announcement& a : observer_->runAnnouncements())
+    if (a.name == "plant") {
+      present = true;
+      if (!remote_plant_seen_) fmt::print(stderr, "[launch] plant is up on host {} ({}, pid {})\n", a.host, a.vendor, a.pid);
+    }
+  if (present) remote_plant_seen_ = true;
+  if (ctl_ != nullptr && observer_->observations().terminal && !ctl_->running() && ctl_->exitCode() == 0) {
+    remote_plant_left_ = true;  // as good as gone: its controller ended the run
+    return true;
+  }
+  if (remote_plant_seen_ && !present) {
+    fmt::print(stderr, "[launch] the plant (host {}) has left the bus\n", elsewhere_["plant"].host);
+    remote_plant_left_ = true;
+    return true;
+  }
+  return false;
+}
+
+// A participant other than the plant that exited non-zero: the run's failure, with its exit
+// description and its last error line.
+bool Launcher::failedParticipant() {
+  for (auto& p : procs_) {
+    if (p.get() != plant_ && !p->running() && p->exitCode() != 0) {
+      failure_ = fmt::format("{} {}{}", p->name(), p->exitDescription(), errorTail(*p));
+      return true;
+    }
+  }
+  return false;
+}
+
+// Stalled: no progress for stall_s (before the first status: start-up, discovery and the first
+// plan get 20 s more). A stopped participant (SIGSTOP, a debugger) is named.
+bool Launcher::stalled() {
+  const Observations& ob = observer_->observations();
+  if (ob.status_seen && (!seen_step_ || ob.last_step > *seen_step_)) {
+    seen_step_ = ob.last_step;
+    last_advance_ = Clock::now();
+  }
+  if (ob.terminal) return false;
+  if (std::chrono::duration<double>(Clock::now() - last_advance_).count() <= stall_s_ + (seen_step_ ? 0.0 : 20.0)) return false;
+  std::string stopped;
+  for (auto& p : procs_)
+    if (p->running() && p->isStopped()) stopped += (stopped.empty() ? "" : ", ") + p->name();
+  failure_ = fmt::format("no progress for {:.0f} s (step {}, t = {:.3f} s){}", stall_s_, ob.last_step, ob.sim_time_s,
+                         stopped.empty() ? "" : "; stopped: " + stopped);
+  return true;
+}
+
+// Until the plant here exits (or the remote plant is gone), a participant fails, a signal, the
+// wall-clock limit or a stall; progress on stderr meanwhile.
+void Launcher::supervise(const std::atomic<bool>& stop) {
   std::optional<Clock::time_point> terminal_seen;
-  bool stopped_plant_after_terminal = false;  // then its exit code 130 is ours, not a failure
   auto last_progress = Clock::now();
-  msg::Phase shown = msg::Phase::kInit;
-  const double stall_s = o.stall_s > 0 ? o.stall_s : std::max(10.0, o.realtime > 0 ? 5.0 / o.realtime : 0.0);
-  std::optional<std::uint64_t> seen_step;  // the mission's progress (the controller's status)
-  auto last_advance = Clock::now();
-  // The plant on another host: seen on the bus, then gone (its run is over, or it died).
-  bool remote_plant_seen = false, remote_plant_left = false;
   auto last_look = Clock::now();
+  msg::Phase shown = msg::Phase::kInit;
+  last_advance_ = Clock::now();
   while (true) {
-    for (auto& p : procs) p->pump(stderr);
-    observer.poll();
-    const Observations& ob = observer.observations();
+    for (auto& p : procs_) p->pump(stderr);
+    observer_->poll();
+    const Observations& ob = observer_->observations();
     if (ob.phase != shown) {
       shown = ob.phase;
       fmt::print(stderr, "[launch] t = {:.3f} s: {}{}\n", ob.sim_time_s, phaseName(ob.phase),
@@ -354,194 +446,183 @@ int run(const LaunchOptions& o) {
       last_progress = Clock::now();
       fmt::print(stderr, "[launch] t = {:.3f} s, step {}, {}\n", ob.sim_time_s, ob.last_step, phaseName(ob.phase));
     }
-    if (plant != nullptr && !plant->running()) break;
-    if (plant == nullptr && Clock::now() - last_look > std::chrono::milliseconds(200)) {
+    if (plant_ != nullptr && !plant_->running()) return;
+    if (plant_ == nullptr && Clock::now() - last_look > std::chrono::milliseconds(200)) {
       last_look = Clock::now();
-      bool present = false;
-      for (const bus::Announcement& a : observer.runAnnouncements())
-        if (a.name == "plant") {
-          present = true;
-          if (!remote_plant_seen)
-            fmt::print(stderr, "[launch] plant is up on host {} ({}, pid {})\n", a.host, a.vendor, a.pid);
-        }
-      if (present) remote_plant_seen = true;
-      // The mission is over for this host when the controller here has ended it (terminal phase,
-      // END sent, exited 0) or the plant has left the bus (a participant that leaves cleanly is
-      // gone at once; one that died, after its lease: 10 s on Cyclone, 20 s on Fast DDS).
-      if (ctl != nullptr && observer.observations().terminal && !ctl->running() && ctl->exitCode() == 0) {
-        remote_plant_left = true;  // as good as gone: its controller ended the run
-        break;
-      }
-      if (remote_plant_seen && !present) {
-        fmt::print(stderr, "[launch] the plant (host {}) has left the bus\n", elsewhere["plant"].host);
-        remote_plant_left = true;
-        break;
-      }
+      if (remotePlantGone()) return;
     }
-    bool dead = false;
-    for (auto& p : procs) {
-      if (p.get() != plant && !p->running() && p->exitCode() != 0) {
-        failure = fmt::format("{} {}{}", p->name(), p->exitDescription(), errorTail(*p));
-        dead = true;
-        break;
-      }
-    }
-    if (dead) break;
+    if (failedParticipant()) return;
     if (stop.load()) {
-      interrupted = true;
-      failure = "interrupted";
-      break;
+      interrupted_ = true;
+      failure_ = "interrupted";
+      return;
     }
-    if (std::chrono::duration<double>(Clock::now() - t0).count() > timeout_s) {
-      failure = fmt::format("wall-clock limit of {:.0f} s reached (--timeout)", timeout_s);
-      break;
+    if (std::chrono::duration<double>(Clock::now() - t0_).count() > timeout_s_) {
+      failure_ = fmt::format("wall-clock limit of {:.0f} s reached (--timeout)", timeout_s_);
+      return;
     }
-    if (ob.status_seen && (!seen_step || ob.last_step > *seen_step)) {
-      seen_step = ob.last_step;
-      last_advance = Clock::now();
-    }
-    // Stalled: no progress for stall_s (before the first status: start-up, discovery and the
-    // first plan get 20 s more). A stopped participant (SIGSTOP, a debugger) is named.
-    if (!ob.terminal &&
-        std::chrono::duration<double>(Clock::now() - last_advance).count() > stall_s + (seen_step ? 0.0 : 20.0)) {
-      std::string stopped;
-      for (auto& p : procs)
-        if (p->running() && p->isStopped()) stopped += (stopped.empty() ? "" : ", ") + p->name();
-      failure = fmt::format("no progress for {:.0f} s (step {}, t = {:.3f} s){}", stall_s, ob.last_step, ob.sim_time_s,
-                            stopped.empty() ? "" : "; stopped: " + stopped);
-      break;
-    }
-    if (ob.terminal && !terminal_seen && plant != nullptr) terminal_seen = Clock::now();
+    if (stalled()) return;
+    if (ob.terminal && !terminal_seen && plant_ != nullptr) terminal_seen = Clock::now();
     if (terminal_seen && Clock::now() - *terminal_seen > std::chrono::seconds(15)) {
       // The controller reached a terminal phase but the plant runs on (no END command).
-      fmt::print(stderr, "[launch] {} reached 15 s ago and the plant still runs: stopping it\n",
-                 phaseName(ob.phase));
-      plant->signal(SIGINT);
-      stopped_plant_after_terminal = true;
+      fmt::print(stderr, "[launch] {} reached 15 s ago and the plant still runs: stopping it\n", phaseName(ob.phase));
+      plant_->signal(SIGINT);
+      stopped_plant_after_terminal_ = true;
       terminal_seen = Clock::now() + std::chrono::hours(1);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+}
 
-  // Teardown: the plant first (if it still runs), then the others; the logger last so it drains.
-  const auto stopAll = [&](bool include_logger) {
-    for (auto& p : procs)
-      if ((include_logger || p->name() != "logger") && p->running()) {
-        p->signal(SIGINT);
-        p->signal(SIGCONT);  // a stopped participant can only act on the SIGINT once continued
-      }
-    const auto deadline = Clock::now() + std::chrono::seconds(10);
-    while (Clock::now() < deadline) {
-      bool any = false;
-      for (auto& p : procs) {
-        p->pump(stderr);
-        if ((include_logger || p->name() != "logger") && p->running()) any = true;
-      }
-      observer.poll();
-      if (!any) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+void Launcher::stopAll(bool include_logger) {
+  for (auto& p : procs_)
+    if ((include_logger || p->name() != "logger") && p->running()) {
+      p->signal(SIGINT);
+      p->signal(SIGCONT);  // a stopped participant can only act on the SIGINT once continued
     }
-    for (auto& p : procs)
-      if ((include_logger || p->name() != "logger") && p->running()) {
-        fmt::print(stderr, "[launch] {} did not stop within 10 s: killed\n", p->name());
-        p->signal(SIGKILL);
-      }
-  };
-  if (plant != nullptr && plant->running()) plant->signal(SIGINT);
+  const auto deadline = Clock::now() + std::chrono::seconds(10);
+  while (Clock::now() < deadline) {
+    bool any = false;
+    for (auto& p : procs_) {
+      p->pump(stderr);
+      if ((include_logger || p->name() != "logger") && p->running()) any = true;
+    }
+    observer_->poll();
+    if (!any) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  for (auto& p : procs_)
+    if ((include_logger || p->name() != "logger") && p->running()) {
+      fmt::print(stderr, "[launch] {} did not stop within 10 s: killed\n", p->name());
+      p->signal(SIGKILL);
+    }
+}
+
+// The plant first (if it still runs), then the others; the logger last so it drains.
+void Launcher::teardown() {
+  if (plant_ != nullptr && plant_->running()) plant_->signal(SIGINT);
   stopAll(false);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger takes the tail
   stopAll(true);
-  for (auto& p : procs) {
+  for (auto& p : procs_) {
     p->running();
     p->pump(stderr);
   }
   const auto drain_end = Clock::now() + std::chrono::milliseconds(200);
   while (Clock::now() < drain_end) {
-    observer.poll();
+    observer_->poll();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  // The measurements from the plant's states as logged (observer.hpp): only a log whose logger
-  // ended cleanly holds them all.
-  if (here("logger")) {
-    if (!observer.measureFromLog(log_path))
-      fmt::print(stderr, "[launch] no measurements from the log: {}\n", observer.observations().log_error);
-    if (!observer.filledFromLog().empty())
-      fmt::print(stderr, "[launch] not received on the bus, taken from the log: {}\n",
-                 fmt::join(observer.filledFromLog(), ", "));
-  }
-  const Observations& ob = observer.observations();
+}
 
-  const nlohmann::json plant_summary = plant != nullptr ? lastJsonLine(plant->out()) : nlohmann::json(nullptr);
-  nlohmann::json logger_summary = nullptr, controller_summary = nullptr;
-  for (auto& p : procs) {
-    if (p->name() == "logger") logger_summary = lastJsonLine(p->out());
-    if (p->name() == "controller") controller_summary = lastPrefixedJson(p->out(), "grapple-controller: final ");
-  }
-  if (failure.empty() && plant != nullptr && plant->exitCode() != 0 &&
-      !(stopped_plant_after_terminal && plant->exitCode() == 130))
-    failure = fmt::format("plant {}{}", plant->exitDescription(), errorTail(*plant));
+// The measurements from the plant's states as logged (observer.hpp): only a log whose logger
+// ended cleanly holds them all.
+void Launcher::measureFromLog() {
+  if (!here("logger")) return;
+  if (!observer_->measureFromLog(log_path_))
+    fmt::print(stderr, "[launch] no measurements from the log: {}\n", observer_->observations().log_error);
+  if (!observer_->filledFromLog().empty())
+    fmt::print(stderr, "[launch] not received on the bus, taken from the log: {}\n",
+               fmt::join(observer_->filledFromLog(), ", "));
+}
 
-  std::string outcome;
-  std::string reason = failure;
-  if (!failure.empty()) {
-    outcome = "ABORTED";
-  } else if (ob.plant_safe) {
-    outcome = "SAFE";
-    reason = ob.plant_safe_reason;
-  } else if (ob.terminal) {
-    outcome = phaseName(ob.phase);
-    reason = ob.phase_reason;
-  } else if (plant == nullptr && !remote_plant_left) {
-    outcome = "ABORTED";
-    reason = "this launcher's participants ended before the plant on the other host";
-  } else {
-    outcome = "TIMEOUT";
-    reason = "the plant reached the end of the run without a terminal phase from the controller";
-  }
+// (outcome, reason) of the summary.
+std::pair<std::string, std::string> Launcher::outcome() const {
+  const Observations& ob = observer_->observations();
+  if (!failure_.empty()) return {"ABORTED", failure_};
+  if (ob.plant_safe) return {"SAFE", ob.plant_safe_reason};
+  if (ob.terminal) return {phaseName(ob.phase), ob.phase_reason};
+  if (plant_ == nullptr && !remote_plant_left_)
+    return {"ABORTED", "this launcher's participants ended before the plant on the other host"};
+  return {"TIMEOUT", "the plant reached the end of the run without a terminal phase from the controller"};
+}
+
+int Launcher::run() {
+  std::atomic<bool>& stop = participant::installStopHandlers();
+  // The observer listens before anything is published (plans and events are transient-local
+  // anyway; states are volatile). It announces what this launcher starts (bus Announcement).
+  observer_ = std::make_unique<Observer>(sc_, bus::ParticipantOptions{.vendor = bus::parseVendor(o_.dds), .domain = o_.domain,
+                                                                      .run_id = run_id_, .name = "launch", .net = o_.net,
+                                                                      .starts = here_names_});
+  if (!meetOthers(stop)) return 130;
+  startProcesses();
+  supervise(stop);
+  teardown();
+  measureFromLog();
+  if (failure_.empty() && plant_ != nullptr && plant_->exitCode() != 0 &&
+      !(stopped_plant_after_terminal_ && plant_->exitCode() == 130))
+    failure_ = fmt::format("plant {}{}", plant_->exitDescription(), errorTail(*plant_));
+  return summarize();
+}
+
+int Launcher::summarize() {
+  const auto [outcome_name, reason] = outcome();
   // Who ran where, for a mission over several hosts.
   nlohmann::ordered_json hosts;
-  for (const auto& [n, a] : elsewhere) hosts[n] = {{"host", a.host}, {"dds", a.vendor}};
-
+  for (const auto& [n, a] : elsewhere_) hosts[n] = {{"host", a.host}, {"dds", a.vendor}};
   nlohmann::ordered_json codes;
-  for (auto& p : procs) codes[p->name()] = p->exitCode();
+  for (auto& p : procs_) codes[p->name()] = p->exitCode();
   nlohmann::ordered_json signals;  // the signal that ended a participant, by name (null: it exited)
-  for (auto& p : procs)
+  for (auto& p : procs_)
     signals[p->name()] = p->exitSignal() > 0 ? nlohmann::json(fmt::format("SIG{}", sigabbrev_np(p->exitSignal())))
                                              : nlohmann::json(nullptr);
-  const auto exitCode = [&] {
-    if (interrupted) return 130;
-    return outcome == "STABILIZED" || (outcome == "CAPTURED" && !sc.has_detumble) ? 0 : 1;
-  };
-
+  const int exit_code = interrupted_ ? 130
+                        : outcome_name == "STABILIZED" || (outcome_name == "CAPTURED" && !sc_.has_detumble) ? 0
+                                                                                                         : 1;
   nlohmann::ordered_json j;
-  j["scenario"] = o.scenario;
-  j["outcome"] = outcome;
+  j["scenario"] = o_.scenario;
+  j["outcome"] = outcome_name;
   j["reason"] = reason;
   nlohmann::ordered_json dds;
   for (const std::string& n : kParticipants) {
-    if (runs(n)) dds[n] = vendor[n];
-    else if (elsewhere.count(n)) dds[n] = elsewhere[n].vendor;
+    if (runs(n)) dds[n] = vendor_.at(n);
+    else if (elsewhere_.count(n)) dds[n] = elsewhere_.at(n).vendor;
   }
   j["dds"] = dds;
-  if (plant == nullptr && !o.summary_here) {
+  if (plant_ == nullptr && !o_.summary_here) {
     // A part of a mission: the mission's summary is the plant's launcher's (docs/distributed.md).
-    j["run_id"] = run_id;
-    j["domain"] = o.domain;
-    j["here"] = here_names;
+    j["run_id"] = run_id_;
+    j["domain"] = o_.domain;
+    j["here"] = here_names_;
     j["elsewhere"] = hosts;
-    j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
+    j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0_).count();
     j["summary"] = fmt::format("printed by the launcher of the plant on host {} (or give --summary-here)",
-                               elsewhere.count("plant") ? elsewhere["plant"].host : "?");
+                               elsewhere_.count("plant") ? elsewhere_.at("plant").host : "?");
     j["exit_codes"] = codes;
     j["exit_signals"] = signals;
-    printSummary(j, o.json);
-    return exitCode();
+    printSummary(j, o_.json);
+    return exit_code;
   }
-  j["run_id"] = run_id;
-  j["domain"] = o.domain;
-  j["off_path_nice"] = o.off_path_nice;
+  addMissionKeys(j, hosts);
+  j["exit_codes"] = codes;
+  j["exit_signals"] = signals;
+  // The summary goes into the log too (table `summary`), so a log alone tells the run
+  // (grapple-analyze report); the logger has closed it by now.
+  if (here("logger") && std::filesystem::exists(log_path_)) {
+    try {
+      mission_log::LogFile::writeSummary(log_path_, j.dump());
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "[launch] summary not written into the log: {}\n", e.what());
+    }
+  }
+  printSummary(j, o_.json);
+  return exit_code;
+}
+
+// The mission summary's keys after scenario, outcome, reason and dds (mission.md).
+void Launcher::addMissionKeys(nlohmann::ordered_json& j, const nlohmann::ordered_json& hosts) const {
+  const Observations& ob = observer_->observations();
+  const nlohmann::json plant_summary = plant_ != nullptr ? lastJsonLine(plant_->out()) : nlohmann::json(nullptr);
+  nlohmann::json logger_summary = nullptr, controller_summary = nullptr;
+  for (auto& p : procs_) {
+    if (p->name() == "logger") logger_summary = lastJsonLine(p->out());
+    if (p->name() == "controller") controller_summary = lastPrefixedJson(p->out(), "grapple-controller: final ");
+  }
+  j["run_id"] = run_id_;
+  j["domain"] = o_.domain;
+  j["off_path_nice"] = o_.off_path_nice;
   j["sim_time_s"] = plant_summary.is_object() ? plant_summary.value("sim_time_s", ob.sim_time_s) : ob.sim_time_s;
-  j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0_).count();
   j["steps"] = plant_summary.is_object() ? plant_summary.value("steps", ob.last_step + 1) : ob.last_step + 1;
   // Command samples the plant refused from a writer other than the run's controller (null: no
   // plant summary).
@@ -551,7 +632,7 @@ int run(const LaunchOptions& o) {
   // Samples each participant refused from a writer other than its run's one participant of that
   // role (null: not run here, or no summary from it).
   nlohmann::ordered_json foreign;
-  for (auto& p : procs) {
+  for (auto& p : procs_) {
     if (p->name() == "logger") continue;  // the recorder logs every writer of its run, by writer id
     nlohmann::json n = nullptr;
     if (p->name() == "plant" && plant_summary.is_object()) n = plant_summary.value("foreign_commands", nlohmann::json(nullptr));
@@ -562,8 +643,8 @@ int run(const LaunchOptions& o) {
     foreign[p->name()] = n;
   }
   j["foreign_samples"] = foreign;
-  mission::addMeasuredKeys(ob, sc, j);
-  j["log"] = started("logger") ? nlohmann::json(log_path) : nlohmann::json(nullptr);
+  mission::addMeasuredKeys(ob, sc_, j);
+  j["log"] = started("logger") ? nlohmann::json(log_path_) : nlohmann::json(nullptr);
   j["samples_logged"] = logger_summary.is_object() && logger_summary.contains("samples_logged")
                             ? logger_summary["samples_logged"] : nlohmann::json(nullptr);
   // What the log lacks: gaps in seq and, per writer, the samples before the logger matched.
@@ -574,31 +655,24 @@ int run(const LaunchOptions& o) {
   j["state_digest"] = plant_summary.is_object() ? plant_summary.value("state_digest", "") : "";
   // Without the plant here (--summary-here), the digest recomputed from the states in the log.
   j["state_digest_source"] = plant_summary.is_object() ? nlohmann::json("plant") : nlohmann::json(nullptr);
-  if (plant == nullptr && here("logger")) {
+  if (plant_ == nullptr && here("logger")) {
     try {
-      j["state_digest"] = mission_log::stateDigestOfLog(mission_log::LogFile(log_path));
+      j["state_digest"] = mission_log::stateDigestOfLog(mission_log::LogFile(log_path_));
       j["state_digest_source"] = "log";
     } catch (const std::exception& e) {
       fmt::print(stderr, "[launch] no state digest from the log: {}\n", e.what());
     }
   }
-  if (!elsewhere.empty()) j["elsewhere"] = hosts;
+  if (!elsewhere_.empty()) j["elsewhere"] = hosts;
   j["controller"] = controller_summary;  // the controller's own figures (its summary line)
   j["profile"] = stepProfile(plant_summary, controller_summary);
-  j["exit_codes"] = codes;
-  j["exit_signals"] = signals;
+}
 
-  // The summary goes into the log too (table `summary`), so a log alone tells the run
-  // (grapple-analyze report); the logger has closed it by now.
-  if (here("logger") && std::filesystem::exists(log_path)) {
-    try {
-      mission_log::LogFile::writeSummary(log_path, j.dump());
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "[launch] summary not written into the log: {}\n", e.what());
-    }
-  }
-  printSummary(j, o.json);
-  return exitCode();
+}  // namespace
+
+int run(const LaunchOptions& o) {
+  Launcher launcher(o);
+  return launcher.run();
 }
 
 }  // namespace grapple::launch

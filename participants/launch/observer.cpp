@@ -25,10 +25,18 @@ Observer::Observer(const scenario::Scenario& scenario, const bus::ParticipantOpt
 bool Observer::measureFromLog(const std::string& path) {
   try {
     const mission_log::LogFile log(path);
+    // Only this run's log: a file left by an earlier run (its logger refused to overwrite it
+    // and exited) must not lend this run its figures.
+    const std::string& run = participant_->options().run_id;
+    if (log.run().run_id != run) {
+      mission_.failStates(fmt::format("'{}' is the log of run '{}', not of this run '{}'", path, log.run().run_id, run));
+      return false;
+    }
     filled_from_log_ = mission_.completeFromLog(log);
     return mission_.measureStatesFromLog(log);
-  } catch (const std::exception&) {
-    return mission_.measureStatesFromLog(path);  // sets log_error from the same failure
+  } catch (const std::exception& e) {
+    mission_.failStates(e.what());
+    return false;
   }
 }
 

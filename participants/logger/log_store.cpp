@@ -7,12 +7,14 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <string>
+
+#include "grapple/monitor/topic_table.hpp"
 
 namespace grapple::logger_node {
 namespace {
 
-// Tables, index and views (docs/logger.md). Views read the JSON payload with json_extract so
-// the frequent fields are columns for sqlite3 and pandas without a copy in every row.
+// Tables and index (docs/logger.md); the views come from the message schema (viewsSql).
 constexpr const char* kSchema = R"sql(
 CREATE TABLE run (
   run_id TEXT NOT NULL,
@@ -65,77 +67,44 @@ CREATE TABLE topic_stats (
   writers INTEGER NOT NULL,
   gaps INTEGER NOT NULL
 );
-CREATE VIEW clock AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.dt_s') AS dt_s,
-  json_extract(payload, '$.mode') AS mode,
-  json_extract(payload, '$.wall_time_s') AS wall_time_s
-  FROM samples WHERE topic = 'grapple/clock';
-CREATE VIEW robot_state AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.base_twist_I.angular_rad_s[0]') AS base_wx_rad_s,
-  json_extract(payload, '$.base_twist_I.angular_rad_s[1]') AS base_wy_rad_s,
-  json_extract(payload, '$.base_twist_I.angular_rad_s[2]') AS base_wz_rad_s,
-  json_extract(payload, '$.ee_pose_I.position_m[0]') AS ee_x_m,
-  json_extract(payload, '$.ee_pose_I.position_m[1]') AS ee_y_m,
-  json_extract(payload, '$.ee_pose_I.position_m[2]') AS ee_z_m,
-  json_extract(payload, '$.q_rad') AS q_rad,
-  payload
-  FROM samples WHERE topic = 'grapple/robot_state';
-CREATE VIEW target_state AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.twist_I.angular_rad_s[0]') AS wx_rad_s,
-  json_extract(payload, '$.twist_I.angular_rad_s[1]') AS wy_rad_s,
-  json_extract(payload, '$.twist_I.angular_rad_s[2]') AS wz_rad_s,
-  json_extract(payload, '$.latched') AS latched,
-  payload
-  FROM samples WHERE topic = 'grapple/target_state';
-CREATE VIEW actuator_command AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.mode') AS mode,
-  json_extract(payload, '$.base_torque_I_Nm') AS base_torque_I_Nm,
-  json_extract(payload, '$.joint_torque_Nm') AS joint_torque_Nm,
-  json_extract(payload, '$.capture_plan_id') AS capture_plan_id,
-  json_extract(payload, '$.detumble_plan_id') AS detumble_plan_id
-  FROM samples WHERE topic = 'grapple/actuator_command';
-CREATE VIEW contact_event AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.contact_id') AS contact_id,
-  json_extract(payload, '$.in_contact') AS in_contact,
-  json_extract(payload, '$.force_N') AS force_N,
-  json_extract(payload, '$.peak_force_N') AS peak_force_N,
-  json_extract(payload, '$.duration_s') AS duration_s
-  FROM samples WHERE topic = 'grapple/contact_event';
-CREATE VIEW contact_trace AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.contact_id') AS contact_id,
-  json_extract(payload, '$.start_time_s') AS start_time_s,
-  json_extract(payload, '$.end_time_s') AS end_time_s,
-  json_extract(payload, '$.ended_by_latch') AS ended_by_latch,
-  json_extract(payload, '$.truncated') AS truncated,
-  payload
-  FROM samples WHERE topic = 'grapple/contact_trace';
-CREATE VIEW capture_event AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.capture_id') AS capture_id,
-  json_extract(payload, '$.capture_time_s') AS capture_time_s,
-  payload
-  FROM samples WHERE topic = 'grapple/capture_event';
-CREATE VIEW capture_plan AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.plan_id') AS plan_id,
-  json_extract(payload, '$.capture_time_s') AS capture_time_s,
-  json_extract(payload, '$.predicted_iem_kg') AS predicted_iem_kg,
-  json_extract(payload, '$.predicted_fmax_N') AS predicted_fmax_N,
-  json_extract(payload, '$.predicted_contact_velocity_m_s') AS predicted_contact_velocity_m_s,
-  payload
-  FROM samples WHERE topic = 'grapple/capture_plan';
-CREATE VIEW detumble_plan AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.plan_id') AS plan_id,
-  json_extract(payload, '$.capture_id') AS capture_id,
-  json_extract(payload, '$.T_s') AS T_s,
-  json_extract(payload, '$.cost') AS cost,
-  payload
-  FROM samples WHERE topic = 'grapple/detumble_plan';
-CREATE VIEW mission_status AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time,
-  json_extract(payload, '$.phase') AS phase,
-  json_extract(payload, '$.reason') AS reason,
-  json_extract(payload, '$.target_rate_rad_s') AS target_rate_rad_s,
-  json_extract(payload, '$.base_rate_rad_s') AS base_rate_rad_s
-  FROM samples WHERE topic = 'grapple/mission_status';
 )sql";
+
+// Per-topic views (docs/logger.md), generated from the message schema (grapple/bus/fields.hpp
+// via monitor::fieldNames): the header's parts, then every top-level field of the topic's type
+// as a column of its own name (json_extract of the payload: numbers and strings as values,
+// arrays and structs as JSON text), a few components of nested fields under short names, and
+// the payload. A field added to the schema is a column without an edit here.
+struct Extra {
+  std::string_view topic, column, path;
+};
+constexpr Extra kExtras[] = {
+    {"grapple/robot_state", "base_wx_rad_s", "$.base_twist_I.angular_rad_s[0]"},
+    {"grapple/robot_state", "base_wy_rad_s", "$.base_twist_I.angular_rad_s[1]"},
+    {"grapple/robot_state", "base_wz_rad_s", "$.base_twist_I.angular_rad_s[2]"},
+    {"grapple/robot_state", "ee_x_m", "$.ee_pose_I.position_m[0]"},
+    {"grapple/robot_state", "ee_y_m", "$.ee_pose_I.position_m[1]"},
+    {"grapple/robot_state", "ee_z_m", "$.ee_pose_I.position_m[2]"},
+    {"grapple/target_state", "wx_rad_s", "$.twist_I.angular_rad_s[0]"},
+    {"grapple/target_state", "wy_rad_s", "$.twist_I.angular_rad_s[1]"},
+    {"grapple/target_state", "wz_rad_s", "$.twist_I.angular_rad_s[2]"},
+};
+
+std::string viewsSql() {
+  std::string sql;
+  for (const monitor::TopicEntry& t : monitor::topicTable()) {
+    sql += "CREATE VIEW " + std::string(t.short_name) +
+           " AS SELECT id, writer_id, step, sim_time_s, seq, receive_wall_time";
+    for (std::string_view f : monitor::fieldNames(t.message_type)) {
+      if (f == "header") continue;  // its parts are the samples table's columns
+      sql += ",\n  json_extract(payload, '$." + std::string(f) + "') AS \"" + std::string(f) + "\"";
+    }
+    for (const Extra& e : kExtras)
+      if (e.topic == t.name)
+        sql += ",\n  json_extract(payload, '" + std::string(e.path) + "') AS \"" + std::string(e.column) + "\"";
+    sql += ",\n  payload\n  FROM samples WHERE topic = '" + std::string(t.name) + "';\n";
+  }
+  return sql;
+}
 
 constexpr const char* kInsert =
     "INSERT INTO samples (topic, writer_id, step, sim_time_s, seq, receive_wall_time, payload) "
@@ -199,6 +168,7 @@ LogStore::LogStore(const std::string& path, const RunInfo& run, const StoreOptio
     exec("PRAGMA synchronous=NORMAL");
     exec("BEGIN");
     exec(kSchema);
+    exec(viewsSql().c_str());
     sqlite3_stmt* st = nullptr;
     if (sqlite3_prepare_v2(db_,
                            "INSERT INTO run (run_id, vendor, domain, scenario, topics, grapple_version, "

@@ -116,7 +116,8 @@ class LogStore {
 };
 
 // The schema version stored in run.schema_version (bump on an incompatible change). 2: the
-// grapple/contact_trace topic and its view (idl kSchemaVersion 2).
-inline constexpr int kSchemaVersion = 2;
+// grapple/contact_trace topic and its view (idl kSchemaVersion 2). 3: views generated from the
+// message schema (every top-level field a column, the payload in every view, a step_state view).
+inline constexpr int kSchemaVersion = 3;
 
 }  // namespace grapple::logger_node

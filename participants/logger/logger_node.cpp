@@ -223,127 +223,118 @@ Json summaryJson(const RunSummary& s) {
   return j;
 }
 
-RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
-  const double start_mono = monotonicS();
-  const double start_cpu = cpuS();
+namespace {
 
-  // Which topics: all, or the --topics subset (validated before anything is opened). All: the
-  // plant's states come from grapple/step_state, logged as the clock, robot_state and
-  // target_state samples it carries (one reader instead of three; the plant writes those three
-  // topics only for readers of their own).
-  const auto isStatePart = [](std::string_view n) {
-    return n == bus::kClock.name || n == bus::kRobotState.name || n == bus::kTargetState.name;
-  };
+bool isStatePart(std::string_view n) {
+  return n == bus::kClock.name || n == bus::kRobotState.name || n == bus::kTargetState.name;
+}
+
+// Which topics: all, or the --topics subset (validated before anything is opened). All: the
+// plant's states come from grapple/step_state, logged as the clock, robot_state and
+// target_state samples it carries (one reader instead of three; the plant writes those three
+// topics only for readers of their own).
+std::vector<const monitor::TopicEntry*> selectTopics(const std::vector<std::string>& topics) {
   std::vector<const monitor::TopicEntry*> entries;
-  if (o.topics.empty()) {
-    for (const monitor::TopicEntry& e : monitor::topicTable())
+  for (const monitor::TopicEntry& e : monitor::topicTable()) {
+    if (topics.empty()) {
       if (!isStatePart(e.name)) entries.push_back(&e);
-  } else {
-    for (const monitor::TopicEntry& e : monitor::topicTable()) {
-      for (const std::string& name : o.topics) {
-        if (&monitor::resolveTopic(name) == &e) {
-          entries.push_back(&e);
-          break;
-        }
+      continue;
+    }
+    for (const std::string& name : topics) {
+      if (&monitor::resolveTopic(name) == &e) {
+        entries.push_back(&e);
+        break;
       }
     }
   }
   const bool step_state = std::any_of(entries.begin(), entries.end(),
                                       [](const monitor::TopicEntry* e) { return e->name == bus::kStepState.name; });
-  if (step_state) {
-    for (const monitor::TopicEntry* e : entries) {
-      if (isStatePart(e->name)) {
-        throw std::invalid_argument(fmt::format(
-            "--topics: {} and {} together would log the plant's {} twice (step_state holds clock, robot_state and "
-            "target_state)", bus::kStepState.name, e->name, e->short_name));
-      }
+  if (!step_state) return entries;
+  for (const monitor::TopicEntry* e : entries) {
+    if (isStatePart(e->name)) {
+      throw std::invalid_argument(fmt::format(
+          "--topics: {} and {} together would log the plant's {} twice (step_state holds clock, robot_state and "
+          "target_state)", bus::kStepState.name, e->name, e->short_name));
     }
   }
-  std::string topic_list;  // what the log's tables hold
+  return entries;
+}
+
+// What the log's tables hold (the run table's `topics`).
+std::string topicList(const std::vector<const monitor::TopicEntry*>& entries) {
+  std::string list;
   for (const monitor::TopicEntry* e : entries) {
     const std::string name = e->name == bus::kStepState.name
                                  ? fmt::format("{},{},{}", bus::kClock.name, bus::kRobotState.name, bus::kTargetState.name)
                                  : std::string(e->name);
-    topic_list += (topic_list.empty() ? "" : ",") + name;
+    list += (list.empty() ? "" : ",") + name;
   }
+  return list;
+}
 
-  RunSummary summary;
-  summary.log = o.log.empty() ? defaultLogPath(o.run_id) : o.log;
+RunInfo runInfo(const NodeOptions& o, const std::string& topics) {
   RunInfo info;
   info.run_id = o.run_id;
   info.vendor = std::string(bus::vendorName(o.vendor));
   info.domain = o.domain;
   info.scenario = o.scenario;
-  info.topics = topic_list;
+  info.topics = topics;
   info.grapple_version = GRAPPLE_VERSION;
   info.host = hostName();
   info.pid = getpid();
   info.start_wall_time = unixS();
   info.sources = runSources(o.scenario);
-  LogStore store(summary.log, info, o.store);  // before DDS: a bad path fails fast
+  return info;
+}
 
-  bus::ParticipantOptions po;
-  po.vendor = o.vendor;
-  po.domain = o.domain;
-  po.run_id = o.run_id;
-  po.name = "logger";
-  po.net = o.net;
-  const std::unique_ptr<bus::Participant> participant = bus::Participant::open(po);
-  std::vector<std::unique_ptr<TopicSink>> sinks;
-  const monitor::TopicEntry* gate = nullptr;  // contact_trace: created last, see wait_writers
-  const auto addSink = [&](const monitor::TopicEntry* e) {
-    if (e->name == bus::kStepState.name) {
-      sinks.push_back(std::make_unique<StepStateSink>(*participant, true, true, true));
-      return;
-    }
-    monitor::visitTopic(*e, [&](const auto& topic) {
-      using T = typename std::decay_t<decltype(topic)>::Message;
-      sinks.push_back(std::make_unique<TypedSink<T>>(*participant, topic));
+using Sinks = std::vector<std::unique_ptr<TopicSink>>;
+
+void addSink(bus::Participant& participant, const monitor::TopicEntry* e, Sinks& sinks) {
+  if (e->name == bus::kStepState.name) {
+    sinks.push_back(std::make_unique<StepStateSink>(participant, true, true, true));
+    return;
+  }
+  monitor::visitTopic(*e, [&](const auto& topic) {
+    using T = typename std::decay_t<decltype(topic)>::Message;
+    sinks.push_back(std::make_unique<TypedSink<T>>(participant, topic));
+  });
+}
+
+// The writers the run will have, matched as this logger sees them (NodeOptions::wait_writers),
+// before the contact_trace reader exists: the plant waits for that reader before step 0
+// (--trace-readers), so no step runs before this logger has the writers. Samples arriving
+// meanwhile are logged.
+void waitForWriters(const NodeOptions& o, const std::atomic<bool>& stop, Sinks& sinks, LogStore& store) {
+  std::vector<std::pair<bus::ReaderBase*, int>> wanted;
+  for (const auto& [name, count] : o.wait_writers) {
+    const std::string full(monitor::resolveTopic(name).name);
+    const bool is_step_state = full == bus::kStepState.name;  // its sink's parts are the three contract topics
+    const auto it = std::find_if(sinks.begin(), sinks.end(), [&](const auto& sk) {
+      if (is_step_state) return dynamic_cast<const StepStateSink*>(sk.get()) != nullptr;
+      return std::any_of(sk->parts.begin(), sk->parts.end(), [&](const TopicPart& part) { return part.topic == full; });
     });
+    if (it == sinks.end()) throw std::invalid_argument("--wait-writers: topic " + full + " is not logged (--topics)");
+    wanted.emplace_back(&(*it)->reader(), count);
+  }
+  const double until = monotonicS() + o.wait_s;
+  const auto matched = [&] {
+    return std::all_of(wanted.begin(), wanted.end(), [](const auto& w) { return w.first->matchedWriters() >= w.second; });
   };
-  for (const monitor::TopicEntry* e : entries) {
-    if (e->name == bus::kContactTrace.name && !o.wait_writers.empty()) {
-      gate = e;
-      continue;
-    }
-    addSink(e);
+  while (!matched() && monotonicS() < until && !stop.load()) {
+    for (const auto& sk : sinks) sk->drain(store, kPerPass);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  // The writers the run will have, matched as this logger sees them (NodeOptions::wait_writers),
-  // before the contact_trace reader exists: the plant waits for that reader before step 0
-  // (--trace-readers), so no step runs before this logger has the writers. Samples arriving
-  // meanwhile are logged.
-  if (!o.wait_writers.empty()) {
-    std::vector<std::pair<bus::ReaderBase*, int>> wanted;
-    for (const auto& [name, count] : o.wait_writers) {
-      const std::string full(monitor::resolveTopic(name).name);
-      const bool is_step_state = full == bus::kStepState.name;  // its sink's parts are the three contract topics
-      const auto it = std::find_if(sinks.begin(), sinks.end(), [&](const auto& sk) {
-        if (is_step_state) return dynamic_cast<const StepStateSink*>(sk.get()) != nullptr;
-        return std::any_of(sk->parts.begin(), sk->parts.end(), [&](const TopicPart& part) { return part.topic == full; });
-      });
-      if (it == sinks.end()) throw std::invalid_argument("--wait-writers: topic " + full + " is not logged (--topics)");
-      wanted.emplace_back(&(*it)->reader(), count);
-    }
-    const double until = monotonicS() + o.wait_s;
-    const auto matched = [&] {
-      return std::all_of(wanted.begin(), wanted.end(), [](const auto& w) { return w.first->matchedWriters() >= w.second; });
-    };
-    while (!matched() && monotonicS() < until && !stop.load()) {
-      for (const auto& sk : sinks) sk->drain(store, kPerPass);
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    for (const auto& [r, count] : wanted)
-      if (r->matchedWriters() < count)
-        std::fprintf(stderr, "grapple-logger: warning: %d of %d writer(s) matched within --wait-s %g s (%s): logging "
-                             "anyway; what they sent before is counted as missed at start\n",
-                     r->matchedWriters(), count, o.wait_s, r->describe().c_str());
-  }
-  if (gate != nullptr) addSink(gate);
-  std::size_t logged_topics = 0;
-  for (const auto& sk : sinks) logged_topics += sk->parts.size();
-  std::fprintf(stderr, "grapple-logger: logging %zu topics (%s, domain %d, run id '%s') to %s\n",
-               logged_topics, info.vendor.c_str(), o.domain, o.run_id.c_str(), summary.log.c_str());
+  for (const auto& [r, count] : wanted)
+    if (r->matchedWriters() < count)
+      std::fprintf(stderr, "grapple-logger: warning: %d of %d writer(s) matched within --wait-s %g s (%s): logging "
+                           "anyway; what they sent before is counted as missed at start\n",
+                   r->matchedWriters(), count, o.wait_s, r->describe().c_str());
+}
 
+// Logs until a signal, the drain time after a terminal phase (--until-terminal) or --timeout
+// without samples; then what the readers already hold (bounded: writers may still be sending).
+void logUntilTheEnd(const NodeOptions& o, const std::atomic<bool>& stop, const Sinks& sinks, LogStore& store,
+                    RunSummary& summary) {
   double last_sample = monotonicS();
   double terminal_at = -1.0;
   const auto pass = [&] {
@@ -378,20 +369,20 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     }
     if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  // What the readers already hold is logged too (bounded: writers may still be sending).
   const double drain_end = monotonicS() + 0.5;
   while (pass() > 0 && monotonicS() < drain_end) {
   }
+}
 
-  RunEnd end;
-  end.stop_reason = summary.stop_reason;
+// Each topic's counts into the summary and the log's topic_stats.
+void countTopics(const Sinks& sinks, RunSummary& summary) {
   for (const auto& s : sinks) {
     for (const TopicPart& part : s->parts) {
       TopicStats t;
       t.topic = part.topic;
       t.logged = part.logged;
-      // seq counts from 0 per writer (messages.hpp), so a first seq > 0 is missing samples too:
-      // the launcher's samples_lost must say the log is incomplete however it happened.
+      // seq counts from 0 per writer (the bus stamps it), so a first seq > 0 is missing samples
+      // too: the launcher's samples_lost must say the log is incomplete however it happened.
       t.gaps = part.seq.lost();
       t.lost = t.gaps + part.seq.missedAtStart();
       t.missed_at_start = part.seq.missedAtStart();
@@ -404,6 +395,46 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
       summary.topics.push_back(t);
     }
   }
+}
+
+}  // namespace
+
+RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
+  const double start_mono = monotonicS();
+  const double start_cpu = cpuS();
+  const std::vector<const monitor::TopicEntry*> entries = selectTopics(o.topics);
+  RunSummary summary;
+  summary.log = o.log.empty() ? defaultLogPath(o.run_id) : o.log;
+  const RunInfo info = runInfo(o, topicList(entries));
+  LogStore store(summary.log, info, o.store);  // before DDS: a bad path fails fast
+
+  bus::ParticipantOptions po;
+  po.vendor = o.vendor;
+  po.domain = o.domain;
+  po.run_id = o.run_id;
+  po.name = "logger";
+  po.net = o.net;
+  const std::unique_ptr<bus::Participant> participant = bus::Participant::open(po);
+  Sinks sinks;
+  const monitor::TopicEntry* gate = nullptr;  // contact_trace: created last, see waitForWriters
+  for (const monitor::TopicEntry* e : entries) {
+    if (e->name == bus::kContactTrace.name && !o.wait_writers.empty()) {
+      gate = e;
+      continue;
+    }
+    addSink(*participant, e, sinks);
+  }
+  if (!o.wait_writers.empty()) waitForWriters(o, stop, sinks, store);
+  if (gate != nullptr) addSink(*participant, gate, sinks);
+  std::size_t logged_topics = 0;
+  for (const auto& sk : sinks) logged_topics += sk->parts.size();
+  std::fprintf(stderr, "grapple-logger: logging %zu topics (%s, domain %d, run id '%s') to %s\n",
+               logged_topics, info.vendor.c_str(), o.domain, o.run_id.c_str(), summary.log.c_str());
+
+  logUntilTheEnd(o, stop, sinks, store, summary);
+  countTopics(sinks, summary);
+  RunEnd end;
+  end.stop_reason = summary.stop_reason;
   end.topics = summary.topics;
   end.end_wall_time = unixS();
   store.flush();

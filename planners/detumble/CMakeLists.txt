@@ -5,7 +5,7 @@ grapple_library(grapple_detumble
     src/euler.cpp
     src/bezier_path.cpp
     src/torque_check.cpp
-    src/duration_search.cpp
+    src/evaluator.cpp
     src/pso.cpp
     src/warm_start.cpp
     src/paper_cases.cpp

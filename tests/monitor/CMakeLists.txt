@@ -16,3 +16,7 @@ if(TARGET grapple-monitor AND TARGET grapple-bus-demo)
     LABELS dds)
   add_dependencies(test_monitor_processes grapple-monitor grapple-bus-demo)
 endif()
+
+grapple_test(test_monitor_schema
+  SOURCES test_schema.cpp
+  DEPS grapple_introspect grapple_test_support)

@@ -2,7 +2,7 @@
 # counter. The malloc interposer is an OBJECT library so its object is linked into every test
 # executable that lists it (a static-library member would only be pulled in when referenced).
 grapple_library(grapple_test_support
-  SOURCES src/child_process.cpp src/test_ids.cpp src/run_command.cpp
+  SOURCES src/child_process.cpp src/test_ids.cpp src/run_command.cpp src/idl_schema.cpp
   PRIVATE_DEPS GTest::gtest)
 target_compile_definitions(grapple_test_support PRIVATE GRAPPLE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 

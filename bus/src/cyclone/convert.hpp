@@ -3,7 +3,7 @@
 
 #include <grapple_idl_cyclone/grapple.h>
 
-#include "../fields.hpp"
+#include "grapple/bus/fields.hpp"
 #include "grapple/bus/messages.hpp"
 
 namespace grapple::bus::cyclone {

@@ -4,7 +4,7 @@
 #include <grapple_idl_fastdds/grapple.h>
 #include <grapple_idl_fastdds/grapplePubSubTypes.h>
 
-#include "../fields.hpp"
+#include "grapple/bus/fields.hpp"
 #include "grapple/bus/messages.hpp"
 
 namespace grapple::bus::fastdds {

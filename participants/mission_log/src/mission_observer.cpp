@@ -49,11 +49,30 @@ void MissionObserver::applyEventsFromLog(const LogFile& log) {
 }
 
 std::vector<std::string> MissionObserver::completeFromLog(const LogFile& log) {
+  // The capture event and the detumble plan are more than keys: the tracking error is judged
+  // against their grasp and path. One the bus did not bring is applied from the log whole (a
+  // summary once claimed a tracking error of 0 for want of the plan).
+  std::vector<std::string> filled;
+  const bool had_capture = measures_.observations().capture_time_s.has_value();
+  const bool had_plan = measures_.observations().detumble_start_s.has_value();
+  std::vector<std::string_view> whole;
+  if (!measures_.hasGrasp()) whole.push_back(bus::kCaptureEvent.name);
+  if (!measures_.hasPath()) whole.push_back(bus::kDetumblePlan.name);
+  if (!whole.empty()) {
+    log.forEachSample(whole, [&](const SampleRow& row) {
+      if (row.topic == bus::kCaptureEvent.name) apply(parsed<msg::CaptureEvent>(row));
+      else apply(parsed<msg::DetumblePlan>(row));
+    });
+  }
+  if (!had_capture && measures_.observations().capture_time_s) filled.emplace_back("capture_time_s");
+  if (!had_plan && measures_.observations().detumble_start_s) {
+    filled.emplace_back("detumble_T_s");
+    filled.emplace_back("detumble_start_s");
+  }
   MissionObserver from_log(sc_);
   from_log.applyEventsFromLog(log);
   const Observations& l = from_log.observations();
   Observations& mine_all = measures_.observations();
-  std::vector<std::string> filled;
   const auto fill = [&](std::optional<double>& mine, const std::optional<double>& theirs, const char* key) {
     if (mine || !theirs) return;
     mine = theirs;

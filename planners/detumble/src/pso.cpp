@@ -117,166 +117,162 @@ void clampToBox(Eigen::Ref<Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> v,
   }
 }
 
-DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  validate(problem, options);
-  DetumbleResult result;
-  detail::Evaluator ev(problem, options);
-  const int D = ev.designSize(), P = options.particles, iters = options.iterations;
+namespace {
 
-  // Everything the loop touches is allocated here (style.md 1).
-  Eigen::VectorXd lower(D), upper(D);
-  designBox(problem, lower, upper);
-  Eigen::MatrixXd X(D, P), V(D, P), Xp(D, P);
-  Eigen::VectorXd Jp = Eigen::VectorXd::Constant(P, kInf), Tp = Eigen::VectorXd::Zero(P);
-  Eigen::VectorXd xg(D);
+// The swarm of eq. 28 and its bests (everything the loop touches, allocated once: style.md 1).
+struct Swarm {
+  Swarm(int D, int P) : X(D, P), V(D, P), Xp(D, P), Jp(Eigen::VectorXd::Constant(P, kInf)), Tp(Eigen::VectorXd::Zero(P)), xg(D) {}
+  Eigen::MatrixXd X, V, Xp;  // positions, velocities, personal bests (one column per particle)
+  Eigen::VectorXd Jp, Tp;    // personal best cost and its duration
+  Eigen::VectorXd xg;        // global best
   double Jg = kInf, Tg = 0.0;
-  result.best_cost_history.assign(iters + 1, kInf);
-  BezierPath candidate;
-  candidate.degree = problem.degree;
-  const bool check_workspace = static_cast<bool>(problem.workspace_ok);
+};
 
-  // Gamma of eq. 23 for column p of X, or +inf when no admissible path exists. cutoff: the
-  // particle's best so far. Eq. 28 only compares the value with it, so a design that provably
-  // cannot beat it (Evaluator::search's bound) may return +inf, and the workspace hook (the
-  // expensive part with inverse kinematics) runs only for a value below it: same swarm, same
-  // result, fewer evaluations.
-  const auto evaluate = [&](int p, double& T, double cutoff) {
-    ev.setDesign(X.col(p).data());
+// Gamma of eq. 23 for column p of X, or +inf when no admissible path exists. cutoff: the
+// particle's best so far. Eq. 28 only compares the value with it, so a design that provably
+// cannot beat it (Evaluator::search's bound) may return +inf, and the workspace hook (the
+// expensive part with inverse kinematics) runs only for a value below it: same swarm, same
+// result, fewer evaluations.
+class Fitness {
+ public:
+  Fitness(const DetumbleProblem& problem, const PsoOptions& options, DetumbleResult& result)
+      : problem_(problem), options_(options), result_(result), ev_(problem, options),
+        check_workspace_(static_cast<bool>(problem.workspace_ok)) {
+    candidate_.degree = problem.degree;
+  }
+  int designSize() const { return ev_.designSize(); }
+  double operator()(const double* design, double& T, double cutoff) {
+    ev_.setDesign(design);
     double effort = 0.0;
     int fp_iters = 0;
     bool abandoned = false;
-    if (!options.prune) cutoff = kInf;
-    const bool ok = ev.search(T, effort, fp_iters, cutoff, &abandoned);
+    if (!options_.prune) cutoff = kInf;
+    const bool ok = ev_.search(T, effort, fp_iters, cutoff, &abandoned);
     if (abandoned) return kInf;
-    if (fp_iters > 12) ++result.duration_search_failures;  // no fixed point (see search)
+    if (fp_iters > 12) ++result_.duration_search_failures;  // no fixed point (see search)
     if (!ok) return kInf;
-    const double J = problem.weight_time * T + problem.weight_effort * effort;
-    if (check_workspace && J < cutoff) {
-      candidate.duration_s = T;
-      ev.controlPoints(T, candidate.control_points);
-      if (!problem.workspace_ok(candidate)) return kInf;
+    const double J = problem_.weight_time * T + problem_.weight_effort * effort;
+    if (check_workspace_ && J < cutoff) {
+      candidate_.duration_s = T;
+      ev_.controlPoints(T, candidate_.control_points);
+      if (!problem_.workspace_ok(candidate_)) return kInf;
     }
     return J;
-  };
+  }
 
-  Uniform uniform(options.seed);
+ private:
+  const DetumbleProblem& problem_;
+  const PsoOptions& options_;
+  DetumbleResult& result_;
+  detail::Evaluator ev_;
+  BezierPath candidate_;
+  bool check_workspace_;
+};
+
+// Initial positions and velocities, uniform in the box; then half the swarm on quartic paths
+// and the warm starts (options), each clamped into the box.
+void seedSwarm(const DetumbleProblem& problem, const PsoOptions& options, const Eigen::VectorXd& lower,
+               const Eigen::VectorXd& upper, Uniform& uniform, Swarm& s) {
+  const Eigen::Index D = s.X.rows(), P = s.X.cols();
   const Eigen::VectorXd width = upper - lower;
-  for (int p = 0; p < P; ++p)
-    for (int d = 0; d < D; ++d) {
-      X(d, p) = lower(d) + uniform() * width(d);
-      V(d, p) = (2.0 * uniform() - 1.0) * options.initial_velocity_fraction * width(d);
+  for (Eigen::Index p = 0; p < P; ++p)
+    for (Eigen::Index d = 0; d < D; ++d) {
+      s.X(d, p) = lower(d) + uniform() * width(d);
+      s.V(d, p) = (2.0 * uniform() - 1.0) * options.initial_velocity_fraction * width(d);
     }
   // For m > 4 half of the swarm starts with zero inner offsets, i.e. on quartic paths (the
   // degree-m space contains them), so the search does not start worse than the quartic's.
   if (options.start_on_quartic)
-    for (int p = 0; p < P; p += 2) X.block(3, p, D - 3, 1).setZero();
-  if (options.warm_start) {
-    // For limits a little below the search's own ((1 - margin) x limit): the design's inner
-    // offsets are fixed in radians while P_1 moves with T, so a path exactly at the limit at
-    // one T need not be admissible near it; 1 % of slack keeps it inside the search's window.
-    DetumbleProblem tighter = problem;
-    tighter.torque_limit_Nm *= (1.0 - options.constraint_margin) * (1.0 - kWarmStartSlack);
-    X.col(0) = decoupledWarmStart(tighter).design;
-    int warm = 1;
-    // With an effort weight the optimum is a slower path: the decoupled trade-off quartic.
-    if (P >= 2 && problem.weight_effort > 0.0 && problem.weight_time > 0.0)
-      X.col(warm++) = decoupledQuarticTradeoff(tighter).design;
-    // Warm particles explore locally: their initial velocities are a small fraction of the
-    // box (a velocity of zero would leave them where they are, since p_best = g_best = x).
-    Eigen::VectorXd v(D);
-    for (int p = 0; p < warm; ++p) {
-      for (int d = 0; d < D; ++d)
-        V(d, p) = (2.0 * uniform() - 1.0) * options.warm_start_velocity_fraction * width(d);
-      v = V.col(p);
-      clampToBox(X.col(p), v, lower, upper, BoundaryVelocity::kZero);
-    }
+    for (Eigen::Index p = 0; p < P; p += 2) s.X.block(3, p, D - 3, 1).setZero();
+  if (!options.warm_start) return;
+  // For limits a little below the search's own ((1 - margin) x limit): the design's inner
+  // offsets are fixed in radians while P_1 moves with T, so a path exactly at the limit at one T
+  // need not be admissible near it; 1 % of slack keeps it inside the search's window.
+  DetumbleProblem tighter = problem;
+  tighter.torque_limit_Nm *= (1.0 - options.constraint_margin) * (1.0 - kWarmStartSlack);
+  s.X.col(0) = decoupledWarmStart(tighter).design;
+  int warm = 1;
+  // With an effort weight the optimum is a slower path: the decoupled trade-off quartic.
+  if (P >= 2 && problem.weight_effort > 0.0 && problem.weight_time > 0.0)
+    s.X.col(warm++) = decoupledQuarticTradeoff(tighter).design;
+  // Warm particles explore locally: their initial velocities are a small fraction of the box
+  // (a velocity of zero would leave them where they are, since p_best = g_best = x).
+  Eigen::VectorXd v(D);
+  for (int p = 0; p < warm; ++p) {
+    for (Eigen::Index d = 0; d < D; ++d) s.V(d, p) = (2.0 * uniform() - 1.0) * options.warm_start_velocity_fraction * width(d);
+    v = s.V.col(p);
+    clampToBox(s.X.col(p), v, lower, upper, BoundaryVelocity::kZero);
   }
-  xg = X.col(0);
-  for (int p = 0; p < P; ++p) {
+}
+
+// The first evaluation: every particle's best is where it starts.
+void evaluateSeeds(Fitness& fitness, Swarm& s) {
+  s.xg = s.X.col(0);
+  for (Eigen::Index p = 0; p < s.X.cols(); ++p) {
     double T = 0.0;
-    const double J = evaluate(p, T, kInf);
-    Xp.col(p) = X.col(p);
-    Jp(p) = J;
-    Tp(p) = T;
-    if (J < Jg) {
-      Jg = J;
-      Tg = T;
-      xg = X.col(p);
+    const double J = fitness(s.X.col(p).data(), T, kInf);
+    s.Xp.col(p) = s.X.col(p);
+    s.Jp(p) = J;
+    s.Tp(p) = T;
+    if (J < s.Jg) {
+      s.Jg = J;
+      s.Tg = T;
+      s.xg = s.X.col(p);
     }
   }
-  result.best_cost_history[0] = Jg;
+}
 
-  for (int it = 1; it <= iters; ++it) {
-    // Eq. 29: inertia weight decreasing linearly from w_max (first) to w_min (last iteration).
-    const double w = iters == 1 ? options.w_max
-                                : options.w_max - (options.w_max - options.w_min) * double(it - 1) /
-                                                      double(iters - 1);
-    for (int p = 0; p < P; ++p) {
-      for (int d = 0; d < D; ++d) {
-        const double r1 = uniform(), r2 = uniform();
-        // Eq. 28.
-        V(d, p) = w * V(d, p) + options.c1 * r1 * (Xp(d, p) - X(d, p)) +
-                  options.c2 * r2 * (xg(d) - X(d, p));
-        X(d, p) += V(d, p);
-      }
-      clampToBox(X.col(p), V.col(p), lower, upper, options.boundary_velocity);
-      double T = 0.0;
-      const double J = evaluate(p, T, Jp(p));
-      if (J < Jp(p)) {
-        Jp(p) = J;
-        Tp(p) = T;
-        Xp.col(p) = X.col(p);
-      }
+// One sweep of eq. 28 at inertia weight w, then the synchronous global best (the order of the
+// particles within a sweep does not matter).
+void sweep(const PsoOptions& options, double w, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+           Uniform& uniform, Fitness& fitness, Swarm& s) {
+  const Eigen::Index D = s.X.rows(), P = s.X.cols();
+  for (Eigen::Index p = 0; p < P; ++p) {
+    for (Eigen::Index d = 0; d < D; ++d) {
+      const double r1 = uniform(), r2 = uniform();
+      // Eq. 28.
+      s.V(d, p) = w * s.V(d, p) + options.c1 * r1 * (s.Xp(d, p) - s.X(d, p)) + options.c2 * r2 * (s.xg(d) - s.X(d, p));
+      s.X(d, p) += s.V(d, p);
     }
-    // Synchronous global best: the order of the particles within a sweep does not matter.
-    for (int p = 0; p < P; ++p)
-      if (Jp(p) < Jg) {
-        Jg = Jp(p);
-        Tg = Tp(p);
-        xg = Xp.col(p);
-      }
-    result.best_cost_history[it] = Jg;
-  }
-  result.iterations = iters;
-  result.converged_iteration = iters;
-  for (int it = 0; it <= iters; ++it)
-    if (std::abs(result.best_cost_history[it] - Jg) <= 1e-6 * std::abs(Jg)) {
-      result.converged_iteration = it;
-      break;
+    clampToBox(s.X.col(p), s.V.col(p), lower, upper, options.boundary_velocity);
+    double T = 0.0;
+    const double J = fitness(s.X.col(p).data(), T, s.Jp(p));
+    if (J < s.Jp(p)) {
+      s.Jp(p) = J;
+      s.Tp(p) = T;
+      s.Xp.col(p) = s.X.col(p);
     }
-
-  result.phi_f_rad = xg.head<3>();
-  result.path.degree = problem.degree;
-  if (!std::isfinite(Jg)) {
-    result.status = DetumbleStatus::kNoAdmissiblePath;
-    result.cost = Jg;
-    result.solve_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return result;
   }
+  for (Eigen::Index p = 0; p < P; ++p)
+    if (s.Jp(p) < s.Jg) {
+      s.Jg = s.Jp(p);
+      s.Tg = s.Tp(p);
+      s.xg = s.Xp.col(p);
+    }
+}
 
-  // Certify the best plan between samples (torque_check.hpp). The coarse samples may miss a
-  // peak between them, so re-search T on a finer grid first, then certify inside the margin
-  // window; as a last resort widen T until the bound holds.
-  result.search_duration_s = Tg;
+// Certify the best plan between samples (torque_check.hpp). The coarse samples may miss a peak
+// between them, so re-search T on a finer grid first, then certify inside the margin window; as
+// a last resort widen T until the bound holds. Fills the path, its torque figures, the cost and
+// the status.
+void certifyBest(const DetumbleProblem& problem, const PsoOptions& options, const Swarm& s, DetumbleResult& result) {
+  result.search_duration_s = s.Tg;
   PsoOptions fine_options = options;
-  fine_options.constraint_samples =
-      resolvedSamples(options, problem.degree) * options.final_sample_factor;
+  fine_options.constraint_samples = resolvedSamples(options, problem.degree) * options.final_sample_factor;
   fine_options.constraint_margin = 0.0;  // the full limit from here on
   detail::Evaluator fine(problem, fine_options);
-  fine.setDesign(xg.data());
+  fine.setDesign(s.xg.data());
   const auto check = [&](double T) {
     result.path.duration_s = T;
     fine.controlPoints(T, result.path.control_points);
-    return checkTorque(result.path, problem.inertia_B_kgm2, problem.torque_limit_Nm,
-                       options.certify_intervals, options.certify_max_depth);
+    return checkTorque(result.path, problem.inertia_B_kgm2, problem.torque_limit_Nm, options.certify_intervals,
+                       options.certify_max_depth);
   };
-  double T_fine = Tg, effort_fine = 0.0;
+  double T_fine = s.Tg, effort_fine = 0.0;
   int fp_iters = 0;
   // With the full limit the design's admissible set only grows, so T_fine <= Tg unless the
   // coarse samples missed more than the margin; then stay with the searched T.
-  if (!fine.search(T_fine, effort_fine, fp_iters) || T_fine > Tg) T_fine = Tg;
+  if (!fine.search(T_fine, effort_fine, fp_iters) || T_fine > s.Tg) T_fine = s.Tg;
   TorqueCheck tc;
   double T_ok = T_fine;
   bool found = false;
@@ -324,13 +320,53 @@ DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& o
   result.cost = problem.weight_time * T_ok + problem.weight_effort * fine.effortAt(T_ok);
   if (!tc.certified) {
     result.status = DetumbleStatus::kCertificationFailed;
-  } else if (check_workspace && T_ok != Tg && !problem.workspace_ok(result.path)) {
+  } else if (problem.workspace_ok && T_ok != s.Tg && !problem.workspace_ok(result.path)) {
     result.status = DetumbleStatus::kWorkspaceViolation;
   } else {
     result.status = DetumbleStatus::kSolved;
   }
-  result.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+DetumbleResult solveDetumble(const DetumbleProblem& problem, const PsoOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate(problem, options);
+  DetumbleResult result;
+  Fitness fitness(problem, options, result);
+  const int D = fitness.designSize(), P = options.particles, iters = options.iterations;
+  Eigen::VectorXd lower(D), upper(D);
+  designBox(problem, lower, upper);
+  Swarm swarm(D, P);
+  result.best_cost_history.assign(iters + 1, kInf);
+
+  Uniform uniform(options.seed);
+  seedSwarm(problem, options, lower, upper, uniform, swarm);
+  evaluateSeeds(fitness, swarm);
+  result.best_cost_history[0] = swarm.Jg;
+  for (int it = 1; it <= iters; ++it) {
+    // Eq. 29: inertia weight decreasing linearly from w_max (first) to w_min (last iteration).
+    const double w = iters == 1 ? options.w_max
+                                : options.w_max - (options.w_max - options.w_min) * double(it - 1) / double(iters - 1);
+    sweep(options, w, lower, upper, uniform, fitness, swarm);
+    result.best_cost_history[it] = swarm.Jg;
+  }
+  result.iterations = iters;
+  result.converged_iteration = iters;
+  for (int it = 0; it <= iters; ++it)
+    if (std::abs(result.best_cost_history[it] - swarm.Jg) <= 1e-6 * std::abs(swarm.Jg)) {
+      result.converged_iteration = it;
+      break;
+    }
+  result.phi_f_rad = swarm.xg.head<3>();
+  result.path.degree = problem.degree;
+  if (!std::isfinite(swarm.Jg)) {
+    result.status = DetumbleStatus::kNoAdmissiblePath;
+    result.cost = swarm.Jg;
+  } else {
+    certifyBest(problem, options, swarm, result);
+  }
+  result.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
 

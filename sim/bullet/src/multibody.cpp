@@ -6,6 +6,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
 #include <Eigen/Eigenvalues>
+#include <grapple/bullet/convert.hpp>
 #include <grapple/bullet/multibody.hpp>
 #include <stdexcept>
 
@@ -15,16 +16,6 @@ namespace {
 using model::Model;
 using model::State;
 
-btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-btQuaternion btq(const Eigen::Quaterniond& q) { return btQuaternion(q.x(), q.y(), q.z(), q.w()); }
-Eigen::Quaterniond eigq(const btQuaternion& q) { return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()); }
-Eigen::Matrix3d eigm(const btMatrix3x3& m) {
-  Eigen::Matrix3d r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = m[i][j];
-  return r;
-}
 
 // Principal moments in the Bullet frame: diag(Q^T I Q).
 btVector3 principalMoments(const model::Inertia& in, const Eigen::Matrix3d& Q) {

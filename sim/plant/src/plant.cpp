@@ -20,22 +20,16 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 #include <cstdio>
+#include <grapple/bullet/convert.hpp>
 #include <grapple/bullet/multibody.hpp>
 
 namespace grapple::plant {
 namespace {
 
-btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-btMatrix3x3 btm(const Eigen::Matrix3d& m) {
-  return btMatrix3x3(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2));
-}
-Eigen::Matrix3d eigm(const btMatrix3x3& m) {
-  Eigen::Matrix3d r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = m[i][j];
-  return r;
-}
+using bullet::bt;
+using bullet::btm;
+using bullet::eig;
+using bullet::eigm;
 bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
 std::string num(double v) {
   char buf[40];

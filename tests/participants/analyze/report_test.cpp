@@ -145,6 +145,12 @@ TEST_F(ReportOfAMission, AnObserverThatMissedTheBusIsCompletedFromTheLog) {
   EXPECT_EQ(*ob.predicted_iem_kg, mission_->summary["predicted_iem_kg"].get<double>());
   EXPECT_EQ(*ob.capture_time_s, mission_->summary["capture_time_s"].get<double>());
   EXPECT_EQ(*ob.detumble_T_s, mission_->summary["detumble_T_s"].get<double>());
+  // The tracking error is judged against the capture's grasp and the plan's path, so those two
+  // come from the log whole: the blind observer measures the same tracking as the launcher did.
+  ASSERT_TRUE(blind.measureStatesFromLog(log));
+  EXPECT_GT(blind.observations().max_ee_pos_err_m, 0.0);
+  EXPECT_EQ(blind.observations().max_ee_pos_err_m, mission_->summary["max_ee_pos_err_m"].get<double>());
+  EXPECT_EQ(blind.observations().max_ee_att_err, mission_->summary["max_ee_att_err"].get<double>());
   grapple::mission_log::MissionObserver seen(sc);
   seen.applyEventsFromLog(log);
   EXPECT_TRUE(seen.completeFromLog(log).empty());

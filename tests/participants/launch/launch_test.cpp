@@ -387,6 +387,30 @@ TEST(LaunchSupervision, AParticipantFailingAtStartEndsTheRunPromptly) {
   EXPECT_EQ(processesOfRun(run_id), 0);
 }
 
+// The log file of an earlier run (the user reused --log): the logger refuses to overwrite it
+// and the run ends ABORTED, and the launcher does not measure the earlier run's states and
+// events as this run's (it once filled the summary from them); it says whose log it is.
+TEST(LaunchSupervision, AnEarlierRunsLogIsNeverMeasuredAsThisRuns) {
+  const std::string log = "/tmp/grapple_launch_test_" + std::to_string(getpid()) + "_earlier.sqlite";
+  for (const char* s : {"", "-wal", "-shm"}) std::remove((log + s).c_str());
+  const std::string first = grapple::test_support::testRunId("earlier1", "launch-test-");
+  const auto a = grapple::test_support::runCommand(kBin + "/grapple-launch " + kScenario + " --json --domain " +
+                                                   domainFor("earlier") + " --run-id " + first + " --log " + log);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_FALSE(lastJson(a.out)["capture_time_s"].is_null());
+  const std::string second = grapple::test_support::testRunId("earlier2", "launch-test-");
+  const auto b = grapple::test_support::runCommand(kBin + "/grapple-launch " + kScenario + " --json --domain " +
+                                                   domainFor("earlier") + " --run-id " + second + " --log " + log);
+  for (const char* s : {"", "-wal", "-shm"}) std::remove((log + s).c_str());
+  EXPECT_EQ(b.exit_code, 1) << b.err;
+  const nlohmann::json j = lastJson(b.out);
+  EXPECT_EQ(j["outcome"], "ABORTED");
+  for (const char* key : {"capture_time_s", "measured_fmax_n", "max_abs_ee_torque_nm", "states_measured"})
+    EXPECT_TRUE(j[key].is_null()) << key << " taken from the earlier run's log: " << j.dump();
+  EXPECT_NE(b.err.find("is the log of run '" + first + "', not of this run '" + second + "'"), std::string::npos)
+      << b.err;
+}
+
 TEST(LaunchSupervision, CtrlCTearsEverythingDownAndPrintsTheSummary) {
   const std::string run_id = grapple::test_support::testRunId("int", "launch-test-");
   grapple::test_support::ChildProcess launch(

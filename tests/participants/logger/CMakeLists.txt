@@ -2,7 +2,7 @@
 # against a deterministic test publisher (both vendors, mixed pairs), and the throughput bench.
 grapple_test(grapple_logger_store_test
   SOURCES log_store_test.cpp
-  DEPS grapple_logger_node SQLite::SQLite3)
+  DEPS grapple_logger_node grapple_test_support SQLite::SQLite3)
 
 grapple_executable(grapple-test-logger-publisher
   SOURCES test_publisher.cpp

@@ -13,6 +13,8 @@
 #include <string>
 
 #include "grapple/monitor/json.hpp"
+#include "grapple/monitor/topic_table.hpp"
+#include "grapple/test_support/idl_schema.hpp"
 #include "log_store.hpp"
 #include "log_db.hpp"
 #include "samples.hpp"
@@ -122,6 +124,38 @@ TEST(LogStore, ContactTraceViewHasTheEpisodeColumnsAndThePayload) {
   EXPECT_EQ(grapple::monitor::fromJsonAs<grapple::msg::ContactTrace>(
                 Json::parse(db.scalar("SELECT payload FROM contact_trace")), "contact_trace"),
             sent);
+}
+
+// The schema once (issue 12): every topic has a view, and every top-level field of its IDL
+// struct (idl/grapple.idl read as text) is a column of it but the header, whose parts are the
+// samples table's columns; a scalar column holds the payload's value.
+TEST(LogStore, ViewsHaveEveryIdlFieldOfTheirTopic) {
+  const std::string path = tempPath(".sqlite");
+  {
+    ln::LogStore store(path, info(), {});
+    appendRobot(store, 3, 0.0);
+    store.close({.end_wall_time = 2.0, .stop_reason = "signal", .topics = {}});
+  }
+  const auto idl = grapple::test_support::readIdl(std::string(GRAPPLE_SOURCE_DIR) + "/idl/grapple.idl");
+  Db db(path);
+  for (const grapple::monitor::TopicEntry& t : grapple::monitor::topicTable()) {
+    SCOPED_TRACE(std::string(t.name));
+    const std::string type(t.message_type);
+    const auto& s = idl.at(type.substr(type.rfind(':') + 1));
+    const std::string columns = db.all("SELECT name FROM pragma_table_info('" + std::string(t.short_name) + "')");
+    for (const char* base : {"id", "writer_id", "step", "sim_time_s", "seq", "receive_wall_time", "payload"})
+      EXPECT_NE(columns.find(base), std::string::npos) << base << " in " << columns;
+    for (const std::string& f : s.fields) {
+      if (f == "header") continue;
+      EXPECT_EQ(db.count("SELECT count(*) FROM pragma_table_info('" + std::string(t.short_name) + "') WHERE name = '" +
+                         f + "'"),
+                1)
+          << f << " not a column of view " << t.short_name << " (" << columns << ")";
+    }
+  }
+  const auto sent = lt::makeSample<grapple::msg::RobotState>(3, 3, "w");
+  EXPECT_EQ(db.real("SELECT json_extract(system_com_I_m, '$[2]') FROM robot_state"), sent.system_com_I_m[2]);
+  EXPECT_EQ(db.count("SELECT json_array_length(q_rad) FROM robot_state"), static_cast<long>(sent.q_rad.size()));
 }
 
 TEST(LogStore, CommitsEveryBatchRowsAndOnAge) {

@@ -193,6 +193,31 @@ class Writer {
   void requireMatch(int count, std::chrono::milliseconds timeout) {
     if (!waitForMatch(count, timeout)) throwNoMatch(describe(), "reader", count, matchedReaders(), timeout);
   }
+
+  // The header of this writer's next sample: step and time as given, writer_id the
+  // participant's name (ParticipantOptions::name), seq this writer's count of stamps from 0.
+  // The bus stamps, so every sample of a writer has a seq one above the last and a reader's loss
+  // accounting (the logger's seq_gaps) holds by construction. A sample sent again as it was
+  // (the plant's re-sent step 0) is written again without a new stamp and keeps its seq.
+  // Nested headers (a step_state's robot and target) are stamped by the writer of their own
+  // topic, whether or not it writes them. [allocates: the id string] [thread-compatible]
+  void stamp(msg::Header& header, std::uint64_t step, double sim_time_s) {
+    header.step = step;
+    header.sim_time_s = sim_time_s;
+    header.writer_id = writer_id_;
+    header.seq = next_seq_++;
+  }
+  // stamp(sample.header, step, sim_time_s), then write(sample).
+  void publish(T& sample, std::uint64_t step, double sim_time_s) {
+    stamp(sample.header, step, sim_time_s);
+    write(sample);
+  }
+  const std::string& writerId() const { return writer_id_; }
+
+ private:
+  friend class Participant;
+  std::string writer_id_;
+  std::uint64_t next_seq_ = 0;
 };
 
 // What every Reader<T> has regardless of T; WaitSet::attach takes readers by this face.

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -36,6 +37,11 @@ msg::ClockMode parseClockMode(std::string_view name);
 msg::CommandMode parseCommandMode(std::string_view name);
 msg::TaskMode parseTaskMode(std::string_view name);
 msg::Phase parsePhase(std::string_view name);
+
+// The top-level field names of a message struct ("grapple::msg::RobotState": header,
+// base_pose_I, ...), in declaration order, from its one field list (grapple/bus/fields.hpp).
+// Throws IntrospectError for an unknown type name.
+std::vector<std::string_view> fieldNames(std::string_view message_type);
 
 // Struct -> json object. [allocates]
 Json toJson(const msg::Header& v);

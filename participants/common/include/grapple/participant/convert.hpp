@@ -1,5 +1,8 @@
-// Conversions between bus messages and the model's types that more than one participant needs.
+// Conversions between bus messages and the model's types (Eigen), both ways: the one home of
+// them for every participant (the mission's inputs: mission_convert.hpp).
 #pragma once
+
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -16,6 +19,15 @@ inline Eigen::Vector3d vec(const msg::Vec3& v) { return {v[0], v[1], v[2]}; }
 inline Eigen::Quaterniond quat(const msg::Quat& q) {
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
 }
+
+// The other way: Eigen -> message fields.
+inline msg::Vec3 vec3Msg(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+// {w, x, y, z} as given (not normalized).
+inline msg::Quat quatMsg(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+// The unit quaternion of a rotation matrix, {w, x, y, z}.
+inline msg::Quat rotationMsg(const Eigen::Matrix3d& R) { return quatMsg(Eigen::Quaterniond(R).normalized()); }
+inline msg::Pose poseMsg(const Eigen::Isometry3d& X) { return {vec3Msg(X.translation()), rotationMsg(X.linear())}; }
+inline std::vector<double> stdVector(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
 // The floating-base state in a robot_state sample. Throws std::invalid_argument naming the
 // writer when the joint counts differ from the model's.

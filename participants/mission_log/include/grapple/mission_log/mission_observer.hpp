@@ -49,6 +49,8 @@ class MissionObserver {
   // the log cannot be read.
   bool measureStatesFromLog(const std::string& path);
   bool measureStatesFromLog(const LogFile& log);
+  // No measurements from a log, for this reason (in log_error).
+  void failStates(const std::string& why) { measures_.setStatesError(why); }
 
   // Optional hooks of measureStatesFromLog (the report's figures): every plant state judged,
   // once per step, and the tracking error of each state judged for tracking.

@@ -104,6 +104,11 @@ class Measures {
   // Optional hook: the tracking error of each state judged for tracking (the report's figures).
   std::function<void(const TrackingSample&)> on_tracking;
 
+  // What the tracking error is judged against: the grasp of the capture event and the path of
+  // the detumble plan (without them, max_ee_pos_err_m and max_ee_att_err stay 0).
+  bool hasGrasp() const { return grasp_.has_value(); }
+  bool hasPath() const { return path_.has_value(); }
+
   const Observations& observations() const { return obs_; }
   Observations& observations() { return obs_; }
   const scenario::Scenario& scenario() const { return sc_; }

@@ -1,3 +1,6 @@
+// detail::Evaluator (evaluator.hpp): a design's Bezier path, its sampled torque constraints and
+// effort as functions of the duration T, and the search for the shortest admissible T; then the
+// public helpers built on it (designSize, designBox, makePath, shortestDuration).
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,9 @@
-// Field lists shared by both backends' conversions (X-macros): msg:: structs and the IDL
-// structs of idl/grapple.idl use the same member names, so each list is written once and a
-// field added to one side without the other fails to compile in both backends.
+// The message schema, written once: the field list of every msg:: struct (X-macros). The
+// IDL structs of idl/grapple.idl use the same member names, so a field added to one side
+// without the other fails to compile in both backends' conversions; the JSON of the monitor
+// and the logger (grapple_introspect: toJson, fromJson, fieldNames) and the logger's SQL views
+// are generated from these lists, so a field added to the IDL and here reaches every one of
+// them without another edit (tests/monitor: SchemaOnce.*).
 #pragma once
 
 #define GRAPPLE_FIELDS_Header(F) F(step) F(sim_time_s) F(writer_id) F(seq)
