@@ -26,30 +26,7 @@ double angleBetween(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return Eigen::AngleAxisd(A * B.transpose()).angle();
 }
 
-// Solves H_b x = y for the system's composite spatial inertia about the base point,
-// H_b = [[m E, -m [c]x], [m [c]x, I_C - m [c]x [c]x]] (c: CoM from p_B, I_C: about the CoM):
-// w = I_C^-1 (n - c x f), v = f / m + c x w. Cheaper than a 6x6 Cholesky per right-hand side.
-class BaseInertiaSolver {
- public:
-  explicit BaseInertiaSolver(const Eigen::Ref<const model::Matrix6d>& Hb) {
-    m_ = Hb(0, 0);
-    const Eigen::Matrix3d cx = -Hb.block<3, 3>(0, 3) / m_;
-    c_ = Eigen::Vector3d(cx(2, 1), cx(0, 2), cx(1, 0));
-    const Eigen::Matrix3d I_C = Hb.block<3, 3>(3, 3) + m_ * cx * cx;
-    I_C_inv_ = I_C.inverse();  // 3x3: closed form
-  }
-  Vector6d solve(const Eigen::Ref<const Vector6d>& y) const {
-    Vector6d x;
-    x.tail<3>() = I_C_inv_ * (y.tail<3>() - c_.cross(y.head<3>()));
-    x.head<3>() = y.head<3>() / m_ + c_.cross(x.tail<3>());
-    return x;
-  }
-
- private:
-  double m_ = 1.0;
-  Eigen::Vector3d c_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d I_C_inv_ = Eigen::Matrix3d::Identity();
-};
+using model::BaseInertiaSolver;
 
 }  // namespace
 
@@ -222,31 +199,11 @@ struct Resolver {
     model::Data& d = w.data;
     const int nj = m.nj();
     model::crba(m, d, w.state);  // kinematics and H at the current base pose and joints
-    model::pointJacobian(m, d, p.end_effector, d.J);
-    // Small products are written lazy: Eigen's blocked GEMM costs more than it saves at n <= 7.
     const BaseInertiaSolver hb_solver(d.H.topLeftCorner<6, 6>());
-    for (int j = 0; j < nj; ++j) {  // H_b^-1 H_bm, column by column
-      d.X.col(j) = hb_solver.solve(d.H.block<6, 1>(0, 6 + j));
-    }
-    Eigen::Vector3d mc = Eigen::Vector3d::Zero();
-    for (int i = 0; i < m.bodyCount(); ++i) mc += m.body(i).inertia.mass_kg * d.c_I[static_cast<std::size_t>(i)];
-    if (p.hold_base_attitude) {
-      // The base's attitude actuators hold w_B = 0 (angular momentum is not conserved); its
-      // translation is free: P = M v_B + H_vm theta_dot (H_vv = M E, H_vw w_B = 0).
-      w.Xm.setZero();
-      w.Xm.topRows<3>() = d.H.block(0, 6, 3, nj) / mtot;
-      b0.head<3>() = su.h.P_I / mtot;
-      b0.tail<3>().setZero();
-    } else {
-      w.Xm = d.X;                                           // H_b^-1 H_bm (eq. 29)
-      Vector6d hb;                                          // momentum about p_B
-      hb.head<3>() = su.h.P_I;
-      hb.tail<3>() = su.h.L_I + (mc / mtot - w.state.p_B_I).cross(su.h.P_I);
-      b0 = hb_solver.solve(hb);                             // base twist at theta_dot = 0
-    }
-    w.J_f.noalias() = d.J.rightCols(nj);
-    w.J_f.noalias() -= d.J.leftCols<6>().lazyProduct(w.Xm);         // eq. 29
-    drift.noalias() = d.J.leftCols<6>() * b0;               // x_e_dot = J_f theta_dot + drift
+    // The generalized Jacobian under the base's motion (eq. 29; attitude held: capture.base),
+    // data.X = H_b^-1 H_bm as a by-product (the analytic gradient below uses it).
+    model::generalizedJacobianFromMomentum(m, d, w.state, p.end_effector, su.h, motion(), hb_solver, w.Xm, b0, w.J_f,
+                                           drift);  // x_e_dot = J_f theta_dot + drift
 
     Xe = model::pointPose(m, d, p.end_effector);
     const PathSample ps = path.at(t, pose);
@@ -390,19 +347,10 @@ struct Resolver {
   Vector6d baseTwistAt(const model::State& s, const Eigen::VectorXd& qd) {
     model::Data& d = w.data_pred;
     model::crba(m, d, s);
-    if (p.hold_base_attitude) {
-      Vector6d tw = Vector6d::Zero();
-      tw.head<3>() = (su.h.P_I - d.H.block(0, 6, 3, m.nj()).lazyProduct(qd)) / mtot;
-      return tw;
-    }
-    const BaseInertiaSolver hb_solver(d.H.topLeftCorner<6, 6>());
-    Eigen::Vector3d mc = Eigen::Vector3d::Zero();
-    for (int i = 0; i < m.bodyCount(); ++i) mc += m.body(i).inertia.mass_kg * d.c_I[static_cast<std::size_t>(i)];
-    Vector6d y;
-    y.head<3>() = su.h.P_I;
-    y.tail<3>() = su.h.L_I + (mc / mtot - s.p_B_I).cross(su.h.P_I);
-    y.noalias() -= d.H.topRightCorner(6, m.nj()).lazyProduct(qd);
-    return hb_solver.solve(y);
+    return model::baseTwistFromMomentumFromDynamics(m, d, s, su.h, motion(), qd);
+  }
+  model::BaseMotion motion() const {
+    return p.hold_base_attitude ? model::BaseMotion::kAttitudeHeld : model::BaseMotion::kFree;
   }
 
   Eigen::Vector3d eeAfter(const Eigen::VectorXd& qd, double h) {

@@ -286,14 +286,19 @@ void generalizedJacobian(const Model& model, Data& d, const State& s, const Poin
   generalizedJacobianFromDynamics(model, d, s, pt, J_f, drift);
 }
 
+namespace {
+// data.X = H_b^-1 H_bm, column by column.
+void baseCoupling(const Model& model, Data& d, const BaseInertiaSolver& hb_solver) {
+  for (int j = 0; j < model.nj(); ++j) d.X.col(j) = hb_solver.solve(d.H.block<6, 1>(0, 6 + j));
+}
+}  // namespace
+
 void generalizedJacobianFromDynamics(const Model& model, Data& d, const State& s, const PointRef& pt,
                                      Eigen::Ref<Eigen::MatrixXd> J_f, Eigen::Ref<Vector6d> drift) {
   const int nj = model.nj();
   pointJacobian(model, d, pt, d.J);
   // x_b_dot = H_b^-1 (h_b - H_bm theta_dot) (momentum conservation); eq. 29 for h_b = 0.
-  const Eigen::LLT<Matrix6d> llt_b(d.H.topLeftCorner<6, 6>());
-  d.X = d.H.topRightCorner(6, nj);
-  llt_b.solveInPlace(d.X);
+  baseCoupling(model, d, BaseInertiaSolver(d.H.topLeftCorner<6, 6>()));
   J_f.noalias() = d.J.rightCols(nj);
   J_f.noalias() -= d.J.leftCols<6>() * d.X;
   // H_b^-1 h_b = v_b + H_b^-1 H_bm theta_dot
@@ -304,18 +309,59 @@ void generalizedJacobianFromDynamics(const Model& model, Data& d, const State& s
   drift.noalias() = d.J.leftCols<6>() * vb;
 }
 
+Vector6d momentumAboutBase(const Model& model, const Data& d, const State& s, const Momentum& h) {
+  Eigen::Vector3d mc = Eigen::Vector3d::Zero();
+  for (int i = 0; i < model.bodyCount(); ++i)
+    mc += model.bodies()[static_cast<std::size_t>(i)].inertia.mass_kg * d.c_I[static_cast<std::size_t>(i)];
+  Vector6d hb;  // [P; L_c + (com - p_B) x P]
+  hb.head<3>() = h.P_I;
+  hb.tail<3>() = h.L_I + (mc / model.totalMass_kg() - s.p_B_I).cross(h.P_I);
+  return hb;
+}
+
+void generalizedJacobianFromMomentum(const Model& model, Data& d, const State& s, const PointRef& pt, const Momentum& h,
+                                     BaseMotion motion, const BaseInertiaSolver& hb_solver,
+                                     Eigen::Matrix<double, 6, Eigen::Dynamic>& Xm, Vector6d& b0, Eigen::MatrixXd& J_f,
+                                     Vector6d& drift) {
+  const int nj = model.nj();
+  pointJacobian(model, d, pt, d.J);
+  // Small products are written lazy: Eigen's blocked GEMM costs more than it saves at n <= 7.
+  baseCoupling(model, d, hb_solver);
+  if (motion == BaseMotion::kAttitudeHeld) {
+    const double mtot = model.totalMass_kg();
+    Xm.setZero();
+    Xm.topRows<3>() = d.H.block(0, 6, 3, nj) / mtot;
+    b0.head<3>() = h.P_I / mtot;
+    b0.tail<3>().setZero();
+  } else {
+    Xm = d.X;
+    b0 = hb_solver.solve(momentumAboutBase(model, d, s, h));  // base twist at theta_dot = 0
+  }
+  J_f.noalias() = d.J.rightCols(nj);
+  J_f.noalias() -= d.J.leftCols<6>().lazyProduct(Xm);  // eq. 29
+  drift.noalias() = d.J.leftCols<6>() * b0;
+}
+
+Vector6d baseTwistFromMomentumFromDynamics(const Model& model, const Data& d, const State& s, const Momentum& h,
+                                           BaseMotion motion, const Eigen::VectorXd& qd) {
+  if (motion == BaseMotion::kAttitudeHeld) {
+    Vector6d tw = Vector6d::Zero();
+    tw.head<3>() = (h.P_I - d.H.block(0, 6, 3, model.nj()).lazyProduct(qd)) / model.totalMass_kg();
+    return tw;
+  }
+  const BaseInertiaSolver hb_solver(d.H.topLeftCorner<6, 6>());
+  Vector6d y = momentumAboutBase(model, d, s, h);
+  y.noalias() -= d.H.topRightCorner(6, model.nj()).lazyProduct(qd);
+  return hb_solver.solve(y);
+}
+
 Vector6d baseTwistFromMomentum(const Model& model, Data& d, const State& s, const Momentum& h) {
   crba(model, d, s);
   Eigen::Vector3d mc = Eigen::Vector3d::Zero();
   for (int i = 0; i < model.bodyCount(); ++i)
     mc += model.bodies()[static_cast<std::size_t>(i)].inertia.mass_kg * d.c_I[static_cast<std::size_t>(i)];
   d.com_I = mc / model.totalMass_kg();
-  Vector6d hb;  // momentum about the base point: [P; L_c + (com - p_B) x P]
-  hb.head<3>() = h.P_I;
-  hb.tail<3>() = h.L_I + (d.com_I - s.p_B_I).cross(h.P_I);
-  hb.noalias() -= d.H.topRightCorner(6, model.nj()) * s.theta_dot_rad_s;
-  const Eigen::LLT<Matrix6d> llt_b(d.H.topLeftCorner<6, 6>());
-  return llt_b.solve(hb);
+  return baseTwistFromMomentumFromDynamics(model, d, s, h, BaseMotion::kFree, s.theta_dot_rad_s);
 }
 
 double effectiveMass(const Model& model, Data& d, const State& s, const PointRef& pt,

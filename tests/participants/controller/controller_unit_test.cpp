@@ -7,28 +7,20 @@
 #include <limits>
 
 #include "controller_node.hpp"
-#include "grapple/scenario/scenario.hpp"
 
 namespace cn = grapple::controller_node;
 namespace msg = grapple::msg;
 
 namespace {
 
-const std::string kScenario = std::string(GRAPPLE_SOURCE_DIR) + "/scenarios/wang7dof-20.yaml";
-
-const grapple::scenario::Scenario& scenario() {
-  static const grapple::scenario::Scenario s = grapple::scenario::loadScenario(kScenario);
-  return s;
-}
-
-msg::RobotState robotAtRest(const grapple::scenario::Scenario& s, std::uint64_t step, double t) {
+// A 7-joint robot at rest (the checks need no model: sizes and values only).
+msg::RobotState robotAtRest(std::uint64_t step, double t) {
   msg::RobotState r;
   r.header.step = step;
   r.header.sim_time_s = t;
   r.header.writer_id = "test";
-  const grapple::model::State st = s.robot.initialState();
-  r.q_rad.assign(st.theta_rad.data(), st.theta_rad.data() + st.theta_rad.size());
-  r.qd_rad_s.assign(st.theta_rad.size(), 0.0);
+  r.q_rad.assign(7, 0.1);
+  r.qd_rad_s.assign(7, 0.0);
   return r;
 }
 
@@ -64,17 +56,17 @@ msg::CapturePlan sinePlan(int nj, int samples) {
 }  // namespace
 
 TEST(ControllerChecks, NanInRobotStateIsNamed) {
-  msg::RobotState r = robotAtRest(scenario(), 3, 0.03);
+  msg::RobotState r = robotAtRest(3, 0.03);
   EXPECT_EQ(cn::checkRobotState(r, 7), "");
   r.q_rad[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(cn::checkRobotState(r, 7), "robot_state step 3 from 'test': q_rad[2] is nan");
-  r = robotAtRest(scenario(), 3, 0.03);
+  r = robotAtRest(3, 0.03);
   r.base_twist_I.angular_rad_s[1] = INFINITY;
   EXPECT_NE(cn::checkRobotState(r, 7).find("base_twist_I.angular_rad_s[1] is inf"), std::string::npos);
-  r = robotAtRest(scenario(), 3, 0.03);
+  r = robotAtRest(3, 0.03);
   r.base_pose_I.orientation = {0.5, 0, 0, 0};
   EXPECT_NE(cn::checkRobotState(r, 7).find("not unit"), std::string::npos);
-  r = robotAtRest(scenario(), 3, 0.03);
+  r = robotAtRest(3, 0.03);
   r.qd_rad_s.pop_back();
   EXPECT_NE(cn::checkRobotState(r, 7).find("7 joint angles and 6 rates"), std::string::npos);
 }

@@ -22,6 +22,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -258,6 +259,56 @@ void generalizedJacobianFromDynamics(const Model& model, Data& data, const State
 // (P_I, L_I about the system CoM). The state's base velocity is ignored. Runs crba.
 Vector6d baseTwistFromMomentum(const Model& model, Data& data, const State& state,
                                const Momentum& h);
+
+// H_b^-1 for the floating base's 6x6 block of H by its structure (closed form, one 3x3
+// inverse): H_b = [[m E, -m [c]x], [m [c]x, I_C - m [c]x [c]x]] (c: CoM from p_B, I_C: about
+// the CoM), so w = I_C^-1 (n - c x f), v = f / m + c x w. Cheaper than a 6x6 Cholesky per
+// right-hand side. [no alloc]
+class BaseInertiaSolver {
+ public:
+  explicit BaseInertiaSolver(const Eigen::Ref<const Matrix6d>& Hb) {
+    m_ = Hb(0, 0);
+    const Eigen::Matrix3d cx = -Hb.block<3, 3>(0, 3) / m_;
+    c_ = Eigen::Vector3d(cx(2, 1), cx(0, 2), cx(1, 0));
+    const Eigen::Matrix3d I_C = Hb.block<3, 3>(3, 3) + m_ * cx * cx;
+    I_C_inv_ = I_C.inverse();  // 3x3: closed form
+  }
+  Vector6d solve(const Eigen::Ref<const Vector6d>& y) const {
+    Vector6d x;
+    x.tail<3>() = I_C_inv_ * (y.tail<3>() - c_.cross(y.head<3>()));
+    x.head<3>() = y.head<3>() / m_ + c_.cross(x.tail<3>());
+    return x;
+  }
+
+ private:
+  double m_ = 1.0;
+  Eigen::Vector3d c_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d I_C_inv_ = Eigen::Matrix3d::Identity();
+};
+
+// How the base answers the joints: base twist = b0 - Xm theta_dot.
+// kFree: the system momentum h is conserved (eq. 29): Xm = H_b^-1 H_bm, b0 = H_b^-1 h_b, h_b
+// the momentum about p_B. kAttitudeHeld (ours, capture.base hold_attitude): the base's
+// attitude actuators hold w_B = 0 (angular momentum not conserved), its translation is free:
+// P = M v_B + H_vm theta_dot, so Xm = [H_vm / M; 0], b0 = [P / M; 0].
+enum class BaseMotion : std::uint8_t { kFree, kAttitudeHeld };
+
+// The momentum about the base point p_B, [P; L_c + (com - p_B) x P], from data filled by crba.
+Vector6d momentumAboutBase(const Model& model, const Data& data, const State& state, const Momentum& h);
+
+// The generalized Jacobian of the point under a base motion (eq. 29 for kFree): from data
+// filled by crba for the state and the solver of its H_b, fills data.J, data.X = H_b^-1 H_bm,
+// the motion map Xm and b0 (above), J_f = J_m - J_b Xm and drift = J_b b0 (x_e_dot = J_f
+// theta_dot + drift). The capture planner's per-step call. [no alloc]
+void generalizedJacobianFromMomentum(const Model& model, Data& data, const State& state, const PointRef& point,
+                                     const Momentum& h, BaseMotion motion, const BaseInertiaSolver& hb_solver,
+                                     Eigen::Matrix<double, 6, Eigen::Dynamic>& Xm, Vector6d& b0,
+                                     Eigen::MatrixXd& J_f, Vector6d& drift);
+
+// The base twist b0 - Xm qd, evaluated directly from data filled by crba for the state:
+// H_b^-1 (h_b - H_bm qd) (kFree) or [(P - H_vm qd) / M; 0] (kAttitudeHeld). [no alloc]
+Vector6d baseTwistFromMomentumFromDynamics(const Model& model, const Data& data, const State& state,
+                                           const Momentum& h, BaseMotion motion, const Eigen::VectorXd& qd);
 
 // Effective mass of the point along unit u_I, base free (eq. 4):
 // m_e = 1 / (u^T J_v H^-1 J_v^T u). Runs crba and factorizes H (data.llt).
