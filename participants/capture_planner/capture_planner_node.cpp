@@ -94,7 +94,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const capture::PlannerOptions popt = capture::optionsFromScenario(sc);
   capture::Planner planner(base_problem.model, popt);
 
-  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "capture-planner", .net = o.net, .starts = {}});
+  auto participant = bus::Participant::open(o.participantOptions("capture-planner"));
   auto step_r = participant->createReader(bus::kStepState);  // robot + target state of a step
   auto plan_w = participant->createWriter(bus::kCapturePlan);
 

@@ -11,22 +11,16 @@
 #include <string>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/participant/node_options.hpp"
 #include "grapple/capture/planner.hpp"
 #include "grapple/scenario/scenario.hpp"
 
 namespace grapple::capture_node {
 
-struct NodeOptions {
-  std::string scenario;
-  bus::Vendor vendor = bus::Vendor::kCycloneDds;
-  int domain = 0;
-  std::string run_id;
-  bus::NetworkOptions net;  // --iface / --peers
-  // Take inputs only from writers whose participant announces the expected role in this run
-  // (participant/one_writer.hpp; grapple-launch sets it). false: the first writer binds.
-  bool strict_writers = false;
-  double realtime = 0.0;  // accepted; the planner is event driven either way
-  double wait_s = 60.0;   // how long to wait for the first robot + target state [s wall]
+struct NodeOptions : participant::CommonOptions {
+  // realtime: accepted; the planner is event driven either way. wait_s (60 s): how long to wait
+  // for the first robot + target state.
+  NodeOptions() { wait_s = 60.0; }
 };
 
 struct RunSummary {

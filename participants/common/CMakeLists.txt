@@ -19,3 +19,8 @@ grapple_library(grapple_participant_one_writer
   SOURCES src/one_writer.cpp
   PUBLIC_DEPS grapple_bus
   PRIVATE_DEPS fmt::fmt)
+
+# The options every participant takes from the common flags (node_options.hpp, header only).
+add_library(grapple_participant_options INTERFACE)
+target_include_directories(grapple_participant_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(grapple_participant_options INTERFACE grapple_bus)

@@ -108,8 +108,7 @@ class Loop {
         status_every_(static_cast<std::uint64_t>(std::max(1, static_cast<int>(std::lround(sc_.control.rate_hz))))),
         wait_(std::chrono::milliseconds(static_cast<long long>(o.wait_s * 1000))),
         period_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.control.rate_hz))),
-        participant_(bus::Participant::open(
-            {.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "controller", .net = o.net, .starts = {}})),
+        participant_(bus::Participant::open(o.participantOptions("controller"))),
         step_r_(participant_->createReader(bus::kStepState)),  // robot + target state of a step, one sample
         contact_r_(participant_->createReader(bus::kContactEvent)),
         capture_r_(participant_->createReader(bus::kCaptureEvent)),
@@ -343,7 +342,7 @@ void Loop::gatherInputs(std::uint64_t step, const msg::TargetState& tg) {
 void Loop::takeCapture(std::uint64_t step) {
   // A latch follows a touch: its contact event first, so the phases come in order (touch and
   // latch can fall into one control step; events and states are other writers).
-  if (!realtime_) waitFor([&] { return !ctl_.waitsForContact(); }, wait_);
+  if (!realtime_) waitFor([&] { return ctl_.contactSeen(); }, wait_);
   const auto have = [&] { return !captures_.empty(); };
   if (realtime_) waitFor(have, period_);
   if (!realtime_ && !waitFor(have, wait_) && !stop_)

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/participant/node_options.hpp"
 #include "grapple/bus/messages.hpp"
 #include "grapple/mission/controller.hpp"
 #include "grapple/participant/profile.hpp"
@@ -22,17 +23,10 @@
 
 namespace grapple::controller_node {
 
-struct NodeOptions {
-  std::string scenario;
-  bus::Vendor vendor = bus::Vendor::kCycloneDds;
-  int domain = 0;
-  std::string run_id;
-  bus::NetworkOptions net;  // --iface / --peers
-  // Take inputs only from writers whose participant announces the expected role in this run
-  // (participant/one_writer.hpp; grapple-launch sets it). false: the first writer binds.
-  bool strict_writers = false;
-  double realtime = 0.0;  // 0: lockstep; X > 0: real time (command from the latest state)
-  double wait_s = 60.0;   // longest wall wait for an input a step needs (state, plan, event)
+struct NodeOptions : participant::CommonOptions {
+  // realtime > 0: command from the latest state. wait_s (60 s): the longest wall wait for an
+  // input a step needs (state, plan, event).
+  NodeOptions() { wait_s = 60.0; }
   // After a terminal phase, keep commanding this long [s sim], then answer with an END command
   // (the plant applies it, publishes one more state and exits: docs/plant.md) and stop.
   // Negative: never end the run (answer every step until stopped).

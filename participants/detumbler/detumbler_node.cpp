@@ -81,7 +81,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const scenario::Scenario sc = scenario::loadScenario(o.scenario);
   const detumble::PsoOptions options = detumble::optionsFromScenario(sc);
 
-  auto participant = bus::Participant::open({.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "detumbler", .net = o.net, .starts = {}});
+  auto participant = bus::Participant::open(o.participantOptions("detumbler"));
   auto event_r = participant->createReader(bus::kCaptureEvent);
   auto plan_w = participant->createWriter(bus::kDetumblePlan);
 

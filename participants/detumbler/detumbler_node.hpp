@@ -13,22 +13,16 @@
 #include <string>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/participant/node_options.hpp"
 #include "grapple/detumble/detumble.hpp"
 #include "grapple/scenario/scenario.hpp"
 
 namespace grapple::detumbler_node {
 
-struct NodeOptions {
-  std::string scenario;
-  bus::Vendor vendor = bus::Vendor::kCycloneDds;
-  int domain = 0;
-  std::string run_id;
-  bus::NetworkOptions net;  // --iface / --peers
-  // Take inputs only from writers whose participant announces the expected role in this run
-  // (participant/one_writer.hpp; grapple-launch sets it). false: the first writer binds.
-  bool strict_writers = false;
-  double realtime = 0.0;  // accepted; the detumbler is event driven either way
-  double wait_s = 3600.0;  // how long to wait for the first capture event [s wall]; 0: forever
+struct NodeOptions : participant::CommonOptions {
+  // realtime: accepted; the detumbler is event driven either way. wait_s (3600 s): how long to
+  // wait for the first capture event; 0: forever.
+  NodeOptions() { wait_s = 3600.0; }
   bool workspace = true;   // the IK workspace check (eq. 27) on the capture configuration
 };
 

@@ -1,7 +1,7 @@
 # grapple-logger: the node library (SQLite store, seq accounting, bus loop) and a thin main.
 grapple_library(grapple_logger_node
   SOURCES log_store.cpp seq_tracker.cpp logger_node.cpp
-  PUBLIC_DEPS grapple_bus grapple_introspect SQLite::SQLite3
+  PUBLIC_DEPS grapple_bus grapple_participant_options grapple_introspect SQLite::SQLite3
   PRIVATE_DEPS grapple_scenario)
 target_include_directories(grapple_logger_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(grapple_logger_node PRIVATE GRAPPLE_VERSION="${PROJECT_VERSION}")

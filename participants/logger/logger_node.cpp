@@ -408,13 +408,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const RunInfo info = runInfo(o, topicList(entries));
   LogStore store(summary.log, info, o.store);  // before DDS: a bad path fails fast
 
-  bus::ParticipantOptions po;
-  po.vendor = o.vendor;
-  po.domain = o.domain;
-  po.run_id = o.run_id;
-  po.name = "logger";
-  po.net = o.net;
-  const std::unique_ptr<bus::Participant> participant = bus::Participant::open(po);
+  const std::unique_ptr<bus::Participant> participant = bus::Participant::open(o.participantOptions("logger"));
   Sinks sinks;
   const monitor::TopicEntry* gate = nullptr;  // contact_trace: created last, see waitForWriters
   for (const monitor::TopicEntry* e : entries) {

@@ -11,19 +11,16 @@
 #include <vector>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/participant/node_options.hpp"
 #include "grapple/monitor/json.hpp"
 #include "log_store.hpp"
 
 namespace grapple::logger_node {
 
-struct NodeOptions {
-  std::string scenario;          // optional: only recorded in the run table
-  bus::Vendor vendor = bus::Vendor::kCycloneDds;
-  int domain = 0;
-  std::string run_id;
-  bus::NetworkOptions net;  // --iface / --peers
-  double realtime = 0.0;         // accepted with the common flags; recorded nowhere, unused
-  double wait_s = 30.0;          // with wait_writers: how long to wait for them [s wall]
+struct NodeOptions : participant::CommonOptions {
+  // scenario: optional, only recorded in the run table; realtime: accepted with the common
+  // flags, unused; wait_s (30 s): with wait_writers, how long to wait for them.
+  NodeOptions() { wait_s = 30.0; }
   // Before the logger reads contact_trace (which the plant waits for before step 0, with
   // --trace-readers): this many writers matched on these topics (names as resolveTopic accepts),
   // as the logger sees them. A writer's own wait for its readers is one-sided: across hosts the

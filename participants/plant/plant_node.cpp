@@ -253,8 +253,7 @@ Loop::Loop(const NodeOptions& o)
   if (!(std::isfinite(o.wait_s) && o.wait_s > 0)) throw std::invalid_argument(fmt::format("--wait-s must be > 0, got {}", o.wait_s));
   if (!(std::isfinite(end_time_) && end_time_ >= 0))
     throw std::invalid_argument(fmt::format("--end-time must be >= 0, got {}", end_time_));
-  participant_ = bus::Participant::open(
-      {.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = "plant", .net = o.net, .starts = {}});
+  participant_ = bus::Participant::open(o.participantOptions("plant"));
   step_w_ = participant_->createWriter(bus::kStepState);
   clock_w_ = participant_->createWriter(bus::kClock);
   robot_w_ = participant_->createWriter(bus::kRobotState);

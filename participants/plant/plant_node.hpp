@@ -9,23 +9,15 @@
 #include <string>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/participant/node_options.hpp"
 #include "grapple/bus/messages.hpp"
 #include "grapple/plant/plant.hpp"
 
 namespace grapple::plant_node {
 
-struct NodeOptions {
-  std::string scenario;
-  bus::Vendor vendor = bus::Vendor::kCycloneDds;
-  int domain = 0;
-  std::string run_id;
-  bus::NetworkOptions net;  // --iface / --peers
-  // Take inputs only from writers whose participant announces the expected role in this run
-  // (participant/one_writer.hpp; grapple-launch sets it). false: the first writer binds.
-  bool strict_writers = false;
-  double realtime = 0.0;   // 0: lockstep; X > 0: paced at X times wall clock
+struct NodeOptions : participant::CommonOptions {
+  // wait_s (10 s): lockstep, the longest wait for a command (and for a command writer).
   double end_time_s = 0.0; // 0: scenario sim end
-  double wait_s = 10.0;    // lockstep: longest wait for a command (and for a command writer)
   // Set (by a SIGINT/SIGTERM handler) to end the run cleanly after the current step: the states
   // published so far, the digest and the summary are kept. nullptr: not polled.
   const std::atomic<bool>* stop = nullptr;

@@ -9,6 +9,7 @@
 #include "grapple/control/from_scenario.hpp"
 #include "grapple/detumble/euler.hpp"
 #include "grapple/detumble/from_scenario.hpp"
+#include "grapple/detumble/torque_check.hpp"
 #include "grapple/mission/summary_keys.hpp"
 
 namespace grapple::mission {
@@ -65,7 +66,9 @@ Controller::Offer Controller::offerCapturePlan(const CapturePlan& p) {
     return Offer::kIgnored;
   }
   if (terminal() || hasCapture()) return Offer::kRefused;
-  if (const std::string why = checkCapturePlan(p, nj_); !why.empty()) {
+  std::string why = checkCapturePlan(p, nj_);
+  if (why.empty()) why = checkJointLimits(p, robot_.jointLowerLimits_rad(), robot_.jointUpperLimits_rad(), robot_.jointNames());
+  if (!why.empty()) {
     abort(fmt::format("capture plan {} (planned at step {}): {}", p.plan_id, p.planned_at_step, why));
     return Offer::kRefused;
   }
@@ -133,6 +136,20 @@ bool Controller::setDetumblePlan(const DetumblePlan& p) {
   if (!hasCapture() || hasDetumblePlan() || terminal() || p.capture_id != capture_id_) return false;
   if (!p.rejected_reason.empty()) {  // the detumbler found no plan it could stand behind
     abort(p.rejected_reason);
+    return false;
+  }
+  // The path flown must keep the estimated target's Euler torque within the scenario's limits
+  // (eq. 21): certified here again as the detumbler certified it (torque_check.hpp), so a plan
+  // from anyone else, or a wrong one, is refused with the bound it breaks.
+  const detumble::PsoOptions po = detumble::optionsFromScenario(sc_);
+  const detumble::TorqueCheck tc = detumble::checkTorque(p.path, sc_.estimate.mass.I_kgm2, sc_.detumble.torque_limit_nm,
+                                                         po.certify_intervals, po.certify_max_depth);
+  if (!tc.certified) {
+    abort(fmt::format("detumble plan {} for capture {}: the estimated target's torque is not within the limits: bound "
+                      "({:.4g}, {:.4g}, {:.4g}) N m, sampled peak ({:.4g}, {:.4g}, {:.4g}) N m, limit ({:.4g}, {:.4g}, {:.4g}) N m",
+                      p.plan_id, p.capture_id, tc.upper_bound_Nm.x(), tc.upper_bound_Nm.y(), tc.upper_bound_Nm.z(),
+                      tc.max_sampled_Nm.x(), tc.max_sampled_Nm.y(), tc.max_sampled_Nm.z(), sc_.detumble.torque_limit_nm.x(),
+                      sc_.detumble.torque_limit_nm.y(), sc_.detumble.torque_limit_nm.z()));
     return false;
   }
   measures_.apply(p);

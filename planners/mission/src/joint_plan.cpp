@@ -33,6 +33,21 @@ std::string checkCapturePlan(const CapturePlan& p, int nj) {
   return "";
 }
 
+std::string checkJointLimits(const CapturePlan& p, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                             const std::vector<std::string>& names) {
+  constexpr double kSlackRad = 1e-9;
+  const std::size_t n = static_cast<std::size_t>(p.joint_count);
+  for (std::size_t i = 0; i < p.t_s.size(); ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      const double q = p.q_rad[i * n + j];
+      const Eigen::Index k = static_cast<Eigen::Index>(j);
+      if (q < lower[k] - kSlackRad || q > upper[k] + kSlackRad)
+        return fmt::format("sample {} (t = {:.3f} s): joint '{}' at {:.6g} rad, outside its limits [{:.6g}, {:.6g}] rad", i,
+                           p.t_s[i], j < names.size() ? names[j] : std::to_string(j), q, lower[k], upper[k]);
+    }
+  return "";
+}
+
 JointPlan::JointPlan(const CapturePlan& p)
     : id_(p.plan_id), nj_(p.joint_count), t_(p.t_s), q_(p.q_rad), qd_(p.qd_rad_s), qdd_(p.qdd_rad_s2) {
   const std::size_t want = t_.size() * static_cast<std::size_t>(std::max(nj_, 0));

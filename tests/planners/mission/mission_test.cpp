@@ -9,6 +9,7 @@
 #include "grapple/mission/controller.hpp"
 #include "grapple/mission/joint_plan.hpp"
 #include "grapple/mission/measures.hpp"
+#include "grapple/detumble/workspace.hpp"
 #include "grapple/scenario/scenario.hpp"
 
 namespace mission = grapple::mission;
@@ -223,4 +224,63 @@ TEST(MissionMeasures, StatesCountAfterTheLatchAndTheSummaryHasTheMissionsKeys) {
   EXPECT_EQ(j["predicted_fmax_n"], 401.0);
   EXPECT_EQ(j["states_measured"], 2);
   EXPECT_TRUE(j["capture_time_s"].is_null());
+}
+
+// A plan the robot cannot fly is refused with the bound it breaks (issue 14, bad input from
+// peers): a capture plan outside a joint limit, a detumble path whose torque on the estimated
+// target exceeds the scenario's limit (certified again here as the detumbler certifies it).
+TEST(MissionController, PlansOutsideTheRobotsLimitsAreRefusedNamingTheBound) {
+  const grapple::scenario::Scenario& s = scenario();
+  {
+    mission::Controller c(s);
+    mission::CapturePlan p = sinePlan(7, 30, 4);
+    const double upper = s.robot.model->jointUpperLimits_rad()[2];
+    ASSERT_TRUE(std::isfinite(upper)) << "wang7dof-20's joint 3 has limits";
+    p.q_rad[5 * 7 + 2] = upper + 0.01;
+    EXPECT_EQ(c.offerCapturePlan(p), mission::Controller::Offer::kRefused);
+    EXPECT_EQ(c.phase(), Phase::kAborted);
+    const std::string joint = s.robot.model->jointNames()[2];
+    EXPECT_NE(c.reason().find("capture plan 4 (planned at step 0): sample 5 (t = 5.000 s): joint '" + joint + "'"),
+              std::string::npos)
+        << c.reason();
+    EXPECT_NE(c.reason().find("outside its limits"), std::string::npos) << c.reason();
+  }
+  // Captured: the robot at its initial configuration holding the target where it is.
+  const auto captured = [&](mission::Controller& c) {
+    c.offerCapturePlan(sinePlan(7, 30));
+    mission::CaptureEvent e;
+    e.capture_id = 1;
+    e.capture_time_s = 1.0;
+    e.robot = s.robot.initialState();
+    e.target.p_T_I_m = s.target.p_T_I_m;
+    e.grasp = grapple::detumble::graspFromRobot(*s.robot.model, s.robot.endEffector(), e.robot, s.target.p_T_I_m,
+                                                Eigen::Vector3d::Zero());
+    ASSERT_TRUE(c.onCapture(e));
+    ASSERT_EQ(c.phase(), Phase::kCaptured) << c.reason();
+  };
+  mission::DetumblePlan d;
+  d.plan_id = 9;
+  d.capture_id = 1;
+  d.start_time_s = 1.0;
+  d.path.degree = 4;
+  d.path.control_points = Eigen::MatrixXd::Zero(3, 5);
+  {  // at rest all along: no torque, flown
+    mission::Controller c(s);
+    captured(c);
+    d.T_s = d.path.duration_s = 2.0;
+    EXPECT_TRUE(c.setDetumblePlan(d)) << c.reason();
+    EXPECT_EQ(c.phase(), Phase::kDetumbling);
+  }
+  {  // a turn of 1 rad about z in 0.2 s: far above 0.6 N m on the estimate
+    mission::Controller c(s);
+    captured(c);
+    d.T_s = d.path.duration_s = 0.2;
+    d.path.control_points(0, 4) = 1.0;
+    EXPECT_FALSE(c.setDetumblePlan(d));
+    EXPECT_EQ(c.phase(), Phase::kAborted);
+    EXPECT_NE(c.reason().find("detumble plan 9 for capture 1: the estimated target's torque is not within the limits"),
+              std::string::npos)
+        << c.reason();
+    EXPECT_NE(c.reason().find("limit (0.6, 0.6, 0.6) N m"), std::string::npos) << c.reason();
+  }
 }

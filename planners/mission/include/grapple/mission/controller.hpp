@@ -73,7 +73,7 @@ class Controller {
   bool hasCapture() const { return captured_; }
   bool hasDetumblePlan() const { return ref_ != nullptr; }
   std::uint32_t captureId() const { return capture_id_; }
-  bool waitsForContact() const { return measures_.observations().contact_time_s.has_value() == false; }
+  bool contactSeen() const { return measures_.observations().contact_time_s.has_value(); }  // the first touch came
 
   // Inputs. Each returns true if it was used.
   // A capture plan is flown or ignored per ControllerOptions::realtime (ignored: counted in

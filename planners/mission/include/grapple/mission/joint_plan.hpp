@@ -15,6 +15,10 @@ namespace grapple::mission {
 // "" if the plan is usable for nj joints (at least 2 samples, sizes N*nj, times increasing,
 // every value finite), else why, naming the field and index ("t_s not increasing at sample 4").
 std::string checkCapturePlan(const CapturePlan& p, int nj);
+// "" if every sample of a well-formed plan keeps every joint within [lower, upper] (1e-9 rad of
+// slack), else the first one outside, naming the sample, its time, the joint and its limits.
+std::string checkJointLimits(const CapturePlan& p, const Eigen::VectorXd& lower_rad, const Eigen::VectorXd& upper_rad,
+                             const std::vector<std::string>& joint_names);
 
 class JointPlan {
  public:
