@@ -13,3 +13,9 @@ if(TARGET grapple-analyze)
   )
   add_dependencies(grapple_analyze_iem_test grapple-analyze)
 endif()
+
+# Malformed YAML and URDF, mutated at random for a bounded time (30 s in all; issue 14).
+grapple_test(grapple_loader_fuzz_test
+  SOURCES fuzz_test.cpp
+  DEPS grapple_scenario grapple_model grapple_test_support
+  TIMEOUT 120)
