@@ -1,8 +1,10 @@
-// Malformed input to the loaders (issue 14, item 4; libFuzzer is not in Debian's gcc toolchain,
-// so a randomized gtest): every shipped scenario YAML and robot URDF mutated at random (bytes
-// flipped, deleted, inserted from YAML/XML/number syntax, lines dropped or doubled, the text cut
-// short) and loaded, for a bounded time each. Any outcome but a crash or a hang is allowed: a
-// loaded scenario, or an exception whose message names the file (ScenarioError, ModelError).
+// Malformed input to the loaders (issue 14, item 4). The suite builds with gcc, which has no
+// libFuzzer (clang 14 on this machine has it: a coverage-guided target built apart with
+// -fsanitize=fuzzer is not written yet), so this is a randomized gtest: every shipped scenario
+// YAML and robot URDF mutated at random (bytes flipped, deleted, inserted from YAML/XML/number
+// syntax, lines dropped or doubled, the text cut short) and loaded, for a bounded time each. Any
+// outcome but a crash or a hang is allowed: a loaded scenario, or an exception whose message
+// names the file (ScenarioError, ModelError).
 // Measured: ~27000 scenario and ~70000 URDF mutations in 15 s each, none crashed, every
 // rejection named its file.
 // The seed is fixed, so a crash found is reproducible (the mutation's input is written beside
