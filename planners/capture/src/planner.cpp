@@ -185,7 +185,6 @@ struct Resolver {
   bool measure;
   RunResult& out;
   double feedback;  // fraction of the error removed per step
-  double mtot;      // robot mass [kg]
   bool limit_hit = false;
   SmallMatrix JJt{};
   Eigen::LDLT<SmallMatrix> ldlt{};
@@ -426,7 +425,7 @@ RunResult runWith(const Problem& p, const Setup& su, double rho, bool measure, c
   w.state.w_B_I.setZero();
   out.min_joint_margin_rad = std::numeric_limits<double>::infinity();
 
-  Resolver r{m, w, o, p, su, path, rho, pose, measure, out, o.feedback_per_step, m.totalMass_kg()};
+  Resolver r{m, w, o, p, su, path, rho, pose, measure, out, o.feedback_per_step};
   auto fault = [&](double t) {
     out.status = Status::kNumerical;
     out.message = fmt::format("non-finite IEM or joint rates at t = {:.6g} s", t);

@@ -89,7 +89,6 @@ bool Controller::onCapture(const CaptureEvent& e) {
   if (captured_ || terminal()) return false;
   captured_ = true;
   capture_id_ = e.capture_id;
-  capture_time_s_ = e.capture_time_s;
   measures_.apply(e);
   setPhase(Phase::kCaptured,
            fmt::format("capture {}: latched at t = {:.6f} s{}", e.capture_id, e.capture_time_s,

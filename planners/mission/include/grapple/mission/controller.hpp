@@ -125,7 +125,6 @@ class Controller {
   std::unique_ptr<control::CoordinationReference> coast_;  // latch -> detumble plan (real time)
   bool captured_ = false;
   std::uint32_t capture_id_ = 0;
-  double capture_time_s_ = 0.0;
   double path_start_s_ = 0.0;
   Eigen::Quaterniond q_hold_ = Eigen::Quaterniond::Identity();  // attitude held after the latch / abort
   bool hold_set_ = false;
