@@ -294,7 +294,7 @@ void Launcher::validate() const {
 // starts it (which waits for ours the same way). Returns false when stopped meanwhile.
 bool Launcher::meetOthers(const std::atomic<bool>& stop) {
   if (!o_.run_id.empty()) {  // a generated id is unique (pid, time)
-    if (const std::string other = observer_->liveRun(std::chrono::milliseconds(300), here_names_); !other.empty()) {
+    if (const std::string other = observer_->liveRun(std::chrono::milliseconds(500), here_names_); !other.empty()) {
       throw std::runtime_error(fmt::format("run id '{}' is already live on domain {}: {}; give another --run-id "
                                            "(or --domain)", run_id_, o_.domain, other));
     }

@@ -61,12 +61,8 @@ std::string Observer::liveRun(std::chrono::milliseconds settle, const std::vecto
   const bool steps_here = contains(here, "plant") || contains(here, "controller");
   bool writer_seen = false;
   std::set<std::string> who;
-  bool settled = false;  // once a clash is seen, 100 ms more so the message names all of them
-  while (who.empty() ? !writer_seen && std::chrono::steady_clock::now() < deadline : !settled) {  // 10 ms slices
-    if (!who.empty()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      settled = true;
-    }
+  // The clashes among the announcements discovery holds now.
+  const auto judgeAnnouncements = [&] {
     for (const bus::Announcement& a : runAnnouncements()) {
       if (contains(here, a.name)) who.insert(describe(a));
       if (a.name == "launch") {
@@ -76,6 +72,14 @@ std::string Observer::liveRun(std::chrono::milliseconds settle, const std::vecto
         if (!overlap.empty()) who.insert(fmt::format("the launcher of {} (host {}, pid {})", overlap, a.host, a.pid));
       }
     }
+  };
+  bool settled = false;  // once a clash is seen, 100 ms more so the message names all of them
+  while (who.empty() ? !writer_seen && std::chrono::steady_clock::now() < deadline : !settled) {  // 10 ms slices
+    if (!who.empty()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      settled = true;
+    }
+    judgeAnnouncements();
     if (who.empty() && steps_here)
       writer_seen = status_r_->waitForMatch(1, std::chrono::milliseconds(10)) || contact_r_->matchedWriters() > 0;
     else if (who.empty())
@@ -83,10 +87,15 @@ std::string Observer::liveRun(std::chrono::milliseconds settle, const std::vecto
   }
   if (who.empty() && writer_seen) {
     const std::string run = participant_->options().run_id;
-    for (const bus::TopicInfo& t : participant_->discoverTopics(std::chrono::milliseconds(100))) {
+    const std::vector<bus::TopicInfo> topics = participant_->discoverTopics(std::chrono::milliseconds(100));
+    // The writer's owner was discovered (with its announcement) after the last look above and
+    // before its writer matched (seen under load: SPDP and SEDP within the 10 ms wait): judged
+    // by its name now, as every announced participant is.
+    judgeAnnouncements();
+    for (const bus::TopicInfo& t : topics) {
       for (const bus::EndpointInfo& e : t.endpoints) {
-        // Announced participants were judged above by their names (a launcher on another host
-        // runs the controller of this very run); here only the ones that do not announce.
+        // Announced participants are judged by their names (a launcher on another host runs
+        // the controller of this very run); here only the ones that do not announce.
         if (!e.is_writer || !contains(e.qos.partitions, run) || !e.participant_host.empty()) continue;
         if (e.topic != bus::kMissionStatus.name && e.topic != bus::kContactEvent.name) continue;
         who.insert(fmt::format("{} ({}, participant {})", e.participant_name.empty() ? "?" : e.participant_name,
