@@ -1,3 +1,9 @@
+# The message types (messages.hpp, topics.hpp, fields.hpp; header only): what code that fills or
+# reads samples without a bus needs (the participants' cores, the in-process mission run).
+add_library(grapple_messages INTERFACE)
+target_include_directories(grapple_messages INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(grapple_messages INTERFACE grapple_mission_phase)
+
 # grapple_bus: the typed pub/sub API of bus.hpp with both backends compiled in (style.md 5).
 # Vendor types stay inside src/ (style.md 4); one file per concern.
 grapple_library(grapple_bus
@@ -16,7 +22,7 @@ grapple_library(grapple_bus
     src/fastdds/waitset.cpp
   PUBLIC_DEPS
     Threads::Threads
-    grapple_mission_phase
+    grapple_messages
   PRIVATE_DEPS
     grapple_idl_fastdds
     grapple_idl_cyclone

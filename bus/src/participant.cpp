@@ -79,7 +79,7 @@ template <class T>
 std::unique_ptr<Writer<T>> Participant::createWriter(const Topic<T>& topic) {
   std::unique_ptr<Writer<T>> w = vendor() == Vendor::kFastDds ? detail::fastddsWriter(*this, topic)
                                                               : detail::cycloneWriter(*this, topic);
-  w->writer_id_ = options().name;
+  w->stamper_.writer_id = options().name;
   return w;
 }
 

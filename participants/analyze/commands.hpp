@@ -14,5 +14,6 @@ void addImpactCommand(CLI::App& app);    // impact_command.cpp
 void addCaptureCommand(CLI::App& app);   // capture_command.cpp
 void addDetumbleCommand(CLI::App& app);  // detumble_command.cpp
 void addReportCommand(CLI::App& app);    // report_command.cpp
+void addMissionCommand(CLI::App& app);   // mission_command.cpp
 
 }  // namespace grapple::analyze

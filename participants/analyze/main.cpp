@@ -13,12 +13,15 @@ int main(int argc, char** argv) {
   grapple::analyze::addDetumbleCommand(app);
   grapple::analyze::addCaptureCommand(app);
   grapple::analyze::addReportCommand(app);
+  grapple::analyze::addMissionCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {  // a command's result that is not a success, printed already
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "grapple-analyze: error: %s\n", e.what());
     return e.get_exit_code() != 0 ? e.get_exit_code() : 2;

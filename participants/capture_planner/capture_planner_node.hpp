@@ -4,7 +4,8 @@
 // robot + target state pair, and re-plans (a new plan_id, the same absolute capture time) when
 // the end-effector strays from the planned path or the target from its prediction by more
 // than the planner options' bounds, at most once per replan_min_interval_s (1 / plan_rate_hz).
-// The core (planners/capture) knows nothing of DDS; this file converts and decides when.
+// The planner (planners/capture) knows nothing of DDS; capture_planner_core.hpp converts and
+// decides when, without a bus; this file is the loop on the bus.
 
 #include <atomic>
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include "grapple/participant/node_options.hpp"
 #include "grapple/capture/planner.hpp"
 #include "grapple/scenario/scenario.hpp"
+#include "capture_planner_core.hpp"  // the bus-free decisions: Core, planToMsg
 
 namespace grapple::capture_node {
 
@@ -30,10 +32,6 @@ struct RunSummary {
   std::uint64_t foreign_samples = 0;  // states refused from a writer other than the run's plant
 };
 
-
-capture::TargetMotionState targetStateFromMsg(const msg::TargetState& m);
-msg::CapturePlan planToMsg(const capture::Problem& problem, const capture::PlanResult& result,
-                           std::uint64_t plan_id, const msg::Header& answers);
 
 // Blocks until stop becomes true (SIGINT/SIGTERM in main). Throws on set-up failure: bad
 // scenario, bus error, no state within wait_s.

@@ -11,7 +11,7 @@ target_link_libraries(grapple_participant_profile INTERFACE fmt::fmt)
 # Message <-> model conversions shared by the participants (robot state, vectors, quaternions).
 grapple_library(grapple_participant_convert
   SOURCES src/convert.cpp src/mission_convert.cpp
-  PUBLIC_DEPS grapple_bus grapple_model grapple_detumble grapple_mission Eigen3::Eigen
+  PUBLIC_DEPS grapple_messages grapple_model grapple_detumble grapple_mission Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)
 
 # The one writer of a topic a participant takes samples from; strangers refused (one_writer.hpp).

@@ -27,71 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// First non-finite entry of a named array, as "<name>[i] is <value>".
-template <class V>
-std::string firstBad(const V& v, const char* name) {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i])) return fmt::format("{}[{}] is {}", name, i, v[i]);
-  return "";
-}
-
-std::string checkPose(const msg::Pose& p, const char* name) {
-  if (auto s = firstBad(p.position_m, "position_m"); !s.empty()) return fmt::format("{}.{}", name, s);
-  if (auto s = firstBad(p.orientation, "orientation"); !s.empty()) return fmt::format("{}.{}", name, s);
-  const double n = std::sqrt(p.orientation[0] * p.orientation[0] + p.orientation[1] * p.orientation[1] +
-                             p.orientation[2] * p.orientation[2] + p.orientation[3] * p.orientation[3]);
-  if (std::abs(n - 1.0) > 1e-6) return fmt::format("{}.orientation has norm {} (not unit)", name, n);
-  return "";
-}
-std::string checkTwist(const msg::Twist& t, const char* name) {
-  if (auto s = firstBad(t.linear_m_s, "linear_m_s"); !s.empty()) return fmt::format("{}.{}", name, s);
-  if (auto s = firstBad(t.angular_rad_s, "angular_rad_s"); !s.empty()) return fmt::format("{}.{}", name, s);
-  return "";
-}
-
-}  // namespace
-
-std::string checkRobotState(const msg::RobotState& m, int nj) {
-  const std::string where = fmt::format("robot_state step {} from '{}'", m.header.step, m.header.writer_id);
-  if (m.q_rad.size() != static_cast<std::size_t>(nj) || m.qd_rad_s.size() != static_cast<std::size_t>(nj))
-    return fmt::format("{}: {} joint angles and {} rates, the robot has {} joints", where, m.q_rad.size(),
-                       m.qd_rad_s.size(), nj);
-  for (const std::string& s : {firstBad(m.q_rad, "q_rad"), firstBad(m.qd_rad_s, "qd_rad_s"),
-                               checkPose(m.base_pose_I, "base_pose_I"), checkTwist(m.base_twist_I, "base_twist_I"),
-                               std::isfinite(m.header.sim_time_s) ? std::string() : std::string("header.sim_time_s is not finite")})
-    if (!s.empty()) return where + ": " + s;
-  return "";
-}
-
-std::string checkTargetState(const msg::TargetState& m) {
-  const std::string where = fmt::format("target_state step {} from '{}'", m.header.step, m.header.writer_id);
-  for (const std::string& s : {checkPose(m.pose_I, "pose_I"), checkTwist(m.twist_I, "twist_I"),
-                               firstBad(m.euler_torque_T_Nm, "euler_torque_T_Nm")})
-    if (!s.empty()) return where + ": " + s;
-  return "";
-}
-
-std::string checkCapturePlan(const msg::CapturePlan& p, int nj) {
-  const std::string why = mission::checkCapturePlan(participant::capturePlanFromMsg(p), nj);
-  return why.empty() ? why : fmt::format("capture plan {} from '{}': {}", p.plan_id, p.header.writer_id, why);
-}
-
-std::string checkDetumblePlan(const msg::DetumblePlan& p) {
-  const std::string where = fmt::format("detumble plan {} from '{}'", p.plan_id, p.header.writer_id);
-  if (p.degree < static_cast<std::uint32_t>(detumble::kMinDegree) || p.degree > static_cast<std::uint32_t>(detumble::kMaxDegree))
-    return fmt::format("{}: degree {} outside [{}, {}]", where, p.degree, detumble::kMinDegree, detumble::kMaxDegree);
-  if (p.control_points_rad.size() != 3u * (p.degree + 1))
-    return fmt::format("{}: {} control point values, expected {}", where, p.control_points_rad.size(), 3u * (p.degree + 1));
-  if (auto s = firstBad(p.control_points_rad, "control_points_rad"); !s.empty()) return where + ": " + s;
-  if (!(std::isfinite(p.T_s) && p.T_s > 0)) return fmt::format("{}: T_s is {}", where, p.T_s);
-  if (!std::isfinite(p.start_time_s)) return fmt::format("{}: start_time_s is {}", where, p.start_time_s);
-  return "";
-}
-
-
-// ---------------------------------------------------------------------------------------------
-namespace {
-
 // The loop on the bus around mission::Controller: takes the plant's states, events and plans,
 // checks and converts them, blocks in lockstep on what a step needs, writes the answer and the
 // mission status. One object per run (run() below).
@@ -102,10 +37,9 @@ class Loop {
         stop_(stop),
         sc_(scenario::loadScenario(o.scenario)),
         realtime_(o.realtime > 0),
-        ctl_(sc_, {.realtime = realtime_, .end_after_terminal_s = o.end_after_terminal_s}),
-        robot_(*sc_.robot.model),
-        nj_(robot_.nj()),
-        status_every_(static_cast<std::uint64_t>(std::max(1, static_cast<int>(std::lround(sc_.control.rate_hz))))),
+        core_(sc_, {.realtime = realtime_, .end_after_terminal_s = o.end_after_terminal_s},
+              [this](msg::MissionStatus& st) { status_w_->publish(st, st.header.step, st.header.sim_time_s); }),
+        ctl_(core_.mission()),
         wait_(std::chrono::milliseconds(static_cast<long long>(o.wait_s * 1000))),
         period_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sc_.control.rate_hz))),
         participant_(bus::Participant::open(o.participantOptions("controller"))),
@@ -142,18 +76,11 @@ class Loop {
 
  private:
   void waitForPeers();
-  void publishStatus(std::uint64_t step, double t);
-  void syncStatus(std::uint64_t step, double t) {
-    if (!published_ || *published_ != ctl_.phase()) publishStatus(step, t);
-  }
-  void acceptCapturePlan(const msg::CapturePlan& p);
-  void handleContact(const msg::ContactEvent& e) {
-    ctl_.onContact(participant::contactFromMsg(e));
-    syncStatus(e.header.step, e.header.sim_time_s);
-  }
+  void handleContact(const msg::ContactEvent& e) { core_.onContact(e); }
   void storeStep(const msg::StepState& m);
-  void storeCapture(const msg::CaptureEvent& e) { captures_.emplace(e.capture_id, e); }
-  void storeDetumblePlan(const msg::DetumblePlan& p) { dplans_.emplace(p.capture_id, p); }
+  void storeCapture(const msg::CaptureEvent& e) { core_.storeCapture(e); }
+  void storeDetumblePlan(const msg::DetumblePlan& p) { core_.storeDetumblePlan(p); }
+  void acceptCapturePlan(const msg::CapturePlan& p) { core_.offerCapturePlan(p); }
   template <class R, class S, class H>
   void drain(R& reader, participant::OneWriter& guard, S& sample, H handle);
   void drainEventsAndPlans();
@@ -162,18 +89,14 @@ class Loop {
   bool waitFor(const Ready& ready, Clock::duration limit);
   std::optional<std::uint64_t> nextStep();
   void gatherInputs(std::uint64_t step, const msg::TargetState& tg);
-  void takeCapture(std::uint64_t step);
-  void takeDetumblePlan();
-  bool answer(std::uint64_t step, const msg::StepState& state, const std::string& bad);
+  bool answer(std::uint64_t step);
 
   const NodeOptions& o_;
   const std::atomic<bool>& stop_;
   const scenario::Scenario sc_;
   const bool realtime_;
-  mission::Controller ctl_;
-  const model::Model& robot_;
-  const int nj_;
-  const std::uint64_t status_every_;  // 1 Hz sim
+  Core core_;  // writes its status through status_w_ (created below, before the first status)
+  const mission::Controller& ctl_;
   const std::chrono::milliseconds wait_;
   // Real time: an event that belongs to a state already here (the capture event of a latched
   // state) is waited for at most one control period.
@@ -194,12 +117,8 @@ class Loop {
 
   RunSummary sum_;
   std::map<std::uint64_t, msg::StepState> steps_;  // the plant's states, by step
-  std::map<std::uint32_t, msg::CaptureEvent> captures_;
-  std::map<std::uint32_t, msg::DetumblePlan> dplans_;
   std::optional<msg::ActuatorCommand> last_cmd_;
-  std::optional<msg::Phase> published_;
   std::uint64_t k_ = 0;  // the next step to answer
-  double cur_time_ = 0.0, last_w_T_ = 0.0, last_w_B_ = 0.0;
   bool answered_any_ = false;
   msg::StepState ss_;
   msg::ContactEvent ce_;
@@ -229,38 +148,6 @@ void Loop::waitForPeers() {
   if (o_.status_readers > 0 && !matched(*status_w_, o_.status_readers))
     std::fprintf(stderr, "grapple-controller: warning: fewer than %d readers of grapple/mission_status within %g s (%s)\n",
                  o_.status_readers, o_.wait_s, status_w_->describe().c_str());
-}
-
-void Loop::publishStatus(std::uint64_t step, double t) {
-  msg::MissionStatus st;
-  status_w_->stamp(st.header, step, t);
-  st.phase = ctl_.phase();
-  st.reason = ctl_.reason();
-  st.target_rate_rad_s = last_w_T_;
-  st.base_rate_rad_s = last_w_B_;
-  status_w_->write(st);
-  if (!published_ || *published_ != ctl_.phase()) {
-    std::fprintf(ctl_.phase() == msg::Phase::kAborted ? stderr : stdout, "grapple-controller: %s at step %llu (t = %.3f s): %s\n",
-                 phaseName(ctl_.phase()), static_cast<unsigned long long>(step), t, ctl_.reason().c_str());
-    if (ctl_.terminal()) std::printf("grapple-controller: summary %s\n", ctl_.summary().dump().c_str());
-    std::fflush(stdout);
-    std::fflush(stderr);
-  }
-  published_ = ctl_.phase();
-}
-
-void Loop::acceptCapturePlan(const msg::CapturePlan& p) {
-  switch (ctl_.offerCapturePlan(participant::capturePlanFromMsg(p))) {
-    case mission::Controller::Offer::kFlown:
-      std::printf("grapple-controller: using capture plan %llu (planned at step %llu)\n",
-                  static_cast<unsigned long long>(p.plan_id), static_cast<unsigned long long>(p.header.step));
-      break;
-    case mission::Controller::Offer::kIgnored:
-      std::printf("grapple-controller: lockstep: capture re-plan %llu (from step %llu) not used\n",
-                  static_cast<unsigned long long>(p.plan_id), static_cast<unsigned long long>(p.header.step));
-      break;
-    case mission::Controller::Offer::kRefused: break;
-  }
 }
 
 // States, by step. Lockstep: a re-sent state of the step already answered gets the same
@@ -331,58 +218,38 @@ std::optional<std::uint64_t> Loop::nextStep() {
 // What this step needs before it can be answered: lockstep blocks on it, real time uses what
 // has come.
 void Loop::gatherInputs(std::uint64_t step, const msg::TargetState& tg) {
-  if (!ctl_.terminal() && !ctl_.hasCapturePlan() && !realtime_) {
-    if (!waitFor([&] { return ctl_.hasCapturePlan() || ctl_.terminal(); }, wait_) && !ctl_.terminal() && !stop_)
-      ctl_.abort(fmt::format("no capture plan within --wait-s {} s", o_.wait_s));
+  if (core_.needsCapturePlan() && !realtime_) {
+    if (!waitFor([&] { return !core_.needsCapturePlan(); }, wait_) && !stop_)
+      core_.abort(fmt::format("no capture plan within --wait-s {} s", o_.wait_s));
   }
-  if (!ctl_.terminal() && tg.latched && !ctl_.hasCapture()) takeCapture(step);
-  if (!ctl_.terminal() && ctl_.hasCapture() && !ctl_.hasDetumblePlan()) takeDetumblePlan();
-}
-
-void Loop::takeCapture(std::uint64_t step) {
-  // A latch follows a touch: its contact event first, so the phases come in order (touch and
-  // latch can fall into one control step; events and states are other writers).
-  if (!realtime_) waitFor([&] { return ctl_.contactSeen(); }, wait_);
-  const auto have = [&] { return !captures_.empty(); };
-  if (realtime_) waitFor(have, period_);
-  if (!realtime_ && !waitFor(have, wait_) && !stop_)
-    ctl_.abort(fmt::format("target latched at step {} but no capture event within --wait-s {} s", step, o_.wait_s));
-  if (have()) {
-    const msg::CaptureEvent& e = captures_.begin()->second;
-    std::string why = checkRobotState(e.robot, nj_);
-    if (why.empty()) why = checkTargetState(e.target);
-    if (!why.empty()) ctl_.abort(fmt::format("capture event {}: {}", e.capture_id, why), true);
-    else ctl_.onCapture(participant::captureFromMsg(robot_, sc_.robot.endEffector(), e));
+  if (core_.needsCapture(tg)) {
+    // A latch follows a touch: its contact event first, so the phases come in order (touch and
+    // latch can fall into one control step; events and states are other writers).
+    const auto have = [&] { return core_.hasCaptureEvent(); };
+    if (!realtime_) waitFor([&] { return ctl_.contactSeen(); }, wait_);
+    if (realtime_) waitFor(have, period_);
+    if (!realtime_ && !waitFor(have, wait_) && !stop_)
+      core_.abort(fmt::format("target latched at step {} but no capture event within --wait-s {} s", step, o_.wait_s));
+    core_.takeCapture(step);
   }
-  syncStatus(step, cur_time_);
-}
-
-void Loop::takeDetumblePlan() {
-  const auto have = [&] { return dplans_.count(ctl_.captureId()) > 0; };
-  if (!realtime_ && !waitFor(have, wait_) && !stop_)
-    ctl_.abort(fmt::format("no detumble plan for capture {} within --wait-s {} s", ctl_.captureId(), o_.wait_s));
-  if (!have()) return;
-  const msg::DetumblePlan& p = dplans_[ctl_.captureId()];
-  const std::string why = p.rejected_reason.empty() ? checkDetumblePlan(p) : std::string();
-  if (!why.empty()) ctl_.abort(why);
-  else ctl_.setDetumblePlan(participant::detumblePlanFromMsg(p));
+  if (core_.needsDetumblePlan()) {
+    if (!realtime_ && !waitFor([&] { return core_.hasDetumblePlanOfCapture(); }, wait_) && !stop_)
+      core_.abort(fmt::format("no detumble plan for capture {} within --wait-s {} s", ctl_.captureId(), o_.wait_s));
+    core_.takeDetumblePlan();
+  }
 }
 
 // Computes and writes the command of this step (and the status). Returns true when it was the
 // run's last (END).
-bool Loop::answer(std::uint64_t step, const msg::StepState& state, const std::string& bad) {
+bool Loop::answer(std::uint64_t step) {
   participant::StepProfile& prof = sum_.profile;
-  syncStatus(step, cur_time_);
-  const mission::Command& c =
-      bad.empty() ? ctl_.step(participant::robotSampleFromMsg(robot_, state.robot), participant::targetSampleFromMsg(state.target))
-                  : ctl_.stepUnusable(step, cur_time_, bad);
-  participant::commandToMsg(c, cmd_);
+  cmd_ = core_.answer(step);
   cmd_w_->stamp(cmd_.header, cmd_.header.step, cmd_.header.sim_time_s);
   prof.lap(prof.compute_s);
   cmd_w_->write(cmd_);
   last_cmd_ = cmd_;
   answered_any_ = true;
-  if (!published_ || *published_ != ctl_.phase() || step % status_every_ == 0) publishStatus(step, cur_time_);
+  core_.reportStatus(step);
   prof.lap(prof.publish_s);
   ++prof.steps;
   return ctl_.ended();
@@ -405,27 +272,20 @@ RunSummary Loop::run() {
       break;
     }
     const msg::StepState& state = steps_[*step];
-    cur_time_ = state.robot.header.sim_time_s;
-    const msg::Vec3& w_T = state.target.twist_I.angular_rad_s;
-    const msg::Vec3& w_B = state.robot.base_twist_I.angular_rad_s;
-    last_w_T_ = std::hypot(w_T[0], w_T[1], w_T[2]);
-    last_w_B_ = std::hypot(w_B[0], w_B[1], w_B[2]);
-    std::string bad = checkRobotState(state.robot, nj_);
-    if (bad.empty()) bad = checkTargetState(state.target);
-    if (!bad.empty()) ctl_.abort(bad, true);
+    core_.begin(state);
     gatherInputs(*step, state.target);
     if (stop_) break;
     prof.lap(prof.wait_s);
-    const bool end_run = answer(*step, state, bad);
+    const bool end_run = answer(*step);
     k_ = *step + 1;
     steps_.erase(steps_.begin(), steps_.upper_bound(*step));
     if (end_run) {
       std::printf("grapple-controller: ended the run at step %llu (t = %.3f s)\n", static_cast<unsigned long long>(*step),
-                  cur_time_);
+                  core_.time_s());
       break;
     }
   }
-  if (answered_any_) publishStatus(k_ - 1, cur_time_);
+  if (answered_any_) core_.finalStatus(k_ - 1);
   sum_.phase = ctl_.phase();
   sum_.reason = ctl_.reason();
   sum_.mission = ctl_.summary();

@@ -20,6 +20,7 @@
 #include "grapple/mission/controller.hpp"
 #include "grapple/participant/profile.hpp"
 #include "grapple/scenario/scenario.hpp"
+#include "controller_core.hpp"  // the bus-free step protocol: the checks, Core
 
 namespace grapple::controller_node {
 
@@ -37,16 +38,6 @@ struct NodeOptions : participant::CommonOptions {
   int command_readers = 1;
   int status_readers = 0;
 };
-
-// "" if every field the controller uses is finite and sized for nj joints with a unit base
-// quaternion, else the reason naming the topic, step, field and index ("robot_state step 3:
-// q_rad[2] is nan").
-std::string checkRobotState(const msg::RobotState& m, int nj);
-std::string checkTargetState(const msg::TargetState& m);
-// "" if the plan is usable for nj joints (sizes N*n, times increasing, finite values).
-std::string checkCapturePlan(const msg::CapturePlan& p, int nj);
-std::string checkDetumblePlan(const msg::DetumblePlan& p);
-
 
 struct RunSummary {
   msg::Phase phase = msg::Phase::kInit;

@@ -20,87 +20,27 @@ using participant::vec;
 
 }  // namespace
 
-detumble::DetumbleProblem problemFromCapture(const scenario::Scenario& s,
-                                             const msg::CaptureEvent& event, bool workspace) {
-  const Eigen::Vector3d phi_s = detumble::eulerZyxFromQuaternion(quat(event.target.pose_I.orientation));
-  const Eigen::Vector3d phi_dot_s =
-      detumble::eulerRatesFromAngularVelocity(phi_s, vec(event.target.twist_I.angular_rad_s));
-  detumble::DetumbleProblem p = detumble::problemFromScenario(s, phi_s, phi_dot_s);
-  if (workspace) {
-    const model::State robot = participant::robotStateFromMsg(*s.robot.model, event.robot);
-    const model::PointRef ee = s.robot.endEffector();
-    const detumble::GraspGeometry g = participant::graspFromMsg(*s.robot.model, ee, event.robot, event.target);
-    p.workspace_ok = detumble::makeWorkspaceCheck(s.robot.model, ee, robot, g, detumble::workspaceOptionsFromScenario(s));
-  }
-  return p;
-}
-
-namespace {
-// Why there is no plan: the solver's status and, when the workspace check is what failed, the
-// first sample of the unconstrained best path that leaves the workspace and why.
-std::string rejectionReason(const scenario::Scenario& s, const msg::CaptureEvent& event,
-                            const detumble::DetumbleResult& r, const detumble::PsoOptions& options) {
-  std::string why = fmt::format("detumble plan for capture {}: {}", event.capture_id, detumble::toString(r.status));
-  // The path the swarm would fly without the workspace check, and where it leaves the workspace.
-  detumble::DetumbleProblem free = problemFromCapture(s, event, false);
-  const detumble::DetumbleResult fr = detumble::solveDetumble(free, options);
-  if (fr.status != detumble::DetumbleStatus::kSolved) return why + " (no admissible path even without the workspace check)";
-  const model::State robot = participant::robotStateFromMsg(*s.robot.model, event.robot);
-  const model::PointRef ee = s.robot.endEffector();
-  const detumble::GraspGeometry g = participant::graspFromMsg(*s.robot.model, ee, event.robot, event.target);
-  const std::string ws = detumble::explainWorkspace(s.robot.model, ee, robot, g,
-                                                    detumble::workspaceOptionsFromScenario(s), fr.path);
-  return ws.empty() ? why : why + "; the best path without the check: " + ws;
-}
-}  // namespace
-
-msg::DetumblePlan planToMsg(const detumble::DetumbleResult& r, std::uint64_t plan_id,
-                            const msg::CaptureEvent& event) {
-  msg::DetumblePlan out;
-  out.header.step = event.header.step;  // writer_id and seq: the bus stamps them (Writer::publish)
-  out.header.sim_time_s = event.capture_time_s;
-  out.plan_id = plan_id;
-  out.capture_id = event.capture_id;
-  const int m = r.path.degree;
-  out.degree = static_cast<std::uint32_t>(m);
-  out.control_points_rad.resize(static_cast<std::size_t>(3 * (m + 1)));
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j <= m; ++j)
-      out.control_points_rad[static_cast<std::size_t>(i * (m + 1) + j)] = r.path.control_points(i, j);
-  out.phi_f_rad = {r.phi_f_rad.x(), r.phi_f_rad.y(), r.phi_f_rad.z()};
-  out.T_s = r.path.duration_s;
-  out.start_time_s = event.capture_time_s;
-  out.cost = r.cost;
-  out.iterations = static_cast<std::uint32_t>(r.iterations);
-  out.converged_iteration = static_cast<std::uint32_t>(r.converged_iteration);
-  out.solve_time_s = r.solve_time_s;
-  return out;
-}
-
 RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const scenario::Scenario sc = scenario::loadScenario(o.scenario);
-  const detumble::PsoOptions options = detumble::optionsFromScenario(sc);
+  Core core(sc, o.workspace);
 
   auto participant = bus::Participant::open(o.participantOptions("detumbler"));
   auto event_r = participant->createReader(bus::kCaptureEvent);
   auto plan_w = participant->createWriter(bus::kDetumblePlan);
 
   RunSummary summary;
-  std::map<std::uint32_t, msg::DetumblePlan> answered;  // capture_id -> its plan
   msg::CaptureEvent ev;
   const auto start = std::chrono::steady_clock::now();
   const auto wall = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  const auto publish = [&](msg::DetumblePlan plan) { plan_w->publish(plan, plan.header.step, plan.header.sim_time_s); };
-
   // Capture events from the run's one plant only (RunSummary::foreign_samples).
   participant::OneWriter from_plant(std::string(bus::kCaptureEvent.name), "capture events", "the detumbler", "plant",
                                     o.strict_writers);
   const auto report = participant::stderrReport("grapple-detumbler");
   while (!stop) {
     if (!event_r->take(ev, std::chrono::milliseconds(50))) {
-      if (answered.empty() && o.wait_s > 0.0 && wall() > o.wait_s)
+      if (core.plans() == 0 && o.wait_s > 0.0 && wall() > o.wait_s)
         throw std::runtime_error(fmt::format(
             "no capture event within --wait-s {} s (domain {}, run id '{}')", o.wait_s, o.domain,
             o.run_id));
@@ -109,45 +49,12 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     const bool ours = from_plant.accept(*participant, *event_r, ev.header.writer_id, report);
     summary.foreign_samples = from_plant.refused();
     if (!ours) continue;
-    if (const auto it = answered.find(ev.capture_id); it != answered.end()) {
-      publish(it->second);  // same capture: the same plan, not a new solve
-      ++summary.republished;
-      std::printf("grapple-detumbler: capture %u again: plan %llu re-sent\n", ev.capture_id,
-                  static_cast<unsigned long long>(it->second.plan_id));
-      std::fflush(stdout);
-      continue;
-    }
-    detumble::DetumbleResult r;
-    try {
-      r = detumble::solveDetumble(problemFromCapture(sc, ev, o.workspace), options);
-    } catch (const std::exception& e) {  // a bad event is reported, the node keeps running
-      std::fprintf(stderr, "grapple-detumbler: capture %u: %s\n", ev.capture_id, e.what());
-      continue;
-    }
-    summary.last_status = detumble::toString(r.status);
-    if (r.status != detumble::DetumbleStatus::kSolved) {
-      // Rejected before anything flies: the controller gets the reason (and aborts with it).
-      const std::string why = rejectionReason(sc, ev, r, options);
-      std::fprintf(stderr, "grapple-detumbler: capture %u at t = %.3f s: no plan: %s\n", ev.capture_id,
-                   ev.capture_time_s, why.c_str());
-      msg::DetumblePlan rejected = planToMsg(r, ++summary.plans, ev);
-      rejected.rejected_reason = why;
-      answered[ev.capture_id] = rejected;
-      publish(rejected);
-      continue;
-    }
-    ++summary.plans;
-    msg::DetumblePlan plan = planToMsg(r, summary.plans, ev);
-    answered[ev.capture_id] = plan;
-    publish(plan);
-    std::printf(
-        "grapple-detumbler: plan %llu for capture %u at t = %.3f s: T %.4f s, cost %.6g, "
-        "max |tau| (%.4f, %.4f, %.4f) N m, converged at %d of %d, %.3f s\n",
-        static_cast<unsigned long long>(plan.plan_id), ev.capture_id, ev.capture_time_s,
-        r.path.duration_s, r.cost, r.max_abs_torque_Nm.x(), r.max_abs_torque_Nm.y(),
-        r.max_abs_torque_Nm.z(), r.converged_iteration, r.iterations, r.solve_time_s);
-    std::fflush(stdout);
+    if (std::optional<msg::DetumblePlan> plan = core.onCapture(ev))
+      plan_w->publish(*plan, plan->header.step, plan->header.sim_time_s);
   }
+  summary.plans = core.plans();
+  summary.republished = core.republished();
+  summary.last_status = core.lastStatus();
   // Best effort on shutdown: the plans are transient-local and were delivered long ago.
   if (!participant::waitForAcknowledgments(stop.load(), *plan_w))
     std::fprintf(stderr, "grapple-detumbler: not every reader acknowledged the last plan\n");

@@ -16,6 +16,7 @@
 #include "grapple/participant/node_options.hpp"
 #include "grapple/detumble/detumble.hpp"
 #include "grapple/scenario/scenario.hpp"
+#include "detumbler_core.hpp"  // the bus-free answers: Core, problemFromCapture, planToMsg
 
 namespace grapple::detumbler_node {
 
@@ -32,17 +33,6 @@ struct RunSummary {
   std::string last_status;
   std::uint64_t foreign_samples = 0;  // capture events refused from a writer other than the run's plant
 };
-
-// The problem at the latch (pure; tested without a bus): attitude of event.target.pose_I ->
-// Z-Y-X Euler angles, its angular velocity in I -> Euler rates, the scenario's estimate and
-// detumble settings (detumble/from_scenario.hpp), and with `workspace` the IK hook on the
-// robot state and grasp of the event (detumble/workspace.hpp).
-detumble::DetumbleProblem problemFromCapture(const scenario::Scenario& s,
-                                             const msg::CaptureEvent& event, bool workspace);
-
-// The plan message (control points row-major by angle, start time = capture time).
-msg::DetumblePlan planToMsg(const detumble::DetumbleResult& r, std::uint64_t plan_id,
-                            const msg::CaptureEvent& event);
 
 // Blocks until stop becomes true (SIGINT/SIGTERM in main). Throws on set-up failure: bad
 // scenario, bus error, no capture event within wait_s.

@@ -1,5 +1,5 @@
-// grapple-plant as a library (style.md 3): the conversions between the plant core and the bus
-// messages, the command checks, the state digest, and the run loop that main() calls.
+// grapple-plant as a library (style.md 3): the run loop that main() calls, on the bus, around
+// the bus-free step protocol of plant_core.hpp (conversions, command checks, state digest).
 // docs/plant.md describes the time stepping and what is published when.
 #pragma once
 
@@ -12,6 +12,7 @@
 #include "grapple/participant/node_options.hpp"
 #include "grapple/bus/messages.hpp"
 #include "grapple/plant/plant.hpp"
+#include "plant_core.hpp"  // the bus-free step protocol: fill*, toActuation, Core
 
 namespace grapple::plant_node {
 
@@ -37,20 +38,6 @@ struct NodeOptions : participant::CommonOptions {
   // plant runs: a short run could end before a late logger matched.
   int trace_readers = 0;
 };
-
-// Robot/target state messages from the plant's measurements (header filled by the caller).
-void fillRobotState(plant::Plant& p, msg::RobotState& out);
-void fillTargetState(plant::Plant& p, msg::TargetState& out);
-void fillContactEvent(const plant::ContactEpisode& e, const plant::ContactSample& c, bool in_contact,
-                      msg::ContactEvent& out);
-// The trace message of a finished episode (header filled by the caller). `t` is the plant's
-// trace of it, or nullptr when its slot was reused (then: no samples, truncated).
-void fillContactTrace(const plant::ContactEpisode& e, const plant::ContactTrace* t, msg::ContactTrace& out);
-void fillCaptureEvent(const plant::CaptureRecord& c, const plant::Plant& p, msg::CaptureEvent& out);
-
-// Converts a command to an actuation. Returns "" if it can be applied, else the reason (unknown
-// mode, wrong joint count, NaN/Inf naming the field and index). kZero and kSafe give zero torques.
-std::string toActuation(const msg::ActuatorCommand& cmd, int nj, plant::Actuation& out);
 
 struct RunSummary {
   std::uint64_t steps = 0;    // control steps published

@@ -103,10 +103,23 @@ bool MissionObserver::measureStatesFromLog(const std::string& path) {
   }
 }
 
-bool MissionObserver::measureStatesFromLog(const LogFile& log) {
+void MissionObserver::beginStates() {
   measures_.resetStates();
   measures_.on_tracking = on_tracking;
-  const model::Model& robot = *sc_.robot.model;
+}
+
+void MissionObserver::applyState(const msg::RobotState& rs) {
+  measures_.apply(participant::robotSampleFromMsg(*sc_.robot.model, rs));
+  if (on_robot_state) on_robot_state(rs);
+}
+
+void MissionObserver::applyState(const msg::TargetState& ts) {
+  measures_.apply(participant::targetSampleFromMsg(ts));
+  if (on_target_state) on_target_state(ts);
+}
+
+bool MissionObserver::measureStatesFromLog(const LogFile& log) {
+  beginStates();
   try {
     // Per writer in order; the plant re-sends step 0 until a command arrives: judge it once.
     std::optional<std::uint64_t> robot_step, target_step;
@@ -120,21 +133,19 @@ bool MissionObserver::measureStatesFromLog(const LogFile& log) {
         monitor::fromJson(j, rs, robot_topic);
         if (robot_step && rs.header.step <= *robot_step) return;
         robot_step = rs.header.step;
-        measures_.apply(participant::robotSampleFromMsg(robot, rs));
-        if (on_robot_state) on_robot_state(rs);
+        applyState(rs);
       } else {
         monitor::fromJson(j, ts, target_topic);
         if (target_step && ts.header.step <= *target_step) return;
         target_step = ts.header.step;
-        measures_.apply(participant::targetSampleFromMsg(ts));
-        if (on_target_state) on_target_state(ts);
+        applyState(ts);
       }
     });
   } catch (const std::exception& e) {
     measures_.setStatesError(e.what());
     return false;
   }
-  measures_.markStatesMeasured(true);
+  endStates();
   return true;
 }
 

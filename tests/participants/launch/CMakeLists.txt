@@ -12,7 +12,7 @@ if(TARGET grapple-launch)
       TIMEOUT 600
       LABELS bus)
     add_dependencies(grapple_launch_mission_test grapple-launch grapple-plant grapple-capture-planner
-                     grapple-detumbler grapple-controller grapple-logger)
+                     grapple-detumbler grapple-controller grapple-logger grapple-analyze)
     grapple_test(grapple_launch_force_limit_test
       SOURCES launch_force_limit_test.cpp
       DEPS grapple_capture grapple_scenario nlohmann_json::nlohmann_json grapple_test_support

@@ -1,11 +1,14 @@
 // Whole missions through grapple-launch (the README's main job), as a user runs them: every
 // shipped mission scenario in lockstep on cyclonedds, fastdds and mixed vendors, and Zhang's
-// capture study ending CAPTURED. The checks (summary and log, issue 10's bounds) are in
+// capture study ending CAPTURED; each also in one process without DDS (grapple-analyze
+// mission), with the same digest and figures. The checks (summary and log, issue 10's bounds) are in
 // mission_checks.hpp.
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 
 #include "mission_checks.hpp"
@@ -45,6 +48,7 @@ TEST_P(Mission, StabilizedWithinThePapersBoundsOnEveryVendorPairing) {
     EXPECT_EQ(runs[tag].summary["state_digest"], runs["cyc"].summary["state_digest"]) << tag;
     EXPECT_EQ(runs[tag].summary["steps"], runs["cyc"].summary["steps"]) << tag;
   }
+  expectInProcessAgrees(c.scenario, runs["cyc"].summary);
   if (!HasFailure())
     for (auto& [tag, l] : runs) std::remove(l.log.c_str());
 }
@@ -60,6 +64,17 @@ INSTANTIATE_TEST_SUITE_P(
         if (ch == '-') ch = '_';
       return n;
     });
+
+// The scenarios flown above, five processes and one: every scenario shipped in scenarios/ (a
+// new one fails this until it is flown here too).
+TEST(MissionScenarios, EveryShippedScenarioIsFlownByTheseTests) {
+  const std::set<std::string> flown = {"wang7dof-20", "wang7dof-50", "wang7dof-heavy", "zhang3dof",
+                                       "zhang3dof-baseline", "zhang7dof", "zhang7dof-pose", "zhang7dof-baseline"};
+  std::set<std::string> shipped;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(GRAPPLE_SOURCE_DIR) + "/scenarios"))
+    if (e.path().extension() == ".yaml") shipped.insert(e.path().stem().string());
+  EXPECT_EQ(shipped, flown);
+}
 
 // Zhang's capture study (capture.md §5, Table 4) as missions: no detumble phase, so each ends
 // CAPTURED (a success, exit 0) with the plant's measured peak force within 10 % of the plan's
@@ -77,6 +92,7 @@ TEST(MissionZhang3dof, CapturedAndTheOptimizationLowersThePeakForceAsInTable4) {
     EXPECT_EQ(l.summary["samples_lost"], 0);
     // The run ends right after the latch: the episode's trace (published at the latch) is logged.
     expectContactTraces(l.log);
+    expectInProcessAgrees(sc, l.summary);
     s[sc] = l.summary;
     std::remove(l.log.c_str());
   }
@@ -105,6 +121,7 @@ TEST(MissionZhang7dof, Table7CasesCapturedAsPlannedThenDetumbled) {
     ASSERT_EQ(l.rc, 0) << l.summary.dump() << "\n" << l.err;
     expectBounds(l, b, 0.01);
     EXPECT_NEAR(l.summary["capture_time_s"].get<double>(), 157.0, 0.01);  // no early touch on the way
+    expectInProcessAgrees(sc, l.summary);
     s[sc] = l.summary;
     std::remove(l.log.c_str());
   }

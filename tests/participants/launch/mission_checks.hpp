@@ -134,6 +134,32 @@ inline void expectControllerAgrees(const nlohmann::json& s) {
       << "the log holds one state more than the controller stepped on (the one after END)";
 }
 
+// The same mission in one process without DDS (grapple-analyze mission, issue 17): the same
+// state digest and step count (the transport changes nothing), the same outcome, and every
+// figure of the summary's measured keys equal to the last bit (the launcher measured them from
+// the log's states, round-tripped through their JSON text; the in-process run from the states
+// themselves). Returns its summary.
+inline nlohmann::json expectInProcessAgrees(const std::string& scenario, const nlohmann::json& launched) {
+  const auto r = grapple::test_support::runCommand(kBin + "/grapple-analyze mission " + scenarioFile(scenario) + " --json");
+  const nlohmann::json j = nlohmann::json::parse(r.out, nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << "one JSON object on stdout:\n" << r.out << "\n" << r.err;
+  if (j.is_discarded()) return j;
+  EXPECT_EQ(r.exit_code, launched["outcome"] == "STABILIZED" || launched["outcome"] == "CAPTURED" ? 0 : 1) << r.err;
+  std::printf("[grapple-analyze mission %s] %s\n", scenario.c_str(), j.dump().c_str());
+  EXPECT_EQ(j["mode"], "in-process");
+  for (const char* key : {"outcome", "steps", "state_digest", "sim_time_s", "capture_time_s", "predicted_iem_kg",
+                          "predicted_fmax_n", "measured_fmax_n", "contact_duration_s", "contact_time_s",
+                          "predicted_contact_time_s", "contact_onset_velocity_m_s", "predicted_contact_velocity_m_s",
+                          "fmax_error", "detumble_T_s", "detumble_time_s", "max_abs_ee_torque_nm",
+                          "latch_peak_ee_torque_nm", "max_base_rate_rad_s", "max_base_rate_settled_rad_s",
+                          "max_ee_pos_err_m", "max_ee_att_err", "final_target_rate_rad_s", "states_measured",
+                          "max_approach_joint_torque_nm"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j[key], launched[key]) << key << ": in one process against grapple-launch's five";
+  }
+  return j;
+}
+
 inline void expectBounds(const Launched& l, const Bounds& b, double period, bool lockstep = true) {
   const nlohmann::json& s = l.summary;
   ASSERT_EQ(s["outcome"], "STABILIZED") << s.dump() << "\n" << l.err;

@@ -201,23 +201,19 @@ class Writer {
   // (the plant's re-sent step 0) is written again without a new stamp and keeps its seq.
   // Nested headers (a step_state's robot and target) are stamped by the writer of their own
   // topic, whether or not it writes them. [allocates: the id string] [thread-compatible]
-  void stamp(msg::Header& header, std::uint64_t step, double sim_time_s) {
-    header.step = step;
-    header.sim_time_s = sim_time_s;
-    header.writer_id = writer_id_;
-    header.seq = next_seq_++;
-  }
+  void stamp(msg::Header& header, std::uint64_t step, double sim_time_s) { stamper_.stamp(header, step, sim_time_s); }
   // stamp(sample.header, step, sim_time_s), then write(sample).
   void publish(T& sample, std::uint64_t step, double sim_time_s) {
     stamp(sample.header, step, sim_time_s);
     write(sample);
   }
-  const std::string& writerId() const { return writer_id_; }
+  const std::string& writerId() const { return stamper_.writer_id; }
+  // The stamper itself, for code that fills samples without knowing the bus (the plant core).
+  msg::HeaderStamper& stamper() { return stamper_; }
 
  private:
   friend class Participant;
-  std::string writer_id_;
-  std::uint64_t next_seq_ = 0;
+  msg::HeaderStamper stamper_;
 };
 
 // What every Reader<T> has regardless of T; WaitSet::attach takes readers by this face.

@@ -29,6 +29,21 @@ struct Header {
   bool operator==(const Header&) const = default;
 };
 
+// The headers of one writer's samples: step and time as given, writer_id its participant's
+// name, seq its count of stamps from 0. Every bus Writer holds one (Writer::stamp); a mission
+// run without a bus (grapple-analyze mission) holds one per topic of each participant, so its
+// samples carry the headers the bus would have given them. [allocates: the id string]
+struct HeaderStamper {
+  std::string writer_id;
+  std::uint64_t next_seq = 0;
+  void stamp(Header& header, std::uint64_t step, double sim_time_s) {
+    header.step = step;
+    header.sim_time_s = sim_time_s;
+    header.writer_id = writer_id;
+    header.seq = next_seq++;
+  }
+};
+
 struct Pose {
   Vec3 position_m{};         // frame origin in I [m]
   Quat orientation{1, 0, 0, 0};  // frame -> I

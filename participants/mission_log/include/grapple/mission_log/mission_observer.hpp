@@ -49,6 +49,13 @@ class MissionObserver {
   // the log cannot be read.
   bool measureStatesFromLog(const std::string& path);
   bool measureStatesFromLog(const LogFile& log);
+  // The same measurements from states handed over directly (grapple-analyze mission, which has
+  // no log to read): beginStates, each plant state of a step once, in step order (robot, then
+  // target), endStates. measureStatesFromLog runs these on the log's states.
+  void beginStates();
+  void applyState(const msg::RobotState& rs);
+  void applyState(const msg::TargetState& ts);
+  void endStates() { measures_.markStatesMeasured(true); }
   // No measurements from a log, for this reason (in log_error).
   void failStates(const std::string& why) { measures_.setStatesError(why); }
 
