@@ -1,0 +1,422 @@
+// grapple-campaign CAMPAIGN.yaml [--jobs N] [--out DIR] [--mode in-process|processes] [--resume]
+//   [--only-run I] [--json] [--domain-base D]
+// A Monte Carlo campaign (issue 17, docs/campaigns.md): each run's dispersed scenario written
+// out, run as its own process (grapple-analyze mission, or a whole grapple-launch mission with
+// its own run id and domain), on a local pool of --jobs; each finished run recorded at once in
+// DIR/campaign.sqlite; then the success rate with its 95 % Wilson interval, the percentiles of
+// the mission's figures and the worst runs, each with the command that reruns it alone. Bad
+// flags: exit 2; a bad campaign file: one line naming file, line and key, exit 1; interrupted:
+// the finished runs kept, exit 130 (--resume does the rest); otherwise 0 when every run passed,
+// 1 when some did not.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "campaign.hpp"
+#include "grapple/scenario/scenario.hpp"
+#include "store.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace gc = grapple::campaign;
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+
+struct Options {
+  std::string campaign, out, mode = "in-process";
+  int jobs = 2;
+  bool resume = false, json = false;
+  long long only_run = -1;
+  int domain_base = 150;
+};
+
+fs::path binDir() { return fs::read_symlink("/proc/self/exe").parent_path(); }
+
+std::string runDirName(std::uint64_t i) { return fmt::format("run-{:06d}", i); }
+
+std::string quoteArg(const std::string& a) {
+  if (a.find_first_of(" '\"\\$") == std::string::npos) return a;
+  std::string q = "'";
+  for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// One run as a child process: argv, its files.
+struct Job {
+  std::uint64_t run = 0;
+  int slot = 0;
+  pid_t pid = -1;
+  Clock::time_point start;
+  fs::path dir;
+  std::vector<gc::Value> values;
+};
+
+class Runner {
+ public:
+  Runner(const Options& o, const gc::Campaign& c, gc::Store& store) : o_(o), c_(c), store_(store), bin_(binDir()) {}
+
+  // Runs `todo` on the pool; returns false when interrupted.
+  bool run(const std::vector<std::uint64_t>& todo);
+
+ private:
+  void start(std::uint64_t run, int slot);
+  void finish(Job& j, int status);
+  std::vector<std::string> argvFor(std::uint64_t run, int slot, const fs::path& scenario, const fs::path& dir) const;
+  void progress(bool final);
+
+  const Options& o_;
+  const gc::Campaign& c_;
+  gc::Store& store_;
+  const fs::path bin_;
+  std::map<pid_t, Job> jobs_;
+  std::vector<bool> busy_;
+  std::size_t total_ = 0, done_ = 0, passed_ = 0;
+  Clock::time_point t0_ = Clock::now();
+};
+
+std::vector<std::string> Runner::argvFor(std::uint64_t run, int slot, const fs::path& scenario, const fs::path& dir) const {
+  if (o_.mode == "processes")
+    return {(bin_ / "grapple-launch").string(), scenario.string(), "--json", "--domain",
+            std::to_string(o_.domain_base + slot), "--run-id",
+            fmt::format("campaign-{}-{}-{}", c_.name, run, getpid()), "--log", (dir / "log.sqlite").string()};
+  return {(bin_ / "grapple-analyze").string(), "mission", scenario.string(), "--json"};
+}
+
+void Runner::start(std::uint64_t run, int slot) {
+  Job j;
+  j.run = run;
+  j.slot = slot;
+  j.dir = fs::path(o_.out) / runDirName(run);
+  fs::create_directories(j.dir);
+  j.values = gc::sampleRun(c_, run);
+  const fs::path scenario = j.dir / "scenario.yaml";
+  {
+    std::ofstream f(scenario);
+    f << gc::dispersedScenario(c_, j.values);
+    if (!f) throw gc::CampaignError(fmt::format("{}: cannot write the dispersed scenario", scenario.string()));
+  }
+  std::remove((j.dir / "log.sqlite").c_str());  // a log of an interrupted earlier try
+  const std::vector<std::string> argv = argvFor(run, slot, scenario, j.dir);
+  const std::string out = (j.dir / "summary.out").string(), err = (j.dir / "stderr.txt").string();
+  j.start = Clock::now();
+  const pid_t pid = fork();
+  if (pid < 0) throw gc::CampaignError(fmt::format("fork: {}", std::strerror(errno)));
+  if (pid == 0) {
+    setpgid(0, 0);                    // its own group: Ctrl-C here reaches it through us only
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // and it dies with the campaign however that dies
+    const int fo = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fe = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fo < 0 || fe < 0) _exit(127);
+    dup2(fo, 1);
+    dup2(fe, 2);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execv(args[0], args.data());
+    std::fprintf(stderr, "grapple-campaign: cannot run %s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  j.pid = pid;
+  busy_[static_cast<std::size_t>(slot)] = true;
+  jobs_[pid] = std::move(j);
+}
+
+void Runner::finish(Job& j, int status) {
+  gc::RunRecord r;
+  r.run = j.run;
+  r.values = j.values;
+  r.wall_time_s = std::chrono::duration<double>(Clock::now() - j.start).count();
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.scenario = (j.dir / "scenario.yaml").string();
+  r.command = fmt::format("grapple-campaign {} --out {} --only-run {}{}", quoteArg(fs::absolute(c_.file).string()),
+                          quoteArg(fs::absolute(o_.out).string()), j.run, o_.mode == "processes" ? " --mode processes" : "");
+  std::ifstream in(j.dir / "summary.out");
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] == '{') last = line;
+  r.summary = last.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(last, nullptr, false);
+  if (r.summary.is_discarded()) r.summary = nullptr;
+  if (r.summary.is_object()) {
+    r.outcome = r.summary.value("outcome", "");
+    r.broken = gc::brokenBounds(c_, r.summary);
+    r.passed = r.broken.empty();
+  } else {
+    // No summary: the error is the run's last line on stderr.
+    std::ifstream e(j.dir / "stderr.txt");
+    std::string l, lastErr;
+    while (std::getline(e, l))
+      if (!l.empty()) lastErr = l;
+    r.outcome = "ERROR";
+    r.broken = {fmt::format("no summary (exit {}): {}", r.exit_code, lastErr)};
+  }
+  store_.record(r);
+  ++done_;
+  if (r.passed) ++passed_;
+  busy_[static_cast<std::size_t>(j.slot)] = false;
+  if (!isatty(2)) {
+    std::string b;
+    for (const std::string& x : r.broken) b += (b.empty() ? "" : "; ") + x;
+    std::fprintf(stderr, "grapple-campaign: run %llu: %s, %s (%.2f s)%s%s\n", static_cast<unsigned long long>(r.run),
+                 r.outcome.c_str(), r.passed ? "pass" : "FAIL", r.wall_time_s, b.empty() ? "" : ": ", b.c_str());
+  }
+  progress(false);
+}
+
+// A terminal's progress bar: runs done, passed so far, time left.
+void Runner::progress(bool final) {
+  if (!isatty(2)) return;
+  const double el = std::chrono::duration<double>(Clock::now() - t0_).count();
+  const double left = done_ > 0 ? el / static_cast<double>(done_) * static_cast<double>(total_ - done_) : 0.0;
+  const int width = 30, fill = total_ > 0 ? static_cast<int>(width * done_ / total_) : width;
+  std::fprintf(stderr, "\r[%s%s] %zu/%zu runs, %zu passed, %.0f s left   %s", std::string(static_cast<std::size_t>(fill), '#').c_str(),
+               std::string(static_cast<std::size_t>(width - fill), ' ').c_str(), done_, total_, passed_, left,
+               final ? "\n" : "");
+  std::fflush(stderr);
+}
+
+bool Runner::run(const std::vector<std::uint64_t>& todo) {
+  total_ = todo.size();
+  busy_.assign(static_cast<std::size_t>(o_.jobs), false);
+  std::size_t next = 0;
+  progress(false);
+  while (next < todo.size() || !jobs_.empty()) {
+    while (!g_stop && next < todo.size() && jobs_.size() < static_cast<std::size_t>(o_.jobs)) {
+      int slot = 0;
+      while (busy_[static_cast<std::size_t>(slot)]) ++slot;
+      start(todo[next++], slot);
+    }
+    if (g_stop) {
+      for (auto& [pid, j] : jobs_) kill(-pid, SIGTERM);
+      next = todo.size();
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    const auto it = jobs_.find(pid);
+    if (it == jobs_.end()) continue;
+    if (!g_stop) finish(it->second, status);
+    else busy_[static_cast<std::size_t>(it->second.slot)] = false;  // cut short: not recorded, --resume redoes it
+    jobs_.erase(it);
+  }
+  progress(true);
+  return !g_stop;
+}
+
+// The campaign's figures from its store: success rate, percentiles, worst runs.
+nlohmann::ordered_json report(const gc::Campaign& c, const gc::Store& store) {
+  const std::vector<gc::RunRecord> runs = store.all();
+  std::uint64_t passed = 0;
+  std::map<std::string, std::uint64_t> outcomes;
+  for (const gc::RunRecord& r : runs) {
+    passed += r.passed ? 1 : 0;
+    ++outcomes[r.outcome];
+  }
+  nlohmann::ordered_json j;
+  j["campaign"] = c.file;
+  j["name"] = c.name;
+  j["scenario"] = c.scenario;
+  j["store"] = store.path();
+  j["runs"] = c.runs;
+  j["runs_done"] = runs.size();
+  j["passed"] = passed;
+  const auto [lo, hi] = gc::wilson95(passed, runs.size());
+  j["success_rate"] = runs.empty() ? nlohmann::json(nullptr) : nlohmann::json(static_cast<double>(passed) / runs.size());
+  j["success_rate_95"] = {lo, hi};
+  j["outcomes"] = outcomes;
+  // The figures of mission.md, per run (a vector key by its largest component).
+  const auto figure = [](const nlohmann::json& s, const std::string& key) -> std::optional<double> {
+    if (!s.is_object() || !s.contains(key)) return std::nullopt;
+    const nlohmann::json& v = s[key];
+    if (v.is_number()) return v.get<double>();
+    if (v.is_array() && !v.empty()) {
+      double m = -INFINITY;
+      for (const auto& x : v)
+        if (x.is_number()) m = std::max(m, std::abs(x.get<double>()));
+      return std::isfinite(m) ? std::optional<double>(m) : std::nullopt;
+    }
+    return std::nullopt;
+  };
+  nlohmann::ordered_json pct;
+  for (const char* key : {"measured_fmax_n", "detumble_time_s", "max_abs_ee_torque_nm", "max_base_rate_settled_rad_s",
+                          "max_ee_pos_err_m", "max_ee_att_err", "contact_onset_velocity_m_s"}) {
+    std::vector<double> v;
+    for (const gc::RunRecord& r : runs)
+      if (const auto x = figure(r.summary, key)) v.push_back(*x);
+    if (v.empty()) continue;
+    pct[key] = {{"n", v.size()}, {"p5", gc::percentile(v, 5)}, {"p50", gc::percentile(v, 50)},
+                {"p95", gc::percentile(v, 95)}, {"max", gc::percentile(v, 100)}};
+  }
+  j["percentiles"] = pct;
+  // The worst runs: every failed one first, then the largest peak forces.
+  std::vector<const gc::RunRecord*> order;
+  for (const gc::RunRecord& r : runs) order.push_back(&r);
+  std::stable_sort(order.begin(), order.end(), [&](const gc::RunRecord* a, const gc::RunRecord* b) {
+    if (a->passed != b->passed) return !a->passed;
+    return figure(a->summary, "measured_fmax_n").value_or(INFINITY) > figure(b->summary, "measured_fmax_n").value_or(INFINITY);
+  });
+  nlohmann::ordered_json worst = nlohmann::json::array();
+  for (std::size_t i = 0; i < order.size() && i < 5; ++i) {
+    const gc::RunRecord& r = *order[i];
+    nlohmann::ordered_json w;
+    w["run"] = r.run;
+    w["outcome"] = r.outcome;
+    w["passed"] = r.passed;
+    w["broken"] = r.broken;
+    w["measured_fmax_n"] = figure(r.summary, "measured_fmax_n") ? nlohmann::json(*figure(r.summary, "measured_fmax_n")) : nullptr;
+    nlohmann::ordered_json vals;
+    for (const gc::Value& v : r.values) vals[v.key] = v.number ? nlohmann::json(*v.number) : nlohmann::json(v.text);
+    w["values"] = vals;
+    w["rerun"] = r.command;
+    worst.push_back(w);
+  }
+  j["worst_runs"] = worst;
+  return j;
+}
+
+void printReport(const nlohmann::ordered_json& j) {
+  std::printf("campaign %s: %s runs of %s done, %s passed", j["name"].get<std::string>().c_str(),
+              j["runs_done"].dump().c_str(), j["runs"].dump().c_str(), j["passed"].dump().c_str());
+  if (j["success_rate"].is_number())
+    std::printf(": success rate %.1f %% (95 %% Wilson interval %.1f-%.1f %%)", 100 * j["success_rate"].get<double>(),
+                100 * j["success_rate_95"][0].get<double>(), 100 * j["success_rate_95"][1].get<double>());
+  std::printf("\nresults: %s\n", j["store"].get<std::string>().c_str());
+  std::printf("%-30s %6s %12s %12s %12s %12s\n", "figure", "n", "p5", "p50", "p95", "max");
+  for (auto it = j["percentiles"].begin(); it != j["percentiles"].end(); ++it)
+    std::printf("%-30s %6s %12.6g %12.6g %12.6g %12.6g\n", it.key().c_str(), it.value()["n"].dump().c_str(),
+                it.value()["p5"].get<double>(), it.value()["p50"].get<double>(), it.value()["p95"].get<double>(),
+                it.value()["max"].get<double>());
+  std::printf("worst runs:\n");
+  for (const auto& w : j["worst_runs"]) {
+    std::string broken;
+    for (const auto& b : w["broken"]) broken += (broken.empty() ? "" : "; ") + b.get<std::string>();
+    std::printf("  run %s: %s%s%s  rerun: %s\n", w["run"].dump().c_str(), w["outcome"].get<std::string>().c_str(),
+                broken.empty() ? "" : ", ", broken.c_str(), w["rerun"].get<std::string>().c_str());
+  }
+}
+
+// --only-run: that run's record (its summary with --json). Exit 0 when it passed.
+int printRun(const gc::Store& store, std::uint64_t run, bool json) {
+  for (const gc::RunRecord& r : store.all()) {
+    if (r.run != run) continue;
+    if (json) {
+      std::printf("%s\n", r.summary.dump().c_str());
+    } else {
+      std::string values, broken;
+      for (const gc::Value& v : r.values) values += (values.empty() ? "" : ", ") + v.key + " = " + v.text;
+      for (const std::string& b : r.broken) broken += (broken.empty() ? "" : "; ") + b;
+      std::printf("run %llu: %s, %s%s%s\nvalues: %s\nscenario: %s\nstate_digest: %s\n",
+                  static_cast<unsigned long long>(r.run), r.outcome.c_str(), r.passed ? "pass" : "FAIL",
+                  broken.empty() ? "" : ": ", broken.c_str(), values.c_str(), r.scenario.c_str(),
+                  r.summary.is_object() ? r.summary.value("state_digest", "").c_str() : "");
+    }
+    std::fflush(stdout);
+    return r.passed ? 0 : 1;
+  }
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"grapple-campaign: Monte Carlo campaigns of dispersed missions (docs/campaigns.md)"};
+  Options o;
+  app.add_option("campaign", o.campaign, "campaign YAML")->required();
+  app.add_option("--jobs", o.jobs, "runs at once on this host (default 2)")->check(CLI::Range(1, 256));
+  app.add_option("--out", o.out, "results folder (default: ./NAME.campaign)");
+  app.add_option("--mode", o.mode, "in-process: grapple-analyze mission per run (default); processes: grapple-launch per run")
+      ->check(CLI::IsMember({"in-process", "processes"}));
+  app.add_flag("--resume", o.resume, "do the runs the results folder does not hold yet");
+  app.add_option("--only-run", o.only_run, "run this one run alone (as recorded: the same values)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--json", o.json, "print the campaign's figures as one JSON object");
+  app.add_option("--domain-base", o.domain_base, "--mode processes: job slot k runs on DDS domain D + k (default 150)")
+      ->check(CLI::Range(0, 200));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    const gc::Campaign c = gc::loadCampaign(o.campaign);
+    if (o.only_run >= 0 && static_cast<std::uint64_t>(o.only_run) >= c.runs)
+      throw gc::CampaignError(fmt::format("--only-run {}: the campaign has runs 0..{}", o.only_run, c.runs - 1));
+    if (o.mode == "processes" && o.domain_base + o.jobs - 1 > 232)
+      throw gc::CampaignError(fmt::format("--domain-base {} + --jobs {} passes DDS domain 232", o.domain_base, o.jobs));
+    if (o.out.empty()) o.out = c.name + ".campaign";
+    fs::create_directories(o.out);
+    gc::Store store((fs::path(o.out) / "campaign.sqlite").string(), c, o.mode);
+    const std::set<std::uint64_t> finished = store.finishedRuns();
+    std::vector<std::uint64_t> todo;
+    if (o.only_run >= 0) {
+      todo.push_back(static_cast<std::uint64_t>(o.only_run));
+    } else {
+      if (!finished.empty() && !o.resume)
+        throw gc::CampaignError(fmt::format("{} holds {} finished runs of this campaign: give --resume to do the other "
+                                            "{}, or another --out", o.out, finished.size(), c.runs - finished.size()));
+      for (std::uint64_t i = 0; i < c.runs; ++i)
+        if (!finished.count(i)) todo.push_back(i);
+    }
+    // Run 0's dispersed scenario must load before anything runs (a key the loader refuses).
+    {
+      const fs::path probe = fs::path(o.out) / "check-scenario.yaml";
+      std::ofstream(probe) << gc::dispersedScenario(c, gc::sampleRun(c, todo.empty() ? 0 : todo.front()));
+      try {
+        (void)grapple::scenario::loadScenario(probe.string());
+      } catch (const std::exception& e) {
+        throw gc::CampaignError(fmt::format("{}: the dispersed scenario of run {} does not load: {}", c.file,
+                                            todo.empty() ? 0 : todo.front(), e.what()));
+      }
+      fs::remove(probe);
+    }
+    // Without SA_RESTART: a signal wakes the pool's waitpid, which then stops the running jobs.
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+    std::fprintf(stderr, "grapple-campaign: %s: %zu runs to do (%zu finished before), %d at once, mode %s\n",
+                 c.name.c_str(), todo.size(), finished.size(), o.jobs, o.mode.c_str());
+    Runner runner(o, c, store);
+    const bool complete = runner.run(todo);
+    if (o.only_run >= 0 && complete) return printRun(store, static_cast<std::uint64_t>(o.only_run), o.json);
+    const nlohmann::ordered_json j = report(c, store);
+    if (o.json) std::printf("%s\n", j.dump().c_str());
+    else printReport(j);
+    std::fflush(stdout);
+    if (!complete) {
+      std::fprintf(stderr, "grapple-campaign: interrupted: %s of %llu runs recorded in %s; --resume does the others\n",
+                   j["runs_done"].dump().c_str(), static_cast<unsigned long long>(c.runs), store.path().c_str());
+      return 130;
+    }
+    return j["passed"] == j["runs_done"] ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "grapple-campaign: error: %s\n", e.what());
+    return 1;
+  }
+}
