@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -344,8 +345,113 @@ int printRun(const gc::Store& store, std::uint64_t run, bool json) {
 
 }  // namespace
 
+// grapple-campaign export CAMPAIGN.yaml (--slurm DIR | --parallel DIR) [--chunk N] [--mode M]:
+// the campaign as a Slurm job array (one task per chunk of runs) or a GNU parallel job list (one
+// job per chunk), each task calling grapple-campaign --only-run into its own results folder
+// under DIR; then grapple-campaign merge DIR. The folders must be on a file system every host
+// sees (the campaign file, the scenario, the binaries and DIR).
+int exportCommand(int argc, char** argv) {
+  CLI::App app{"grapple-campaign export: the campaign as a Slurm job array or a GNU parallel job list"};
+  std::string campaign, slurm, parallel, mode = "in-process";
+  std::uint64_t chunk = 10;
+  app.add_option("campaign", campaign, "campaign YAML")->required();
+  auto* s = app.add_option("--slurm", slurm, "write DIR/campaign.sbatch (sbatch it), results under DIR/task-K");
+  auto* p = app.add_option("--parallel", parallel, "write DIR/jobs.txt (parallel < DIR/jobs.txt), results under DIR/task-K");
+  s->excludes(p);
+  app.add_option("--chunk", chunk, "runs per task (default 10)")->check(CLI::Range(1, 1000000));
+  app.add_option("--mode", mode, "in-process (default) or processes")->check(CLI::IsMember({"in-process", "processes"}));
+  try {
+    app.parse(argc, argv);
+    if (slurm.empty() && parallel.empty()) throw CLI::ValidationError("export", "give --slurm DIR or --parallel DIR");
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    const gc::Campaign c = gc::loadCampaign(campaign);
+    const fs::path dir = fs::absolute(slurm.empty() ? parallel : slurm);
+    fs::create_directories(dir);
+    const std::string exe = (binDir() / "grapple-campaign").string();
+    const std::string file = fs::absolute(campaign).string();
+    const std::uint64_t tasks = (c.runs + chunk - 1) / chunk;
+    // One task: runs [k * chunk, min((k + 1) * chunk, runs)) into DIR/task-k.
+    const auto taskLine = [&](const std::string& k) {
+      return fmt::format("first=$(({0} * {1})); last=$((first + {1} - 1)); [ $last -ge {2} ] && last={3}; "
+                         "for i in $(seq $first $last); do {4} {5} --out {6}/task-{0} --only-run $i --mode {7} || true; done",
+                         k, chunk, c.runs, c.runs - 1, quoteArg(exe), quoteArg(file), quoteArg(dir.string()), mode);
+    };
+    if (!slurm.empty()) {
+      std::ofstream f(dir / "campaign.sbatch");
+      f << "#!/bin/bash\n"
+        << fmt::format("# grapple-campaign export of {} ({} runs, {} per task): sbatch {}, then\n", file, c.runs, chunk,
+                       (dir / "campaign.sbatch").string())
+        << fmt::format("#   {} merge {}\n", exe, dir.string())
+        << fmt::format("#SBATCH --job-name=grapple-{}\n", c.name) << fmt::format("#SBATCH --array=0-{}\n", tasks - 1)
+        << fmt::format("#SBATCH --output={}/slurm-%A_%a.out\n", dir.string())
+        << (mode == "processes" ? "#SBATCH --cpus-per-task=2\n" : "#SBATCH --cpus-per-task=1\n") << "set -u\n"
+        << taskLine("${SLURM_ARRAY_TASK_ID}") << "\n";
+      std::printf("%s: %llu array tasks of %llu runs; sbatch it, then grapple-campaign merge %s\n",
+                  (dir / "campaign.sbatch").string().c_str(), static_cast<unsigned long long>(tasks),
+                  static_cast<unsigned long long>(chunk), dir.string().c_str());
+    } else {
+      std::ofstream f(dir / "jobs.txt");
+      for (std::uint64_t k = 0; k < tasks; ++k) f << "bash -c '" << [&] {
+          std::string l = taskLine(std::to_string(k));
+          std::string q;
+          for (char ch : l) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+          return q;
+        }() << "'\n";
+      std::printf("%s: %llu jobs of %llu runs; parallel --jobs N < %s (or --sshloginfile HOSTS), then grapple-campaign "
+                  "merge %s\n", (dir / "jobs.txt").string().c_str(), static_cast<unsigned long long>(tasks),
+                  static_cast<unsigned long long>(chunk), (dir / "jobs.txt").string().c_str(), dir.string().c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "grapple-campaign: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+// grapple-campaign merge DIR [--json]: every DIR/task-*/campaign.sqlite (or the stores given)
+// into DIR/campaign.sqlite, then the campaign's report.
+int mergeCommand(int argc, char** argv) {
+  CLI::App app{"grapple-campaign merge: the results of an exported campaign's tasks into one store"};
+  std::string dir;
+  bool json = false;
+  app.add_option("dir", dir, "the export folder (its task-*/campaign.sqlite)")->required()->check(CLI::ExistingDirectory);
+  app.add_flag("--json", json, "print the report as one JSON object");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    std::vector<std::string> parts;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.is_directory() && e.path().filename().string().rfind("task-", 0) == 0 && fs::exists(e.path() / "campaign.sqlite"))
+        parts.push_back((e.path() / "campaign.sqlite").string());
+    std::sort(parts.begin(), parts.end());
+    if (parts.empty()) throw gc::CampaignError(fmt::format("{}: no task-*/campaign.sqlite to merge", dir));
+    const std::string into = (fs::path(dir) / "campaign.sqlite").string();
+    const std::size_t n = gc::Store::merge(into, parts);
+    std::fprintf(stderr, "grapple-campaign: merged %zu runs from %zu task folders into %s\n", n, parts.size(), into.c_str());
+    const gc::Campaign c = gc::Store::recorded(into);
+    gc::Store store(into, c, "merged");
+    const nlohmann::ordered_json j = report(c, store);
+    if (json) std::printf("%s\n", j.dump().c_str());
+    else printReport(j);
+    return j["passed"] == j["runs_done"] && j["runs_done"] == j["runs"] ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "grapple-campaign: error: %s\n", e.what());
+    return 1;
+  }
+}
+
 int main(int argc, char** argv) {
-  CLI::App app{"grapple-campaign: Monte Carlo campaigns of dispersed missions (docs/campaigns.md)"};
+  if (argc > 1 && std::string(argv[1]) == "export") return exportCommand(argc - 1, argv + 1);
+  if (argc > 1 && std::string(argv[1]) == "merge") return mergeCommand(argc - 1, argv + 1);
+  CLI::App app{"grapple-campaign: Monte Carlo campaigns of dispersed missions (docs/campaigns.md)\n"
+               "  grapple-campaign export CAMPAIGN.yaml --slurm DIR | --parallel DIR [--chunk N]\n"
+               "  grapple-campaign merge DIR"};
   Options o;
   app.add_option("campaign", o.campaign, "campaign YAML")->required();
   app.add_option("--jobs", o.jobs, "runs at once on this host (default 2)")->check(CLI::Range(1, 256));

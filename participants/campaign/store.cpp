@@ -98,6 +98,65 @@ Store::Store(const std::string& path, const Campaign& c, const std::string& mode
 
 Store::~Store() { sqlite3_close(db_); }
 
+Campaign Store::recorded(const std::string& path) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    throw CampaignError(fmt::format("{}: cannot open the campaign store", path));
+  }
+  Campaign c;
+  try {
+    Stmt q(db, "SELECT name, file, text, scenario, runs, seed FROM campaign");
+    if (!q.step()) throw CampaignError(fmt::format("{}: not a campaign store (no campaign recorded)", path));
+    c.name = q.text(0);
+    c.file = q.text(1);
+    c.text = q.text(2);
+    c.scenario = q.text(3);
+    c.runs = static_cast<std::uint64_t>(q.integer(4));
+    c.seed = static_cast<std::uint64_t>(q.integer(5));
+  } catch (const CampaignError& e) {
+    sqlite3_close(db);
+    if (std::string(e.what()).find(path) == std::string::npos)
+      throw CampaignError(fmt::format("{}: not a campaign store: {}", path, e.what()));
+    throw;
+  }
+  sqlite3_close(db);
+  return c;
+}
+
+std::size_t Store::merge(const std::string& into, const std::vector<std::string>& parts) {
+  if (parts.empty()) throw CampaignError("merge: no campaign stores to merge");
+  const Campaign first = recorded(parts.front());
+  Store target(into, first, "merged");
+  std::size_t taken = 0;
+  for (const std::string& part : parts) {
+    const Campaign c = recorded(part);
+    if (c.text != first.text)
+      throw CampaignError(fmt::format("merge: {} holds campaign file {} as another text than {} ({}): not one campaign",
+                                      part, c.file, parts.front(), first.file));
+    std::string quoted;
+    for (char ch : part) quoted += ch == '\'' ? std::string("''") : std::string(1, ch);
+    target.exec(fmt::format("ATTACH DATABASE '{}' AS part", quoted));
+    try {
+      target.exec("BEGIN IMMEDIATE");
+      Stmt n(target.db_, "SELECT count(*) FROM part.runs");
+      n.step();
+      taken += static_cast<std::size_t>(n.integer(0));
+      for (const char* t : {"runs", "run_values", "run_summary"}) {
+        target.exec(fmt::format("DELETE FROM main.{0} WHERE run IN (SELECT run FROM part.runs)", t));
+        target.exec(fmt::format("INSERT INTO main.{0} SELECT * FROM part.{0}", t));
+      }
+      target.exec("COMMIT");
+    } catch (...) {
+      target.exec("ROLLBACK");
+      target.exec("DETACH DATABASE part");
+      throw;
+    }
+    target.exec("DETACH DATABASE part");
+  }
+  return taken;
+}
+
 void Store::exec(const std::string& sql) const {
   char* err = nullptr;
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {

@@ -39,6 +39,14 @@ class Store {
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
 
+  // The campaign a store was made for (as recorded: name, file, text, scenario, runs, seed;
+  // no dispersions or bounds parsed). Throws CampaignError.
+  static Campaign recorded(const std::string& path);
+  // Merges the runs of `parts` (stores of the same campaign file text, e.g. the folders of a
+  // Slurm array's tasks) into the store at `into` (created from the first part when absent).
+  // Returns the number of runs taken. Throws CampaignError naming a part of another campaign.
+  static std::size_t merge(const std::string& into, const std::vector<std::string>& parts);
+
   std::set<std::uint64_t> finishedRuns() const;
   void record(const RunRecord& r);  // replaces an earlier record of the run
   std::vector<RunRecord> all() const;

@@ -277,3 +277,47 @@ TEST(CampaignProcess, ProcessesModeGivesTheInProcessDigests) {
   EXPECT_EQ(by_mode["processes"], by_mode["in-process"]);
   EXPECT_TRUE(fs::exists(tmp() / "modes-processes" / "run-000001" / "log.sqlite")) << "each mission's own log";
 }
+
+// Beyond one machine: the exported Slurm array script (plain bash, run here task by task with
+// SLURM_ARRAY_TASK_ID as Slurm would) and the GNU parallel job list (each line run by bash), then
+// merge: the same runs with the same digests as the campaign run here at once; a store of
+// another campaign is refused by merge.
+TEST(CampaignExport, SlurmArrayAndParallelJobsMergeToTheSameRuns) {
+  const std::string file = writeCampaign("exp", std::string("name: exp\nruns: 5\nseed: 5\n") + kDispersions +
+                                                    "pass:\n  outcome: STABILIZED\n");
+  const fs::path here = tmp() / "exp-here";
+  fs::remove_all(here);
+  ASSERT_EQ(runCommand(kBin + "/grapple-campaign " + file + " --jobs 2 --out " + here.string()).exit_code, 0);
+  const auto expected = digests((here / "campaign.sqlite").string());
+  ASSERT_EQ(expected.size(), 5u);
+
+  const fs::path slurm = tmp() / "exp-slurm";
+  fs::remove_all(slurm);
+  const auto ex = runCommand(kBin + "/grapple-campaign export " + file + " --slurm " + slurm.string() + " --chunk 2");
+  ASSERT_EQ(ex.exit_code, 0) << ex.err;
+  std::ifstream in(slurm / "campaign.sbatch");
+  const std::string script((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(script.find("#SBATCH --array=0-2\n"), std::string::npos) << script;
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(runCommand("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + (slurm / "campaign.sbatch").string()).exit_code, 0);
+  const auto merged = runCommand(kBin + "/grapple-campaign merge " + slurm.string() + " --json");
+  EXPECT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_NE(merged.err.find("merged 5 runs from 3 task folders"), std::string::npos) << merged.err;
+  EXPECT_EQ(json::parse(merged.out, nullptr, false).value("passed", -1), 5) << merged.out;
+  EXPECT_EQ(digests((slurm / "campaign.sqlite").string()), expected);
+
+  const fs::path par = tmp() / "exp-parallel";
+  fs::remove_all(par);
+  ASSERT_EQ(runCommand(kBin + "/grapple-campaign export " + file + " --parallel " + par.string() + " --chunk 3").exit_code, 0);
+  EXPECT_EQ(runCommand("while read -r l; do eval \"$l\"; done < " + (par / "jobs.txt").string()).exit_code, 0);
+  EXPECT_EQ(runCommand(kBin + "/grapple-campaign merge " + par.string()).exit_code, 0);
+  EXPECT_EQ(digests((par / "campaign.sqlite").string()), expected);
+
+  // A task folder of another campaign in the export folder: refused, naming it.
+  const std::string other = writeCampaign("other-exp", "runs: 1\nseed: 1\n");
+  ASSERT_EQ(runCommand(kBin + "/grapple-campaign " + other + " --out " + (par / "task-9").string()).exit_code, 0);
+  const auto mixed = runCommand(kBin + "/grapple-campaign merge " + par.string());
+  EXPECT_EQ(mixed.exit_code, 1);
+  EXPECT_NE(mixed.err.find("task-9/campaign.sqlite holds campaign file"), std::string::npos) << mixed.err;
+  EXPECT_NE(runCommand(kBin + "/grapple-campaign export " + file).err.find("--slurm DIR or --parallel DIR"), std::string::npos);
+}
