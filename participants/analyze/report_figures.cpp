@@ -12,28 +12,15 @@
 
 #include <fmt/format.h>
 
+#include "gnuplot.hpp"
 #include "report.hpp"
 
 namespace grapple::analyze {
 namespace {
 
 namespace fs = std::filesystem;
-
-void writeRows(const fs::path& p, const std::string& header, const Rows& rows) {
-  std::ofstream out(p);
-  out << "# " << header << "\n";
-  for (const auto& r : rows) {
-    for (std::size_t i = 0; i < r.size(); ++i) out << (i ? "\t" : "") << fmt::format("{:.10g}", r[i]);
-    out << "\n";
-  }
-  if (!out) throw std::runtime_error("cannot write " + p.string());
-}
-
-std::string gpQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += (c == '\'') ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
+using plot::Figures;
+using plot::gpQuote;
 
 // Phase changes as dashed verticals, named above the plot (every time axis shows the
 // timeline). Marks outside [x_min, x_max] are left out; marks closer than 3 % of the axis are
@@ -74,56 +61,6 @@ std::string phaseMarks(const ReportData& d, double x_min, double x_max, double t
 
 double firstT(const Rows& r) { return r.empty() ? 0.0 : r.front()[0]; }
 double lastT(const Rows& r) { return r.empty() ? 0.0 : r.back()[0]; }
-
-class Figures {
- public:
-  Figures(const ReportData& d, const fs::path& dir) : d_(d), dir_(dir) { fs::create_directories(dir_ / "data"); }
-
-  // Writes <name>.gp and runs gnuplot for <name>.svg and <name>.png.
-  // self_contained: the body sets its own terminals and outputs (multiplot cannot replot).
-  void draw(const std::string& name, const std::string& body, bool self_contained = false) {
-    const std::string script = self_contained ? fmt::format(
-        "# {0}: drawn by grapple-analyze report from data/*.tsv (re-draw: gnuplot {0}.gp)\n{1}", name, body) : fmt::format(
-        "# {0}: drawn by grapple-analyze report from data/*.tsv (re-draw: gnuplot {0}.gp)\n"
-        "set terminal svg size 960,440 dynamic enhanced font 'Helvetica,13' background rgb 'white'\n"
-        "set output '{0}.svg'\n"
-        "set grid lc rgb '#dddddd'\nset key top right box opaque\nset border lw 1\nset autoscale xfix\n"
-        "{1}"
-        "set terminal pngcairo size 960,440 enhanced font 'Helvetica,11' background rgb 'white'\n"
-        "set output '{0}.png'\nreplot\nunset output\n",
-        name, body);
-    const fs::path gp = dir_ / (name + ".gp");
-    {
-      std::ofstream out(gp);
-      out << script;
-      if (!out) throw std::runtime_error("cannot write " + gp.string());
-    }
-    const std::string cmd =
-        fmt::format("cd {} && gnuplot {} > {} 2>&1", gpQuote(dir_.string()), gpQuote(name + ".gp"), gpQuote(name + ".log"));
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0) {
-      std::ifstream in(dir_ / (name + ".log"));
-      std::string line, last;
-      while (std::getline(in, line))
-        if (!line.empty()) last = line;
-      if (WIFEXITED(rc) && WEXITSTATUS(rc) == 127)
-        throw std::runtime_error("gnuplot not found: install Debian's gnuplot-nox (scripts/setup.sh does)");
-      throw std::runtime_error(fmt::format("gnuplot failed on {}: {}", gp.string(), last));
-    }
-    fs::remove(dir_ / (name + ".log"));
-    names_.push_back(name);
-  }
-  std::string data(const std::string& file, const std::string& header, const Rows& rows) {
-    writeRows(dir_ / "data" / file, header, rows);
-    return gpQuote("data/" + file);
-  }
-  const std::vector<std::string>& names() const { return names_; }
-
- private:
-  const ReportData& d_;
-  fs::path dir_;
-  std::vector<std::string> names_;
-};
 
 void contactFigure(const ReportData& d, Figures& f) {
   if (d.model_force.empty() && d.traces.empty()) return;
@@ -281,7 +218,7 @@ void trackingFigure(const ReportData& d, Figures& f) {
 }  // namespace
 
 std::vector<std::string> drawFigures(const ReportData& data, const std::string& out_dir) {
-  Figures f(data, out_dir);
+  Figures f(out_dir, "grapple-analyze report");
   contactFigure(data, f);
   approachFigure(data, f);
   rateFigures(data, f);

@@ -3,9 +3,9 @@
 # keeps the results in SQLite; the main runs the pool (each run grapple-analyze mission or
 # grapple-launch, as its own process).
 grapple_library(grapple_campaign
-  SOURCES campaign.cpp store.cpp
+  SOURCES campaign.cpp store.cpp report.cpp
   PUBLIC_DEPS nlohmann_json::nlohmann_json SQLite::SQLite3
-  PRIVATE_DEPS grapple_scenario grapple_mission yaml-cpp fmt::fmt)
+  PRIVATE_DEPS grapple_scenario grapple_mission grapple_gnuplot yaml-cpp fmt::fmt)
 target_include_directories(grapple_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 grapple_executable(grapple-campaign SOURCES main.cpp DEPS grapple_campaign grapple_scenario CLI11::CLI11 fmt::fmt)
 # It runs these per run.

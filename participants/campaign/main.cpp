@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "campaign.hpp"
+#include "report.hpp"
 #include "grapple/scenario/scenario.hpp"
 #include "store.hpp"
 
@@ -230,95 +231,13 @@ bool Runner::run(const std::vector<std::uint64_t>& todo) {
   return !g_stop;
 }
 
-// The campaign's figures from its store: success rate, percentiles, worst runs.
-nlohmann::ordered_json report(const gc::Campaign& c, const gc::Store& store) {
-  const std::vector<gc::RunRecord> runs = store.all();
-  std::uint64_t passed = 0;
-  std::map<std::string, std::uint64_t> outcomes;
-  for (const gc::RunRecord& r : runs) {
-    passed += r.passed ? 1 : 0;
-    ++outcomes[r.outcome];
-  }
-  nlohmann::ordered_json j;
-  j["campaign"] = c.file;
-  j["name"] = c.name;
-  j["scenario"] = c.scenario;
-  j["store"] = store.path();
-  j["runs"] = c.runs;
-  j["runs_done"] = runs.size();
-  j["passed"] = passed;
-  const auto [lo, hi] = gc::wilson95(passed, runs.size());
-  j["success_rate"] = runs.empty() ? nlohmann::json(nullptr) : nlohmann::json(static_cast<double>(passed) / runs.size());
-  j["success_rate_95"] = {lo, hi};
-  j["outcomes"] = outcomes;
-  // The figures of mission.md, per run (a vector key by its largest component).
-  const auto figure = [](const nlohmann::json& s, const std::string& key) -> std::optional<double> {
-    if (!s.is_object() || !s.contains(key)) return std::nullopt;
-    const nlohmann::json& v = s[key];
-    if (v.is_number()) return v.get<double>();
-    if (v.is_array() && !v.empty()) {
-      double m = -INFINITY;
-      for (const auto& x : v)
-        if (x.is_number()) m = std::max(m, std::abs(x.get<double>()));
-      return std::isfinite(m) ? std::optional<double>(m) : std::nullopt;
-    }
-    return std::nullopt;
-  };
-  nlohmann::ordered_json pct;
-  for (const char* key : {"measured_fmax_n", "detumble_time_s", "max_abs_ee_torque_nm", "max_base_rate_settled_rad_s",
-                          "max_ee_pos_err_m", "max_ee_att_err", "contact_onset_velocity_m_s"}) {
-    std::vector<double> v;
-    for (const gc::RunRecord& r : runs)
-      if (const auto x = figure(r.summary, key)) v.push_back(*x);
-    if (v.empty()) continue;
-    pct[key] = {{"n", v.size()}, {"p5", gc::percentile(v, 5)}, {"p50", gc::percentile(v, 50)},
-                {"p95", gc::percentile(v, 95)}, {"max", gc::percentile(v, 100)}};
-  }
-  j["percentiles"] = pct;
-  // The worst runs: every failed one first, then the largest peak forces.
-  std::vector<const gc::RunRecord*> order;
-  for (const gc::RunRecord& r : runs) order.push_back(&r);
-  std::stable_sort(order.begin(), order.end(), [&](const gc::RunRecord* a, const gc::RunRecord* b) {
-    if (a->passed != b->passed) return !a->passed;
-    return figure(a->summary, "measured_fmax_n").value_or(INFINITY) > figure(b->summary, "measured_fmax_n").value_or(INFINITY);
-  });
-  nlohmann::ordered_json worst = nlohmann::json::array();
-  for (std::size_t i = 0; i < order.size() && i < 5; ++i) {
-    const gc::RunRecord& r = *order[i];
-    nlohmann::ordered_json w;
-    w["run"] = r.run;
-    w["outcome"] = r.outcome;
-    w["passed"] = r.passed;
-    w["broken"] = r.broken;
-    w["measured_fmax_n"] = figure(r.summary, "measured_fmax_n") ? nlohmann::json(*figure(r.summary, "measured_fmax_n")) : nullptr;
-    nlohmann::ordered_json vals;
-    for (const gc::Value& v : r.values) vals[v.key] = v.number ? nlohmann::json(*v.number) : nlohmann::json(v.text);
-    w["values"] = vals;
-    w["rerun"] = r.command;
-    worst.push_back(w);
-  }
-  j["worst_runs"] = worst;
-  return j;
-}
-
-void printReport(const nlohmann::ordered_json& j) {
-  std::printf("campaign %s: %s runs of %s done, %s passed", j["name"].get<std::string>().c_str(),
-              j["runs_done"].dump().c_str(), j["runs"].dump().c_str(), j["passed"].dump().c_str());
-  if (j["success_rate"].is_number())
-    std::printf(": success rate %.1f %% (95 %% Wilson interval %.1f-%.1f %%)", 100 * j["success_rate"].get<double>(),
-                100 * j["success_rate_95"][0].get<double>(), 100 * j["success_rate_95"][1].get<double>());
-  std::printf("\nresults: %s\n", j["store"].get<std::string>().c_str());
-  std::printf("%-30s %6s %12s %12s %12s %12s\n", "figure", "n", "p5", "p50", "p95", "max");
-  for (auto it = j["percentiles"].begin(); it != j["percentiles"].end(); ++it)
-    std::printf("%-30s %6s %12.6g %12.6g %12.6g %12.6g\n", it.key().c_str(), it.value()["n"].dump().c_str(),
-                it.value()["p5"].get<double>(), it.value()["p50"].get<double>(), it.value()["p95"].get<double>(),
-                it.value()["max"].get<double>());
-  std::printf("worst runs:\n");
-  for (const auto& w : j["worst_runs"]) {
-    std::string broken;
-    for (const auto& b : w["broken"]) broken += (broken.empty() ? "" : "; ") + b.get<std::string>();
-    std::printf("  run %s: %s%s%s  rerun: %s\n", w["run"].dump().c_str(), w["outcome"].get<std::string>().c_str(),
-                broken.empty() ? "" : ", ", broken.c_str(), w["rerun"].get<std::string>().c_str());
+// The report folder (HTML, figures); a failure to draw is said, the results stay.
+void writeReportOrSay(const nlohmann::ordered_json& j, const gc::Store& store, const fs::path& dir) {
+  try {
+    const std::vector<std::string> figures = gc::writeReport(j, store, dir);
+    std::fprintf(stderr, "grapple-campaign: report: %s (%zu figures)\n", (dir / "index.html").string().c_str(), figures.size());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "grapple-campaign: warning: no report: %s (the results are in %s)\n", e.what(), store.path().c_str());
   }
 }
 
@@ -436,9 +355,11 @@ int mergeCommand(int argc, char** argv) {
     std::fprintf(stderr, "grapple-campaign: merged %zu runs from %zu task folders into %s\n", n, parts.size(), into.c_str());
     const gc::Campaign c = gc::Store::recorded(into);
     gc::Store store(into, c, "merged");
-    const nlohmann::ordered_json j = report(c, store);
+    const nlohmann::ordered_json j = gc::summarize(c, store);
     if (json) std::printf("%s\n", j.dump().c_str());
-    else printReport(j);
+    else gc::printSummary(j);
+    std::fflush(stdout);
+    writeReportOrSay(j, store, fs::path(dir) / "report");
     return j["passed"] == j["runs_done"] && j["runs_done"] == j["runs"] ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "grapple-campaign: error: %s\n", e.what());
@@ -511,10 +432,11 @@ int main(int argc, char** argv) {
     Runner runner(o, c, store);
     const bool complete = runner.run(todo);
     if (o.only_run >= 0 && complete) return printRun(store, static_cast<std::uint64_t>(o.only_run), o.json);
-    const nlohmann::ordered_json j = report(c, store);
+    const nlohmann::ordered_json j = gc::summarize(c, store);
     if (o.json) std::printf("%s\n", j.dump().c_str());
-    else printReport(j);
+    else gc::printSummary(j);
     std::fflush(stdout);
+    writeReportOrSay(j, store, fs::path(o.out) / "report");
     if (!complete) {
       std::fprintf(stderr, "grapple-campaign: interrupted: %s of %llu runs recorded in %s; --resume does the others\n",
                    j["runs_done"].dump().c_str(), static_cast<unsigned long long>(c.runs), store.path().c_str());

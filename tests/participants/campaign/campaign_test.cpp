@@ -226,6 +226,23 @@ TEST(CampaignProcess, RunsResumesAndReproduces) {
   EXPECT_EQ(runCommand("sqlite3 " + db + " \"select count(*) from run_values\"").out, "18\n");
   EXPECT_NE(runCommand("sqlite3 " + db + " \"select count(*) from run_summary where key = 'measured_fmax_n'\"").out, "0\n");
   for (const auto& [run, d] : before) EXPECT_EQ(d.size(), 16u) << run;
+  // The report folder: the page, a histogram per figure, a scatter per figure and dispersed key,
+  // every image the page shows drawn, and the data behind each (one row per run).
+  std::ifstream page_in(out / "report" / "index.html");
+  const std::string page((std::istreambuf_iterator<char>(page_in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("6 of 6 runs passed"), std::string::npos);
+  EXPECT_NE(page.find("--only-run"), std::string::npos) << "the worst runs' rerun commands";
+  int images = 0;
+  for (std::size_t at = page.find("<img src='"); at != std::string::npos; at = page.find("<img src='", at + 1)) {
+    const std::string src = page.substr(at + 10, page.find('\'', at + 10) - at - 10);
+    EXPECT_TRUE(fs::exists(out / "report" / src)) << src;
+    ++images;
+  }
+  EXPECT_EQ(images, 7 + 3 * 3) << "7 histograms, 3 figures against each of the 3 numeric dispersed keys";
+  std::ifstream hist(out / "report" / "data" / "hist_measured_fmax_n.tsv");
+  int rows = 0;
+  for (std::string l; std::getline(hist, l);) rows += l.empty() || l[0] == '#' ? 0 : 1;
+  EXPECT_EQ(rows, 6);
 
   const auto again = runCommand(cmd);
   EXPECT_EQ(again.exit_code, 1);
@@ -320,4 +337,30 @@ TEST(CampaignExport, SlurmArrayAndParallelJobsMergeToTheSameRuns) {
   EXPECT_EQ(mixed.exit_code, 1);
   EXPECT_NE(mixed.err.find("task-9/campaign.sqlite holds campaign file"), std::string::npos) << mixed.err;
   EXPECT_NE(runCommand(kBin + "/grapple-campaign export " + file).err.find("--slurm DIR or --parallel DIR"), std::string::npos);
+}
+
+// Runs that break a bound fail, the campaign exits 1, and the worst runs name what they broke;
+// a dispersed value the scenario loader refuses is named before anything runs.
+TEST(CampaignProcess, FailedRunsAreCountedAndNamed) {
+  const std::string file = writeCampaign("fail", "name: fail\nruns: 3\nseed: 2\ndispersions:\n"
+                                                 "  estimate.offset: {uniform: [0.1, 0.3]}\npass:\n  measured_fmax_n: {max: 1}\n");
+  const fs::path out = tmp() / "fail.campaign";
+  fs::remove_all(out);
+  const auto r = runCommand(kBin + "/grapple-campaign " + file + " --out " + out.string() + " --json");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const json j = json::parse(r.out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << r.out;
+  EXPECT_EQ(j["passed"], 0);
+  EXPECT_EQ(j["success_rate"], 0.0);
+  EXPECT_EQ(j["worst_runs"].size(), 3u);
+  EXPECT_NE(j["worst_runs"][0]["broken"][0].get<std::string>().find("measured_fmax_n"), std::string::npos) << j.dump();
+  EXPECT_NE(r.err.find(", FAIL ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("): measured_fmax_n "), std::string::npos) << r.err;
+
+  const std::string bad = writeCampaign("badvalue", "runs: 3\nseed: 2\ndispersions:\n  contact.restitution: {uniform: [1.5, 2]}\n");
+  const auto b = runCommand(kBin + "/grapple-campaign " + bad + " --out " + (tmp() / "badvalue").string());
+  EXPECT_EQ(b.exit_code, 1);
+  EXPECT_NE(b.err.find("the dispersed scenario of run 0 does not load"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("restitution"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(tmp() / "badvalue" / "run-000000")) << "nothing ran";
 }
