@@ -14,7 +14,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libeigen3-dev libbullet-dev liburdfdom-dev libyaml-cpp-dev libcli11-dev
   libspdlog-dev libfmt-dev nlohmann-json3-dev libsqlite3-dev sqlite3
-  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox
+  libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox parallel
 )
 missing=()
 for p in "${packages[@]}"; do

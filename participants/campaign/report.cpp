@@ -150,7 +150,14 @@ std::vector<std::string> writeReport(const nlohmann::ordered_json& j, const Stor
         "{3} using (bin($1)):($2 > 0.5 ? 0 : 1) smooth frequency with boxes lc rgb '#cc3311' title 'failed'\n",
         key, rows.size(), width, d));
   }
-  // Each figure of interest against each numeric dispersed key, failed runs in red.
+  // Each figure of interest against each numeric dispersed key, failed runs in red: the peak
+  // force, the torque peak, the detumble time, and every figure some run broke a bound of.
+  std::vector<std::string> scatterFigures = {"measured_fmax_n", "max_abs_ee_torque_nm", "detumble_time_s"};
+  for (const RunRecord& r : runs)
+    for (const std::string& b : r.broken)
+      for (const std::string& key : figureKeys())
+        if (b.rfind(key, 0) == 0 && std::find(scatterFigures.begin(), scatterFigures.end(), key) == scatterFigures.end())
+          scatterFigures.push_back(key);
   std::vector<std::string> keys;
   for (const RunRecord& r : runs)
     for (const Value& v : r.values)
@@ -161,7 +168,7 @@ std::vector<std::string> writeReport(const nlohmann::ordered_json& j, const Stor
     return s;
   };
   for (const std::string& k : keys) {
-    for (const char* fig : {"measured_fmax_n", "max_abs_ee_torque_nm", "detumble_time_s"}) {
+    for (const std::string& fig : scatterFigures) {
       plot::Rows rows;
       for (const RunRecord& r : runs) {
         const auto y = figure(r.summary, fig);
@@ -172,7 +179,7 @@ std::vector<std::string> writeReport(const nlohmann::ordered_json& j, const Stor
       const std::string name = fmt::format("scatter_{}_vs_{}", fig, fileName(k));
       const std::string d = f.data(name + ".tsv", k + "\t" + fig + "\tpassed", rows);
       f.draw(name, fmt::format("set title '{1} against {0}' noenhanced\nset xlabel '{0}' noenhanced\nset ylabel '{1}' noenhanced\nset autoscale x\n"
-                               "set key below\n"
+                               "set key outside right top\n"
                                "plot {2} using 1:($3 > 0.5 ? $2 : 1/0) with points pt 7 ps 0.6 lc rgb '#4477aa' title 'passed', "
                                "{2} using 1:($3 > 0.5 ? 1/0 : $2) with points pt 7 ps 0.8 lc rgb '#cc3311' title 'failed'\n",
                                k, fig, d));

@@ -219,7 +219,11 @@ std::vector<RunRecord> Store::all() const {
     r.run = static_cast<std::uint64_t>(q.integer(0));
     r.outcome = q.text(1);
     r.passed = q.integer(2) != 0;
-    if (!q.text(3).empty()) r.broken = {q.text(3)};
+    for (std::string rest = q.text(3); !rest.empty();) {  // "a; b; c" as recorded
+      const std::size_t cut = rest.find("; ");
+      r.broken.push_back(rest.substr(0, cut));
+      rest = cut == std::string::npos ? "" : rest.substr(cut + 2);
+    }
     r.wall_time_s = q.real(4);
     r.exit_code = static_cast<int>(q.integer(5));
     r.scenario = q.text(6);

@@ -7,6 +7,7 @@
 #include <signal.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -71,6 +72,27 @@ std::map<long long, std::string> digests(const std::string& db) {
     if (bar != std::string::npos) out[std::stoll(line.substr(0, bar))] = line.substr(bar + 1);
   }
   return out;
+}
+
+// What of a store does not depend on the machine's timing: per run its outcome, pass, broken
+// bounds, exit code, the summary without wall and compute times (the state digest among the
+// rest), its values and every summary key but those times; paths relative to the store's folder.
+std::string deterministicContent(const fs::path& out) {
+  const std::string db = (out / "campaign.sqlite").string();
+  const std::string q =
+      "select r.run, r.outcome, r.passed, r.broken, r.exit_code, replace(r.scenario, '" + out.string() + "', ''), "
+      "json_remove(r.summary, '$.wall_time_s', '$.compute_s', '$.scenario'), "
+      "(select group_concat(key || '=' || text, ',') from run_values v where v.run = r.run), "
+      "(select group_concat(key || '=' || quote(value), ',') from (select * from run_summary s where s.run = r.run and "
+      "s.key not like 'compute_s.%' and s.key <> 'wall_time_s' order by key)) from runs r order by r.run";
+  return runCommand("sqlite3 " + db + " \"" + q + "\"").out;
+}
+
+// A summary without what depends on the machine's timing.
+json timeless(json s) {
+  s.erase("wall_time_s");
+  s.erase("compute_s");
+  return s;
 }
 
 }  // namespace
@@ -254,9 +276,13 @@ TEST(CampaignProcess, RunsResumesAndReproduces) {
   EXPECT_NE(resumed.err.find("2 runs to do (4 finished before)"), std::string::npos) << resumed.err;
   EXPECT_EQ(digests(db), before) << "the redone runs have the digests they had";
 
+  const std::string stored4 =
+      runCommand("sqlite3 " + db + " \"select summary from runs where run = 4\"").out;
   const auto alone = runCommand(cmd + " --only-run 4 --json");
   EXPECT_EQ(alone.exit_code, 0) << alone.err;
   EXPECT_EQ(json::parse(alone.out, nullptr, false).value("state_digest", ""), before.at(4));
+  EXPECT_EQ(timeless(json::parse(alone.out, nullptr, false)), timeless(json::parse(stored4, nullptr, false)))
+      << "a run alone gives the summary it gave in the campaign";
 
   // Ctrl-C in the middle: the finished runs are kept, the running ones not recorded.
   runCommand("sqlite3 " + db + " \"delete from runs\"");
@@ -275,6 +301,37 @@ TEST(CampaignProcess, RunsResumesAndReproduces) {
   for (const auto& [run, d] : kept) EXPECT_EQ(d, before.at(run)) << run;
   EXPECT_EQ(runCommand(cmd + " --resume").exit_code, 0);
   EXPECT_EQ(digests(db), before);
+}
+
+// A campaign killed with SIGKILL (no teardown: its runs die with it, PR_SET_PDEATHSIG) and
+// resumed gives the result file an uninterrupted campaign gives, but for the wall times.
+TEST(CampaignProcess, KilledAndResumedGivesTheUninterruptedResult) {
+  const std::string file = writeCampaign("kill", std::string("name: kill\nruns: 8\nseed: 9\n") + kDispersions +
+                                                     "pass:\n  outcome: STABILIZED\n  max_ee_att_err: {max: 7.5e-4}\n");
+  const fs::path whole = tmp() / "kill-whole", cut = tmp() / "kill-cut";
+  fs::remove_all(whole);
+  fs::remove_all(cut);
+  const auto w = runCommand(kBin + "/grapple-campaign " + file + " --jobs 2 --out " + whole.string());
+  ASSERT_NE(w.out.find("8 runs of 8 done"), std::string::npos) << w.out << w.err;
+  grapple::test_support::ChildProcess c(std::vector<std::string>{kBin + "/grapple-campaign", file, "--jobs", "2", "--out",
+                                                                 cut.string()},
+                                        {.stdout_path = (tmp() / "kill.out").string(),
+                                         .stderr_path = (tmp() / "kill.err").string(), .env = {}, .unset_env = {}});
+  const auto t0 = std::chrono::steady_clock::now();
+  while (digests((cut / "campaign.sqlite").string()).size() < 3 && std::chrono::steady_clock::now() - t0 < 30s)
+    std::this_thread::sleep_for(20ms);
+  c.signal(SIGKILL);
+  EXPECT_EQ(c.waitOrKill(10s), 128 + SIGKILL);
+  const std::size_t kept = digests((cut / "campaign.sqlite").string()).size();
+  EXPECT_GE(kept, 3u);
+  EXPECT_LT(kept, 8u) << "killed before the end";
+  const auto r = runCommand(kBin + "/grapple-campaign " + file + " --jobs 2 --resume --out " + cut.string());
+  EXPECT_NE(r.err.find(std::to_string(8 - kept) + " runs to do (" + std::to_string(kept) + " finished before)"), std::string::npos)
+      << r.err;
+  const std::string expected = deterministicContent(whole);
+  EXPECT_EQ(std::count(expected.begin(), expected.end(), '\n'), 8) << expected;
+  EXPECT_EQ(deterministicContent(cut), expected);
+  EXPECT_EQ(r.exit_code, w.exit_code);
 }
 
 // --mode processes: each run a whole five-process mission (its own run id, a domain per job
@@ -315,6 +372,10 @@ TEST(CampaignExport, SlurmArrayAndParallelJobsMergeToTheSameRuns) {
   std::ifstream in(slurm / "campaign.sbatch");
   const std::string script((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(script.find("#SBATCH --array=0-2\n"), std::string::npos) << script;
+  EXPECT_EQ(runCommand("bash -n " + (slurm / "campaign.sbatch").string()).exit_code, 0) << "the script parses";
+  if (runCommand("command -v sbatch").exit_code == 0) {  // Slurm is not on this machine; where it is:
+    EXPECT_EQ(runCommand("sbatch --test-only " + (slurm / "campaign.sbatch").string()).exit_code, 0);
+  }
   for (int k = 0; k < 3; ++k)
     EXPECT_EQ(runCommand("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + (slurm / "campaign.sbatch").string()).exit_code, 0);
   const auto merged = runCommand(kBin + "/grapple-campaign merge " + slurm.string() + " --json");
@@ -326,7 +387,10 @@ TEST(CampaignExport, SlurmArrayAndParallelJobsMergeToTheSameRuns) {
   const fs::path par = tmp() / "exp-parallel";
   fs::remove_all(par);
   ASSERT_EQ(runCommand(kBin + "/grapple-campaign export " + file + " --parallel " + par.string() + " --chunk 3").exit_code, 0);
-  EXPECT_EQ(runCommand("while read -r l; do eval \"$l\"; done < " + (par / "jobs.txt").string()).exit_code, 0);
+  // Debian's GNU parallel (scripts/setup.sh installs it), two jobs at once.
+  ASSERT_EQ(runCommand("command -v parallel").exit_code, 0) << "GNU parallel is not installed (Debian: parallel)";
+  const auto ran = runCommand("parallel --will-cite --jobs 2 < " + (par / "jobs.txt").string());
+  EXPECT_EQ(ran.exit_code, 0) << ran.err;
   EXPECT_EQ(runCommand(kBin + "/grapple-campaign merge " + par.string()).exit_code, 0);
   EXPECT_EQ(digests((par / "campaign.sqlite").string()), expected);
 
