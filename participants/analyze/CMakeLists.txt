@@ -13,7 +13,7 @@ grapple_analyze_command(iem_command.cpp grapple_scenario grapple_contact grapple
 grapple_analyze_command(impact_command.cpp grapple_plant grapple_scenario grapple_contact)
 grapple_analyze_command(detumble_command.cpp grapple_scenario grapple_detumble)
 grapple_analyze_command(capture_command.cpp grapple_capture grapple_scenario)
-grapple_analyze_command(mission_command.cpp grapple_mission_run grapple_scenario)
+grapple_analyze_command(mission_command.cpp grapple_mission_run grapple_mission grapple_scenario)
 
 # Figures by gnuplot from data files kept beside them (the report's and the campaign report's).
 grapple_library(grapple_gnuplot

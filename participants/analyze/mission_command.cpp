@@ -9,6 +9,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "grapple/mission/summary_keys.hpp"
 #include "grapple/scenario/scenario.hpp"
 #include "mission_run.hpp"
 
@@ -35,14 +36,7 @@ void addMissionCommand(CLI::App& app) {
     f->run.progress = f->json ? stderr : stdout;
     const scenario::Scenario sc = scenario::loadScenario(f->run.scenario);  // named errors before anything runs
     const nlohmann::ordered_json j = in_process::runMission(f->run);
-    if (f->json) {
-      std::printf("%s\n", j.dump().c_str());
-    } else {
-      for (auto it = j.begin(); it != j.end(); ++it)
-        std::printf("%-24s %s\n", it.key().c_str(),
-                    it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
-    }
-    std::fflush(stdout);
+    mission::printSummary(j, f->json);
     if (const int code = in_process::exitCode(j, sc.has_detumble); code != 0) throw CLI::RuntimeError(code);
   });
 }

@@ -114,16 +114,6 @@ nlohmann::json stepProfile(const nlohmann::json& plant, const nlohmann::json& co
 }
 
 // The summary on stdout: one JSON object on one line, or "key value" lines.
-void printSummary(const nlohmann::ordered_json& j, bool json) {
-  if (json) {
-    std::printf("%s\n", j.dump().c_str());
-  } else {
-    for (auto it = j.begin(); it != j.end(); ++it)
-      std::printf("%-24s %s\n", it.key().c_str(),
-                  it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
-  }
-  std::fflush(stdout);
-}
 
 // Part of a mission per host: waits until every participant of `elsewhere_names` is announced in
 // this run, by itself or by the launcher that starts it, up to `wait_s` (then throws naming the
@@ -590,7 +580,7 @@ int Launcher::summarize() {
                                elsewhere_.count("plant") ? elsewhere_.at("plant").host : "?");
     j["exit_codes"] = codes;
     j["exit_signals"] = signals;
-    printSummary(j, o_.json);
+    mission::printSummary(j, o_.json);
     return exit_code;
   }
   addMissionKeys(j, hosts);
@@ -605,7 +595,7 @@ int Launcher::summarize() {
       fmt::print(stderr, "[launch] summary not written into the log: {}\n", e.what());
     }
   }
-  printSummary(j, o_.json);
+  mission::printSummary(j, o_.json);
   return exit_code;
 }
 

@@ -14,9 +14,10 @@ using participant::poseMsg;
 using participant::vec3Msg;
 }  // namespace
 
-void fillRobotState(plant::Plant& p, msg::RobotState& out) {
-  const plant::RobotMeasurement& r = p.robot();
-  const int nj = p.model().nj();
+namespace {
+
+// A robot measurement as a robot_state message (header left to the caller).
+void robotMsg(const plant::RobotMeasurement& r, int nj, msg::RobotState& out) {
   Eigen::Isometry3d X_IB = Eigen::Isometry3d::Identity();
   X_IB.linear() = r.state.q_IB.normalized().toRotationMatrix();
   X_IB.translation() = r.state.p_B_I;
@@ -42,8 +43,8 @@ void fillRobotState(plant::Plant& p, msg::RobotState& out) {
   out.angular_momentum_I_Nms = vec3Msg(r.L_I);
 }
 
-void fillTargetState(plant::Plant& p, msg::TargetState& out) {
-  const plant::TargetMeasurement& t = p.target();
+// A target measurement as a target_state message (header left to the caller).
+void targetMsg(const plant::TargetMeasurement& t, bool latched, msg::TargetState& out) {
   out.pose_I = poseMsg(t.X_IT);
   out.twist_I.linear_m_s = vec3Msg(t.v_T_I);
   out.twist_I.angular_rad_s = vec3Msg(t.w_T_I);
@@ -51,8 +52,14 @@ void fillTargetState(plant::Plant& p, msg::TargetState& out) {
   out.grasp_twist_I.linear_m_s = vec3Msg(t.v_G_I);
   out.grasp_twist_I.angular_rad_s = vec3Msg(t.w_T_I);
   out.euler_torque_T_Nm = vec3Msg(t.euler_torque_T_Nm);
-  out.latched = p.latched();
+  out.latched = latched;
 }
+
+}  // namespace
+
+void fillRobotState(plant::Plant& p, msg::RobotState& out) { robotMsg(p.robot(), p.model().nj(), out); }
+
+void fillTargetState(plant::Plant& p, msg::TargetState& out) { targetMsg(p.target(), p.latched(), out); }
 
 void fillContactEvent(const plant::ContactEpisode& e, const plant::ContactSample& c, bool in_contact,
                       msg::ContactEvent& out) {
@@ -92,38 +99,12 @@ void fillContactTrace(const plant::ContactEpisode& e, const plant::ContactTrace*
 }
 
 void fillCaptureEvent(const plant::CaptureRecord& c, const plant::Plant& p, msg::CaptureEvent& out) {
-  const plant::RobotMeasurement& r = c.robot;
   out.capture_id = 1;
   out.capture_time_s = c.time_s;
-  Eigen::Isometry3d X_IB = Eigen::Isometry3d::Identity();
-  X_IB.linear() = r.state.q_IB.normalized().toRotationMatrix();
-  X_IB.translation() = r.state.p_B_I;
-  msg::RobotState& rs = out.robot;
-  rs.header.sim_time_s = c.time_s;
-  rs.base_pose_I = poseMsg(X_IB);
-  rs.base_twist_I.linear_m_s = vec3Msg(r.state.v_B_I);
-  rs.base_twist_I.angular_rad_s = vec3Msg(r.state.w_B_I);
-  const int nj = p.model().nj();
-  rs.q_rad.assign(r.state.theta_rad.data(), r.state.theta_rad.data() + nj);
-  rs.qd_rad_s.assign(r.state.theta_dot_rad_s.data(), r.state.theta_dot_rad_s.data() + nj);
-  rs.tau_applied_Nm.assign(r.tau_applied_Nm.data(), r.tau_applied_Nm.data() + nj);
-  rs.at_limit = r.at_limit;
-  rs.ee_pose_I = poseMsg(r.X_IE);
-  rs.ee_twist_I.linear_m_s = vec3Msg(r.V_E.head<3>());
-  rs.ee_twist_I.angular_rad_s = vec3Msg(r.V_E.tail<3>());
-  rs.system_com_I_m = vec3Msg(r.com_I);
-  rs.linear_momentum_I_Ns = vec3Msg(r.P_I);
-  rs.angular_momentum_I_Nms = vec3Msg(r.L_I);
-  msg::TargetState& ts = out.target;
-  ts.header.sim_time_s = c.time_s;
-  ts.pose_I = poseMsg(c.target.X_IT);
-  ts.twist_I.linear_m_s = vec3Msg(c.target.v_T_I);
-  ts.twist_I.angular_rad_s = vec3Msg(c.target.w_T_I);
-  ts.grasp_pose_I = poseMsg(c.target.X_IG);
-  ts.grasp_twist_I.linear_m_s = vec3Msg(c.target.v_G_I);
-  ts.grasp_twist_I.angular_rad_s = vec3Msg(c.target.w_T_I);
-  ts.euler_torque_T_Nm = vec3Msg(c.target.euler_torque_T_Nm);
-  ts.latched = true;
+  robotMsg(c.robot, p.model().nj(), out.robot);
+  out.robot.header.sim_time_s = c.time_s;
+  targetMsg(c.target, true, out.target);
+  out.target.header.sim_time_s = c.time_s;
   out.grasp_in_ee = poseMsg(c.X_EG);
 }
 

@@ -1,5 +1,7 @@
 #include "grapple/mission/summary_keys.hpp"
 
+#include <cstdio>
+
 namespace grapple::mission {
 namespace {
 template <class T>
@@ -38,6 +40,17 @@ void addMeasuredKeys(const Observations& ob, const scenario::Scenario& sc, nlohm
   j["final_target_rate_rad_s"] = measured(ob.final_target_rate_rad_s);
   j["max_approach_joint_torque_nm"] = measured(ob.max_approach_joint_torque_nm);
   j["states_measured"] = ob.states_measured ? nlohmann::json(ob.robot_states + ob.target_states) : nlohmann::json(nullptr);
+}
+
+void printSummary(const nlohmann::ordered_json& j, bool json) {
+  if (json) {
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      std::printf("%-24s %s\n", it.key().c_str(),
+                  it.value().is_string() ? it.value().get<std::string>().c_str() : it.value().dump().c_str());
+  }
+  std::fflush(stdout);
 }
 
 }  // namespace grapple::mission

@@ -15,4 +15,8 @@ namespace grapple::mission {
 // scenario gives the limits shown beside them (max_contact_force_n).
 void addMeasuredKeys(const Observations& ob, const scenario::Scenario& sc, nlohmann::ordered_json& j);
 
+// How the tools print a mission summary (grapple-launch, grapple-analyze mission): one JSON
+// object on a line with `json`, else a "key value" line per key (strings bare). Flushes stdout.
+void printSummary(const nlohmann::ordered_json& j, bool json);
+
 }  // namespace grapple::mission
