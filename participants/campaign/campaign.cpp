@@ -206,6 +206,10 @@ Campaign loadCampaign(const std::string& path) {
   try {
     sc = scenario::loadScenario(c.scenario);
     base = YAML::LoadFile(c.scenario);
+    std::ifstream in(c.scenario);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    c.scenario_text = ss.str();
   } catch (const std::exception& e) {
     fail(path, lineOf(root["scenario"]), "scenario", e.what());
   }

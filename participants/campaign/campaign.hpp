@@ -47,6 +47,7 @@ struct Campaign {
   std::string text;           // its contents (the store keeps them: --resume checks them)
   std::string name;
   std::string scenario;       // the base scenario, absolute
+  std::string scenario_text;  // its contents when loaded (the store keeps them: --resume checks them)
   std::uint64_t runs = 0;
   std::uint64_t seed = 0;
   std::vector<Dispersion> dispersions;

@@ -78,21 +78,28 @@ Store::Store(const std::string& path, const Campaign& c, const std::string& mode
   sqlite3_busy_timeout(db_, 10000);
   exec("PRAGMA journal_mode=WAL");
   exec("CREATE TABLE IF NOT EXISTS campaign (name TEXT, file TEXT, text TEXT, scenario TEXT, runs INTEGER, seed INTEGER, "
-       "mode TEXT, created TEXT DEFAULT CURRENT_TIMESTAMP)");
+       "mode TEXT, created TEXT DEFAULT CURRENT_TIMESTAMP, scenario_text TEXT)");
   exec("CREATE TABLE IF NOT EXISTS runs (run INTEGER PRIMARY KEY, outcome TEXT, passed INTEGER, broken TEXT, "
        "wall_time_s REAL, exit_code INTEGER, scenario TEXT, command TEXT, summary TEXT)");
   exec("CREATE TABLE IF NOT EXISTS run_values (run INTEGER, key TEXT, value REAL, text TEXT, PRIMARY KEY (run, key))");
   exec("CREATE TABLE IF NOT EXISTS run_summary (run INTEGER, key TEXT, value REAL, PRIMARY KEY (run, key))");
-  Stmt q(db_, "SELECT file, text FROM campaign");
+  // The base scenario's text too: runs of one store must come from the same scenario (a merged
+  // store's first part gives none to compare).
+  const std::string& scenario_text = c.scenario_text;
+  Stmt q(db_, "SELECT file, text, scenario, scenario_text FROM campaign");
   if (q.step()) {
     if (q.text(1) != c.text)
       throw CampaignError(fmt::format("{} holds the results of campaign file {} as it was then; {} differs (give "
                                       "another --out, or restore that file)", path, q.text(0), c.file));
+    if (!scenario_text.empty() && !q.text(3).empty() && q.text(3) != scenario_text)
+      throw CampaignError(fmt::format("{} holds runs of scenario {} as it was then; that file has changed since (give "
+                                      "another --out, or restore it)", path, q.text(2)));
     return;
   }
-  Stmt ins(db_, "INSERT INTO campaign (name, file, text, scenario, runs, seed, mode) VALUES (?, ?, ?, ?, ?, ?, ?)");
+  Stmt ins(db_, "INSERT INTO campaign (name, file, text, scenario, runs, seed, mode, scenario_text) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
   ins.bind(1, c.name).bind(2, c.file).bind(3, c.text).bind(4, c.scenario);
   ins.bind(5, static_cast<std::int64_t>(c.runs)).bind(6, static_cast<std::int64_t>(c.seed)).bind(7, mode);
+  ins.bind(8, scenario_text);
   ins.step();
 }
 
@@ -106,7 +113,7 @@ Campaign Store::recorded(const std::string& path) {
   }
   Campaign c;
   try {
-    Stmt q(db, "SELECT name, file, text, scenario, runs, seed FROM campaign");
+    Stmt q(db, "SELECT name, file, text, scenario, runs, seed, scenario_text FROM campaign");
     if (!q.step()) throw CampaignError(fmt::format("{}: not a campaign store (no campaign recorded)", path));
     c.name = q.text(0);
     c.file = q.text(1);
@@ -114,6 +121,7 @@ Campaign Store::recorded(const std::string& path) {
     c.scenario = q.text(3);
     c.runs = static_cast<std::uint64_t>(q.integer(4));
     c.seed = static_cast<std::uint64_t>(q.integer(5));
+    c.scenario_text = q.text(6);
   } catch (const CampaignError& e) {
     sqlite3_close(db);
     if (std::string(e.what()).find(path) == std::string::npos)
@@ -134,6 +142,9 @@ std::size_t Store::merge(const std::string& into, const std::vector<std::string>
     if (c.text != first.text)
       throw CampaignError(fmt::format("merge: {} holds campaign file {} as another text than {} ({}): not one campaign",
                                       part, c.file, parts.front(), first.file));
+    if (c.scenario_text != first.scenario_text)
+      throw CampaignError(fmt::format("merge: {} ran scenario {} as another text than {}: not one campaign", part,
+                                      c.scenario, parts.front()));
     std::string quoted;
     for (char ch : part) quoted += ch == '\'' ? std::string("''") : std::string(1, ch);
     target.exec(fmt::format("ATTACH DATABASE '{}' AS part", quoted));

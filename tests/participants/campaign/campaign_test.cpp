@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -332,6 +333,32 @@ TEST(CampaignProcess, KilledAndResumedGivesTheUninterruptedResult) {
   EXPECT_EQ(std::count(expected.begin(), expected.end(), '\n'), 8) << expected;
   EXPECT_EQ(deterministicContent(cut), expected);
   EXPECT_EQ(r.exit_code, w.exit_code);
+}
+
+// The runs of one store come from one base scenario: changed after runs were recorded, the
+// store refuses to resume, naming it.
+TEST(CampaignProcess, AChangedBaseScenarioIsRefusedOnResume) {
+  const fs::path scenario = tmp() / "changing.yaml";
+  {
+    std::ifstream in(kScenarios + "/wang7dof-20.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const std::string urdf = "urdf: robots/";
+    text.replace(text.find(urdf), urdf.size(), "urdf: " + kScenarios + "/robots/");
+    std::ofstream(scenario) << text;
+  }
+  const std::string file = (tmp() / "changing-campaign.yaml").string();
+  std::ofstream(file) << "scenario: " << scenario.string() << "\nruns: 3\nseed: 1\n";
+  const fs::path out = tmp() / "changing.campaign";
+  fs::remove_all(out);
+  const std::string cmd = kBin + "/grapple-campaign " + file + " --out " + out.string() + " --only-run 0";
+  ASSERT_EQ(runCommand(cmd).exit_code, 0);
+  std::ofstream(scenario, std::ios::app) << "# changed\n";
+  const auto r = runCommand(kBin + "/grapple-campaign " + file + " --out " + out.string() + " --resume");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("holds runs of scenario " + scenario.string() + " as it was then; that file has changed since"),
+            std::string::npos) << r.err;
 }
 
 // --mode processes: each run a whole five-process mission (its own run id, a domain per job
