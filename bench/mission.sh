@@ -108,6 +108,24 @@ echo "(median of $runs runs each; RTF = sim time / the plant's stepping wall tim
 echo " plant compute - controller compute, i.e. publishing, the wire and the wake-ups; transport/dp ="
 echo " transport over the ddsperf round trip above)"
 
+# The floor: the same mission with no transport at all, the same cores in one process
+# (grapple-analyze mission, docs/in_process.md), measured in this run; the five processes' step
+# period against its compute per step.
+if [[ -x "$bin/grapple-analyze" ]]; then
+  "$bin/grapple-analyze" mission "$scenario" --json 2> /dev/null > "$work/inproc.json" || true
+  python3 - "$work/inproc.json" "$work/cyclone.lines" <<'EOF'
+import json, statistics, sys
+j = json.load(open(sys.argv[1]))
+c = sum(j["compute_s"].values())
+per_step = 1e6 * c / j["steps"]
+cy = statistics.median([json.loads(l)["period_us"] for l in open(sys.argv[2]) if l.strip()])
+print(f"\nin one process (grapple-analyze mission): {j['outcome']}, digest {j['state_digest']}, {j['wall_time_s']:.2f} s wall, "
+      f"RTF {j['sim_time_s'] / j['wall_time_s']:.1f}, compute {per_step:.1f} us a step "
+      f"(plant {1e6 * j['compute_s']['plant'] / j['steps']:.1f}, controller {1e6 * j['compute_s']['controller'] / j['steps']:.1f}); "
+      f"the cyclone step period is {cy / per_step:.2f}x that")
+EOF
+fi
+
 # 3. Control-rate study: wang7dof-20 with control.rate_hz 100, 250, 1000 (sim.dt_s 1 ms: the
 # plant steps 10, 4, 1 Bullet steps per control step), cyclonedds.
 if [[ "${STUDY:-1}" != 0 ]]; then
