@@ -10,7 +10,6 @@
 
 #include "commands.hpp"
 #include "grapple/mission/summary_keys.hpp"
-#include "grapple/scenario/scenario.hpp"
 #include "mission_run.hpp"
 
 namespace grapple::analyze {
@@ -34,10 +33,9 @@ void addMissionCommand(CLI::App& app) {
                 "the detumbler without its IK workspace check (grapple-detumbler --no-workspace)");
   cmd->callback([f] {
     f->run.progress = f->json ? stderr : stdout;
-    const scenario::Scenario sc = scenario::loadScenario(f->run.scenario);  // named errors before anything runs
-    const nlohmann::ordered_json j = in_process::runMission(f->run);
-    mission::printSummary(j, f->json);
-    if (const int code = in_process::exitCode(j, sc.has_detumble); code != 0) throw CLI::RuntimeError(code);
+    const in_process::MissionResult r = in_process::runMission(f->run);  // a bad scenario: named, nothing runs
+    mission::printSummary(r.summary, f->json);
+    if (!r.succeeded) throw CLI::RuntimeError(1);
   });
 }
 

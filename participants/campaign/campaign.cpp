@@ -205,11 +205,11 @@ Campaign loadCampaign(const std::string& path) {
   YAML::Node base;
   try {
     sc = scenario::loadScenario(c.scenario);
-    base = YAML::LoadFile(c.scenario);
     std::ifstream in(c.scenario);
     std::stringstream ss;
     ss << in.rdbuf();
     c.scenario_text = ss.str();
+    base = YAML::Load(c.scenario_text);
   } catch (const std::exception& e) {
     fail(path, lineOf(root["scenario"]), "scenario", e.what());
   }
@@ -269,7 +269,7 @@ std::vector<Value> sampleRun(const Campaign& c, std::uint64_t run) {
 }
 
 std::string dispersedScenario(const Campaign& c, const std::vector<Value>& values) {
-  YAML::Node root = YAML::LoadFile(c.scenario);
+  YAML::Node root = YAML::Load(c.scenario_text);  // the text loadCampaign read (and checked)
   for (std::size_t k = 0; k < values.size(); ++k) {
     const Dispersion& d = c.dispersions[k];
     std::string missing;

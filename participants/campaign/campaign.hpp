@@ -67,8 +67,8 @@ struct Value {
 };
 std::vector<Value> sampleRun(const Campaign& c, std::uint64_t run);
 
-// The base scenario's YAML with run i's values in place and the robot's URDF made absolute (the
-// dispersed file lives elsewhere). Throws CampaignError.
+// The base scenario's YAML (as loadCampaign read it) with run i's values in place and the
+// robot's URDF made absolute (the dispersed file lives elsewhere). Throws CampaignError.
 std::string dispersedScenario(const Campaign& c, const std::vector<Value>& values);
 
 // The bounds a summary breaks ("" each when it holds them all): "measured_fmax_n 812.3 > 800".

@@ -8,10 +8,7 @@
 // flags: exit 2; a bad campaign file: one line naming file, line and key, exit 1; interrupted:
 // the finished runs kept, exit 130 (--resume does the rest); otherwise 0 when every run passed,
 // 1 when some did not.
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -27,16 +24,20 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <list>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "campaign.hpp"
 #include "report.hpp"
 #include "grapple/scenario/scenario.hpp"
+#include "process.hpp"
 #include "store.hpp"
 
 namespace {
@@ -67,14 +68,16 @@ std::string quoteArg(const std::string& a) {
   return q + "'";
 }
 
-// One run as a child process: argv, its files.
+// One run as a child process (launch::Process: its own process group, it dies with the
+// campaign), its folder and values.
 struct Job {
   std::uint64_t run = 0;
   int slot = 0;
-  pid_t pid = -1;
   Clock::time_point start;
   fs::path dir;
   std::vector<gc::Value> values;
+  std::unique_ptr<grapple::launch::Process> proc;
+  std::FILE* err = nullptr;  // the run's stderr.txt, its lines as they come
 };
 
 class Runner {
@@ -86,7 +89,7 @@ class Runner {
 
  private:
   void start(std::uint64_t run, int slot);
-  void finish(Job& j, int status);
+  void finish(Job& j);
   std::vector<std::string> argvFor(std::uint64_t run, int slot, const fs::path& scenario, const fs::path& dir) const;
   void progress(bool final);
 
@@ -94,7 +97,7 @@ class Runner {
   const gc::Campaign& c_;
   gc::Store& store_;
   const fs::path bin_;
-  std::map<pid_t, Job> jobs_;
+  std::list<Job> jobs_;
   std::vector<bool> busy_;
   std::size_t total_ = 0, done_ = 0, passed_ = 0;
   Clock::time_point t0_ = Clock::now();
@@ -122,68 +125,45 @@ void Runner::start(std::uint64_t run, int slot) {
     if (!f) throw gc::CampaignError(fmt::format("{}: cannot write the dispersed scenario", scenario.string()));
   }
   std::remove((j.dir / "log.sqlite").c_str());  // a log of an interrupted earlier try
-  const std::vector<std::string> argv = argvFor(run, slot, scenario, j.dir);
-  const std::string out = (j.dir / "summary.out").string(), err = (j.dir / "stderr.txt").string();
   j.start = Clock::now();
-  const pid_t pid = fork();
-  if (pid < 0) throw gc::CampaignError(fmt::format("fork: {}", std::strerror(errno)));
-  if (pid == 0) {
-    setpgid(0, 0);                    // its own group: Ctrl-C here reaches it through us only
-    prctl(PR_SET_PDEATHSIG, SIGTERM);  // and it dies with the campaign however that dies
-    const int fo = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int fe = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fo < 0 || fe < 0) _exit(127);
-    dup2(fo, 1);
-    dup2(fe, 2);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    std::fprintf(stderr, "grapple-campaign: cannot run %s: %s\n", args[0], std::strerror(errno));
-    _exit(127);
-  }
-  j.pid = pid;
+  j.proc = std::make_unique<grapple::launch::Process>(fmt::format("run {}", run), argvFor(run, slot, scenario, j.dir));
+  j.err = std::fopen((j.dir / "stderr.txt").c_str(), "w");
+  if (j.err == nullptr) throw gc::CampaignError(fmt::format("{}: cannot write", (j.dir / "stderr.txt").string()));
   busy_[static_cast<std::size_t>(slot)] = true;
-  jobs_[pid] = std::move(j);
+  jobs_.push_back(std::move(j));
 }
 
-void Runner::finish(Job& j, int status) {
+void Runner::finish(Job& j) {
+  const grapple::launch::Process& p = *j.proc;
+  std::ofstream(j.dir / "summary.out") << p.out();
   gc::RunRecord r;
   r.run = j.run;
   r.values = j.values;
   r.wall_time_s = std::chrono::duration<double>(Clock::now() - j.start).count();
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.exit_code = p.exitCode();
   r.scenario = (j.dir / "scenario.yaml").string();
   r.command = fmt::format("grapple-campaign {} --out {} --only-run {}{}", quoteArg(fs::absolute(c_.file).string()),
                           quoteArg(fs::absolute(o_.out).string()), j.run, o_.mode == "processes" ? " --mode processes" : "");
-  std::ifstream in(j.dir / "summary.out");
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty() && line[0] == '{') last = line;
-  r.summary = last.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(last, nullptr, false);
+  const std::size_t b = p.out().rfind("\n{");
+  r.summary = nlohmann::json::parse(b == std::string::npos ? p.out() : p.out().substr(b + 1), nullptr, false);
   if (r.summary.is_discarded()) r.summary = nullptr;
   if (r.summary.is_object()) {
     r.outcome = r.summary.value("outcome", "");
     r.broken = gc::brokenBounds(c_, r.summary);
     r.passed = r.broken.empty();
-  } else {
-    // No summary: the error is the run's last line on stderr.
-    std::ifstream e(j.dir / "stderr.txt");
-    std::string l, lastErr;
-    while (std::getline(e, l))
-      if (!l.empty()) lastErr = l;
+  } else {  // no summary: why, from the run's own last words
     r.outcome = "ERROR";
-    r.broken = {fmt::format("no summary (exit {}): {}", r.exit_code, lastErr)};
+    r.broken = {fmt::format("no summary ({}): {}", p.exitDescription(),
+                            p.lastErrorLine().empty() ? p.lastLine() : p.lastErrorLine())};
   }
   store_.record(r);
   ++done_;
   if (r.passed) ++passed_;
-  busy_[static_cast<std::size_t>(j.slot)] = false;
   if (!isatty(2)) {
-    std::string b;
-    for (const std::string& x : r.broken) b += (b.empty() ? "" : "; ") + x;
+    std::string broken;
+    for (const std::string& x : r.broken) broken += (broken.empty() ? "" : "; ") + x;
     std::fprintf(stderr, "grapple-campaign: run %llu: %s, %s (%.2f s)%s%s\n", static_cast<unsigned long long>(r.run),
-                 r.outcome.c_str(), r.passed ? "pass" : "FAIL", r.wall_time_s, b.empty() ? "" : ": ", b.c_str());
+                 r.outcome.c_str(), r.passed ? "pass" : "FAIL", r.wall_time_s, broken.empty() ? "" : ": ", broken.c_str());
   }
   progress(false);
 }
@@ -204,6 +184,7 @@ bool Runner::run(const std::vector<std::uint64_t>& todo) {
   total_ = todo.size();
   busy_.assign(static_cast<std::size_t>(o_.jobs), false);
   std::size_t next = 0;
+  bool stopping = false;
   progress(false);
   while (next < todo.size() || !jobs_.empty()) {
     while (!g_stop && next < todo.size() && jobs_.size() < static_cast<std::size_t>(o_.jobs)) {
@@ -211,30 +192,34 @@ bool Runner::run(const std::vector<std::uint64_t>& todo) {
       while (busy_[static_cast<std::size_t>(slot)]) ++slot;
       start(todo[next++], slot);
     }
-    if (g_stop) {
-      for (auto& [pid, j] : jobs_) kill(-pid, SIGTERM);
+    if (g_stop && !stopping) {  // the running ones are stopped, not recorded: --resume redoes them
+      stopping = true;
+      for (Job& j : jobs_) j.proc->signal(SIGTERM);
       next = todo.size();
     }
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      break;
+    for (auto it = jobs_.begin(); it != jobs_.end();) {
+      it->proc->pump(it->err);
+      if (it->proc->running()) {
+        ++it;
+        continue;
+      }
+      it->proc->pump(it->err);  // what it wrote last
+      if (!stopping) finish(*it);
+      std::fclose(it->err);
+      busy_[static_cast<std::size_t>(it->slot)] = false;
+      it = jobs_.erase(it);
     }
-    const auto it = jobs_.find(pid);
-    if (it == jobs_.end()) continue;
-    if (!g_stop) finish(it->second, status);
-    else busy_[static_cast<std::size_t>(it->second.slot)] = false;  // cut short: not recorded, --resume redoes it
-    jobs_.erase(it);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   progress(true);
   return !g_stop;
 }
 
 // The report folder (HTML, figures); a failure to draw is said, the results stay.
-void writeReportOrSay(const nlohmann::ordered_json& j, const gc::Store& store, const fs::path& dir) {
+void writeReportOrSay(const nlohmann::ordered_json& j, const std::vector<gc::RunRecord>& runs, const gc::Store& store,
+                      const fs::path& dir) {
   try {
-    const std::vector<std::string> figures = gc::writeReport(j, store, dir);
+    const std::vector<std::string> figures = gc::writeReport(j, runs, dir);
     std::fprintf(stderr, "grapple-campaign: report: %s (%zu figures)\n", (dir / "index.html").string().c_str(), figures.size());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "grapple-campaign: warning: no report: %s (the results are in %s)\n", e.what(), store.path().c_str());
@@ -313,12 +298,7 @@ int exportCommand(int argc, char** argv) {
                   static_cast<unsigned long long>(chunk), dir.string().c_str());
     } else {
       std::ofstream f(dir / "jobs.txt");
-      for (std::uint64_t k = 0; k < tasks; ++k) f << "bash -c '" << [&] {
-          std::string l = taskLine(std::to_string(k));
-          std::string q;
-          for (char ch : l) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-          return q;
-        }() << "'\n";
+      for (std::uint64_t k = 0; k < tasks; ++k) f << "bash -c " << quoteArg(taskLine(std::to_string(k))) << "\n";
       std::printf("%s: %llu jobs of %llu runs; parallel --jobs N < %s (or --sshloginfile HOSTS), then grapple-campaign "
                   "merge %s\n", (dir / "jobs.txt").string().c_str(), static_cast<unsigned long long>(tasks),
                   static_cast<unsigned long long>(chunk), (dir / "jobs.txt").string().c_str(), dir.string().c_str());
@@ -355,11 +335,12 @@ int mergeCommand(int argc, char** argv) {
     std::fprintf(stderr, "grapple-campaign: merged %zu runs from %zu task folders into %s\n", n, parts.size(), into.c_str());
     const gc::Campaign c = gc::Store::recorded(into);
     gc::Store store(into, c, "merged");
-    const nlohmann::ordered_json j = gc::summarize(c, store);
+    const std::vector<gc::RunRecord> runs = store.all();
+    const nlohmann::ordered_json j = gc::summarize(c, store.path(), runs);
     if (json) std::printf("%s\n", j.dump().c_str());
     else gc::printSummary(j);
     std::fflush(stdout);
-    writeReportOrSay(j, store, fs::path(dir) / "report");
+    writeReportOrSay(j, runs, store, fs::path(dir) / "report");
     return j["passed"] == j["runs_done"] && j["runs_done"] == j["runs"] ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "grapple-campaign: error: %s\n", e.what());
@@ -422,7 +403,7 @@ int main(int argc, char** argv) {
       }
       fs::remove(probe);
     }
-    // Without SA_RESTART: a signal wakes the pool's waitpid, which then stops the running jobs.
+    // The pool looks at the flag every 5 ms and then stops the running jobs.
     struct sigaction sa {};
     sa.sa_handler = onSignal;
     sigemptyset(&sa.sa_mask);
@@ -432,11 +413,12 @@ int main(int argc, char** argv) {
     Runner runner(o, c, store);
     const bool complete = runner.run(todo);
     if (o.only_run >= 0 && complete) return printRun(store, static_cast<std::uint64_t>(o.only_run), o.json);
-    const nlohmann::ordered_json j = gc::summarize(c, store);
+    const std::vector<gc::RunRecord> runs = store.all();
+    const nlohmann::ordered_json j = gc::summarize(c, store.path(), runs);
     if (o.json) std::printf("%s\n", j.dump().c_str());
     else gc::printSummary(j);
     std::fflush(stdout);
-    writeReportOrSay(j, store, fs::path(o.out) / "report");
+    writeReportOrSay(j, runs, store, fs::path(o.out) / "report");
     if (!complete) {
       std::fprintf(stderr, "grapple-campaign: interrupted: %s of %llu runs recorded in %s; --resume does the others\n",
                    j["runs_done"].dump().c_str(), static_cast<unsigned long long>(c.runs), store.path().c_str());

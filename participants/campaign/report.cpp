@@ -53,8 +53,7 @@ std::string html(const std::string& s) {
 }  // namespace
 
 // The campaign's figures from its store: success rate, percentiles, worst runs.
-nlohmann::ordered_json summarize(const Campaign& c, const Store& store) {
-  const std::vector<RunRecord> runs = store.all();
+nlohmann::ordered_json summarize(const Campaign& c, const std::string& store_path, const std::vector<RunRecord>& runs) {
   std::uint64_t passed = 0;
   std::map<std::string, std::uint64_t> outcomes;
   for (const RunRecord& r : runs) {
@@ -65,7 +64,7 @@ nlohmann::ordered_json summarize(const Campaign& c, const Store& store) {
   j["campaign"] = c.file;
   j["name"] = c.name;
   j["scenario"] = c.scenario;
-  j["store"] = store.path();
+  j["store"] = store_path;
   j["runs"] = c.runs;
   j["runs_done"] = runs.size();
   j["passed"] = passed;
@@ -130,9 +129,9 @@ void printSummary(const nlohmann::ordered_json& j) {
   }
 }
 
-std::vector<std::string> writeReport(const nlohmann::ordered_json& j, const Store& store, const fs::path& dir) {
+std::vector<std::string> writeReport(const nlohmann::ordered_json& j, const std::vector<RunRecord>& runs,
+                                     const fs::path& dir) {
   fs::create_directories(dir);
-  const std::vector<RunRecord> runs = store.all();
   plot::Figures f(dir, "grapple-campaign report");
   // A histogram of each figure, passed and failed runs stacked.
   for (const std::string& key : figureKeys()) {

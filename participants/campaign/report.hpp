@@ -15,11 +15,12 @@
 
 namespace grapple::campaign {
 
-nlohmann::ordered_json summarize(const Campaign& c, const Store& store);
+// `runs`: the store's records (Store::all), read once for the summary and the report.
+nlohmann::ordered_json summarize(const Campaign& c, const std::string& store_path, const std::vector<RunRecord>& runs);
 void printSummary(const nlohmann::ordered_json& summary);
 // Writes dir/index.html and the figures; returns the figures' names. Throws std::runtime_error
 // (gnuplot missing or failing, a file not written).
-std::vector<std::string> writeReport(const nlohmann::ordered_json& summary, const Store& store,
+std::vector<std::string> writeReport(const nlohmann::ordered_json& summary, const std::vector<RunRecord>& runs,
                                      const std::filesystem::path& dir);
 
 }  // namespace grapple::campaign

@@ -78,6 +78,7 @@ class Run : plant_node::Outputs {
         observer_(sc_) {}
 
   nlohmann::ordered_json run();
+  bool succeeded(const std::string& outcome) const { return mission::succeeded(outcome, sc_); }
 
  private:
   // plant_node::Outputs: the plant's events of a period, held until the period is stepped and
@@ -195,14 +196,7 @@ nlohmann::ordered_json Run::run() {
 
 nlohmann::ordered_json Run::summary(std::uint64_t steps) {
   const mission::Observations& ob = observer_.observations();
-  std::string outcome = "TIMEOUT", reason = "the plant reached the end of the run without a terminal phase from the controller";
-  if (ob.plant_safe) {
-    outcome = "SAFE";
-    reason = ob.plant_safe_reason;
-  } else if (ob.terminal) {
-    outcome = mission::phaseName(ob.phase);
-    reason = ob.phase_reason;
-  }
+  const auto [outcome, reason] = mission::outcomeOf(ob);
   nlohmann::ordered_json j;
   j["scenario"] = o_.scenario;
   j["outcome"] = outcome;
@@ -227,14 +221,12 @@ nlohmann::ordered_json Run::summary(std::uint64_t steps) {
 
 }  // namespace
 
-nlohmann::ordered_json runMission(const MissionOptions& options) {
+MissionResult runMission(const MissionOptions& options) {
   Run run(options);
-  return run.run();
-}
-
-int exitCode(const nlohmann::ordered_json& summary, bool has_detumble) {
-  const std::string outcome = summary.value("outcome", "");
-  return outcome == "STABILIZED" || (outcome == "CAPTURED" && !has_detumble) ? 0 : 1;
+  MissionResult r;
+  r.summary = run.run();
+  r.succeeded = run.succeeded(r.summary.value("outcome", ""));
+  return r;
 }
 
 }  // namespace grapple::in_process

@@ -24,15 +24,17 @@ struct MissionOptions {
   std::FILE* progress = stdout;
 };
 
-// Runs the mission to its end and returns its summary: scenario, outcome (STABILIZED | CAPTURED
-// | ABORTED | SAFE | TIMEOUT), reason, mode "in-process", sim_time_s, wall_time_s, steps, the
-// measured keys of mission.md, state_digest, the controller's own figures, the plans made and
-// the compute time of each core. Throws std::exception on a scenario that does not load or a
-// plant fault (named).
-nlohmann::ordered_json runMission(const MissionOptions& options);
+struct MissionResult {
+  // scenario, outcome (STABILIZED | CAPTURED | ABORTED | SAFE | TIMEOUT), reason, mode
+  // "in-process", sim_time_s, wall_time_s, steps, the measured keys of mission.md, state_digest,
+  // the controller's own figures, the plans made and the compute time of each core.
+  nlohmann::ordered_json summary;
+  // The mission met its goal (mission::succeeded: grapple-launch's exit code 0).
+  bool succeeded = false;
+};
 
-// The process exit code of a summary as grapple-launch gives it: 0 for STABILIZED (CAPTURED
-// when the scenario has no detumble phase), else 1.
-int exitCode(const nlohmann::ordered_json& summary, bool has_detumble);
+// Runs the mission to its end. Throws std::exception on a scenario that does not load or a
+// plant fault (named).
+MissionResult runMission(const MissionOptions& options);
 
 }  // namespace grapple::in_process

@@ -520,11 +520,9 @@ void Launcher::measureFromLog() {
 std::pair<std::string, std::string> Launcher::outcome() const {
   const Observations& ob = observer_->observations();
   if (!failure_.empty()) return {"ABORTED", failure_};
-  if (ob.plant_safe) return {"SAFE", ob.plant_safe_reason};
-  if (ob.terminal) return {phaseName(ob.phase), ob.phase_reason};
-  if (plant_ == nullptr && !remote_plant_left_)
+  if (!ob.plant_safe && !ob.terminal && plant_ == nullptr && !remote_plant_left_)
     return {"ABORTED", "this launcher's participants ended before the plant on the other host"};
-  return {"TIMEOUT", "the plant reached the end of the run without a terminal phase from the controller"};
+  return mission::outcomeOf(ob);
 }
 
 int Launcher::run() {
@@ -556,9 +554,7 @@ int Launcher::summarize() {
   for (auto& p : procs_)
     signals[p->name()] = p->exitSignal() > 0 ? nlohmann::json(fmt::format("SIG{}", sigabbrev_np(p->exitSignal())))
                                              : nlohmann::json(nullptr);
-  const int exit_code = interrupted_ ? 130
-                        : outcome_name == "STABILIZED" || (outcome_name == "CAPTURED" && !sc_.has_detumble) ? 0
-                                                                                                         : 1;
+  const int exit_code = interrupted_ ? 130 : mission::succeeded(outcome_name, sc_) ? 0 : 1;
   nlohmann::ordered_json j;
   j["scenario"] = o_.scenario;
   j["outcome"] = outcome_name;

@@ -1,6 +1,7 @@
-// A participant process started by grapple-launch: its stdout kept whole (the summary JSON line
-// is read from it), its stderr forwarded line by line with a "[name] " prefix (the last line is
-// kept as the reason when it fails).
+// A child process started by grapple-launch (a participant) or grapple-campaign (a run): its
+// stdout kept whole (the summary JSON line is read from it), its stderr forwarded line by line
+// with a "[name] " prefix (the last line is kept as the reason when it fails). It runs in its
+// own process group and dies with its parent however that dies (PR_SET_PDEATHSIG).
 #pragma once
 
 #include <sys/types.h>

@@ -42,6 +42,16 @@ void addMeasuredKeys(const Observations& ob, const scenario::Scenario& sc, nlohm
   j["states_measured"] = ob.states_measured ? nlohmann::json(ob.robot_states + ob.target_states) : nlohmann::json(nullptr);
 }
 
+std::pair<std::string, std::string> outcomeOf(const Observations& ob) {
+  if (ob.plant_safe) return {"SAFE", ob.plant_safe_reason};
+  if (ob.terminal) return {phaseName(ob.phase), ob.phase_reason};
+  return {"TIMEOUT", "the plant reached the end of the run without a terminal phase from the controller"};
+}
+
+bool succeeded(const std::string& outcome, const scenario::Scenario& sc) {
+  return outcome == "STABILIZED" || (outcome == "CAPTURED" && !sc.has_detumble);
+}
+
 void printSummary(const nlohmann::ordered_json& j, bool json) {
   if (json) {
     std::printf("%s\n", j.dump().c_str());

@@ -54,6 +54,11 @@ const char* kDispersions =
     "  target.euler_rates_rad_s[0]: {normal: {mean: -0.06, sd: 0.003, min: -0.066, max: -0.054}}\n"
     "  contact.restitution: {values: [0.8, 0.9, 1.0]}\n";
 
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 std::string messageOf(const std::string& path) {
   try {
     gc::loadCampaign(path);
@@ -251,8 +256,7 @@ TEST(CampaignProcess, RunsResumesAndReproduces) {
   for (const auto& [run, d] : before) EXPECT_EQ(d.size(), 16u) << run;
   // The report folder: the page, a histogram per figure, a scatter per figure and dispersed key,
   // every image the page shows drawn, and the data behind each (one row per run).
-  std::ifstream page_in(out / "report" / "index.html");
-  const std::string page((std::istreambuf_iterator<char>(page_in)), std::istreambuf_iterator<char>());
+  const std::string page = readFile(out / "report" / "index.html");
   EXPECT_NE(page.find("6 of 6 runs passed"), std::string::npos);
   EXPECT_NE(page.find("--only-run"), std::string::npos) << "the worst runs' rerun commands";
   int images = 0;
@@ -340,10 +344,7 @@ TEST(CampaignProcess, KilledAndResumedGivesTheUninterruptedResult) {
 TEST(CampaignProcess, AChangedBaseScenarioIsRefusedOnResume) {
   const fs::path scenario = tmp() / "changing.yaml";
   {
-    std::ifstream in(kScenarios + "/wang7dof-20.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string text = ss.str();
+    std::string text = readFile(kScenarios + "/wang7dof-20.yaml");
     const std::string urdf = "urdf: robots/";
     text.replace(text.find(urdf), urdf.size(), "urdf: " + kScenarios + "/robots/");
     std::ofstream(scenario) << text;
@@ -396,8 +397,7 @@ TEST(CampaignExport, SlurmArrayAndParallelJobsMergeToTheSameRuns) {
   fs::remove_all(slurm);
   const auto ex = runCommand(kBin + "/grapple-campaign export " + file + " --slurm " + slurm.string() + " --chunk 2");
   ASSERT_EQ(ex.exit_code, 0) << ex.err;
-  std::ifstream in(slurm / "campaign.sbatch");
-  const std::string script((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string script = readFile(slurm / "campaign.sbatch");
   EXPECT_NE(script.find("#SBATCH --array=0-2\n"), std::string::npos) << script;
   EXPECT_EQ(runCommand("bash -n " + (slurm / "campaign.sbatch").string()).exit_code, 0) << "the script parses";
   if (runCommand("command -v sbatch").exit_code == 0) {  // Slurm is not on this machine; where it is:
