@@ -10,12 +10,15 @@ grapple_library(grapple_bus
   SOURCES
     src/participant.cpp
     src/network.cpp
+    src/security.cpp
     src/cyclone/participant.cpp
+    src/cyclone/security.cpp
     src/cyclone/writer_reader.cpp
     src/cyclone/convert.cpp
     src/cyclone/discovery.cpp
     src/cyclone/waitset.cpp
     src/fastdds/participant.cpp
+    src/fastdds/security.cpp
     src/fastdds/writer_reader.cpp
     src/fastdds/convert.cpp
     src/fastdds/discovery.cpp
@@ -29,3 +32,14 @@ grapple_library(grapple_bus
     fmt::fmt)
 # What each participant announces in discovery (bus.hpp Announcement).
 set_source_files_properties(src/network.cpp PROPERTIES COMPILE_DEFINITIONS "GRAPPLE_VERSION=\"${PROJECT_VERSION}\"")
+# Cyclone's DDS Security plugins: Debian's libddsc0debian puts them outside the library path.
+find_path(GRAPPLE_CYCLONE_SECURITY_DIR libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/local/lib
+  NO_DEFAULT_PATH)
+if(GRAPPLE_CYCLONE_SECURITY_DIR)
+  set_source_files_properties(src/cyclone/security.cpp PROPERTIES
+    COMPILE_DEFINITIONS "GRAPPLE_CYCLONE_SECURITY_DIR=\"${GRAPPLE_CYCLONE_SECURITY_DIR}\"")
+else()
+  message(WARNING "Cyclone DDS Security plugins (libdds_security_auth.so) not found: --secure on cyclonedds will "
+                  "fail naming the expected path")
+endif()

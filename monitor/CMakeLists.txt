@@ -19,7 +19,7 @@ grapple_library(grapple_monitor
     src/format.cpp
     src/run.cpp
   PUBLIC_DEPS grapple_introspect
-  PRIVATE_DEPS CLI11::CLI11 fmt::fmt)
+  PRIVATE_DEPS CLI11::CLI11 grapple_number_flags fmt::fmt)
 
 if(TARGET grapple_bus)
   target_link_libraries(grapple_monitor PUBLIC grapple_bus)

@@ -17,6 +17,11 @@ inline int spdpUnicastPort(int domain, int index) { return 7400 + 250 * domain +
 // Each backend's generated configuration text (bus.hpp ddsConfig).
 std::string cycloneConfig(const ParticipantOptions& options);
 std::string fastddsConfig(const ParticipantOptions& options);
+// The message of a writer/reader that DDS Security access control refused: the endpoint (as
+// describeEndpoint), the identity and its permissions file (security.cpp).
+std::string refusedBySecurity(const ParticipantOptions& options, const std::string& endpoint, bool is_writer);
+// Throws BusError naming a Cyclone DDS Security plugin library that is not installed.
+void checkCycloneSecurityPlugins();
 
 // Explicitly instantiated for every message type in cyclone/writer_reader.cpp and
 // fastdds/writer_reader.cpp. `p` must be that backend's participant.

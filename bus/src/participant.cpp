@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "backend.hpp"
+#include "security.hpp"
 
 namespace grapple::bus {
 
@@ -67,8 +68,13 @@ std::unique_ptr<Participant> Participant::open(const ParticipantOptions& options
     throw BusError(fmt::format("DDS domain {} out of range (valid: 0..232)", options.domain));
   }
   checkRunId(options.run_id);
+  checkSecurity(options);  // a missing file throws before either backend creates anything
   return options.vendor == Vendor::kFastDds ? detail::openFastDds(options)
                                             : detail::openCyclone(options);
+}
+
+void checkSecurity(const ParticipantOptions& options) {
+  if (detail::securityFiles(options) && options.vendor == Vendor::kCycloneDds) detail::checkCycloneSecurityPlugins();
 }
 
 std::string ddsConfig(const ParticipantOptions& options) {
@@ -103,6 +109,7 @@ GRAPPLE_BUS_INSTANTIATE(msg::CaptureEvent)
 GRAPPLE_BUS_INSTANTIATE(msg::CapturePlan)
 GRAPPLE_BUS_INSTANTIATE(msg::DetumblePlan)
 GRAPPLE_BUS_INSTANTIATE(msg::MissionStatus)
+GRAPPLE_BUS_INSTANTIATE(msg::Heartbeat)
 #undef GRAPPLE_BUS_INSTANTIATE
 
 namespace detail {

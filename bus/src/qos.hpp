@@ -40,6 +40,10 @@ constexpr QosSpec qosSpec(QosProfile p) {
     case QosProfile::kTrace:
       // Up to 640 kB a sample: the history of the event profile would hold 160 MB.
       return {true, 16, 16, 16, true};
+    case QosProfile::kHeartbeat:
+      // Keep-last, so a writer never blocks on a reader; 32 deep because the topic is keyless: one
+      // reader's history holds every participant's beats, and 1 would let them replace each other.
+      return {false, 32, 32, 32, false};
   }
   return {};
 }

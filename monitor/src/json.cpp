@@ -184,7 +184,38 @@ json put(double v) { return v; }
 json put(std::uint64_t v) { return v; }
 json put(std::uint32_t v) { return v; }
 json put(bool v) { return v; }
-json put(const std::string& v) { return v; }
+// IDL strings are octets; JSON text is UTF-8. A string that is not valid UTF-8 (a peer's
+// malformed sample: tests/bus/payload_fuzz_test.cpp) is shown with each invalid byte as U+FFFD,
+// so that every consumer's dump() (the logger's rows, grapple-monitor echo) can print it.
+std::string validUtf8(const std::string& v) {
+  const auto cont = [&](std::size_t i) { return i < v.size() && (static_cast<unsigned char>(v[i]) & 0xC0) == 0x80; };
+  std::string out;
+  bool changed = false;
+  for (std::size_t i = 0; i < v.size();) {
+    const auto c = static_cast<unsigned char>(v[i]);
+    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 && c >= 0xC2 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E && c <= 0xF4 ? 4 : 0;
+    for (std::size_t k = 1; k < n; ++k)
+      if (!cont(i + k)) n = 0;
+    if (n == 3) {  // no overlong forms, no surrogates
+      const auto c1 = static_cast<unsigned char>(v[i + 1]);
+      if ((c == 0xE0 && c1 < 0xA0) || (c == 0xED && c1 >= 0xA0)) n = 0;
+    }
+    if (n == 4) {
+      const auto c1 = static_cast<unsigned char>(v[i + 1]);
+      if ((c == 0xF0 && c1 < 0x90) || (c == 0xF4 && c1 >= 0x90)) n = 0;
+    }
+    if (n == 0) {
+      out += "\xEF\xBF\xBD";
+      changed = true;
+      ++i;
+    } else {
+      out.append(v, i, n);
+      i += n;
+    }
+  }
+  return changed ? out : v;
+}
+json put(const std::string& v) { return validUtf8(v); }
 template <std::size_t N>
 json put(const std::array<double, N>& v) {
   json a = json::array();

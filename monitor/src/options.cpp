@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "grapple/monitor/cli.hpp"
+#include "grapple/participant/number_flags.hpp"
 
 namespace grapple::monitor {
 namespace {
@@ -20,17 +21,8 @@ std::string oneLine(std::string s) {
   return s;
 }
 
-// CLI::PositiveNumber prints DBL_MAX in full in its message; this one says what it wants.
-const CLI::Validator kPositive(
-    [](std::string& value) -> std::string {
-      try {
-        std::size_t used = 0;
-        if (std::stod(value, &used) > 0.0 && used == value.size()) return "";
-      } catch (const std::exception&) {
-      }
-      return "'" + value + "' is not a number > 0";
-    },
-    "> 0");
+// Refuses nan and inf too, and says what it wants (CLI::PositiveNumber prints DBL_MAX in full).
+const CLI::Validator& kPositive = grapple::participant::kPositiveNumber;
 
 }  // namespace
 
@@ -69,6 +61,11 @@ std::variant<Options, int> parseCommandLine(int argc, const char* const* argv, s
       ->delimiter(',');
   app.add_flag("--print-dds-config", o.print_dds_config,
                "print the DDS vendor configuration generated for these flags and exit");
+  app.add_option("--secure", o.security.dir,
+                 "DDS Security: the files of scripts/make-security.sh DIR (docs/security.md); identity: monitor")
+      ->check([](const std::string& dir) { return grapple::bus::securityDirProblem(dir); });
+  app.add_option("--identity", o.security.identity, "with --secure: the identity (a folder of DIR; default monitor)")
+      ->needs("--secure");
 
   std::string topicName;
   auto* list = app.add_subcommand("list", "topics seen on the domain: type, writers (vendor), readers");

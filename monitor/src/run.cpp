@@ -42,6 +42,7 @@ int runCommand(const Options& o, RunContext& ctx) {
   po.run_id = o.run_id;
   po.name = "monitor";
   po.net = o.net;
+  po.security = o.security;
   if (o.print_dds_config) {
     ctx.out << bus::ddsConfig(po) << "\n";
     return kExitOk;

@@ -32,6 +32,7 @@ constexpr std::string_view typeName(const msg::DetumblePlan*) {
 constexpr std::string_view typeName(const msg::MissionStatus*) {
   return "grapple::msg::MissionStatus";
 }
+constexpr std::string_view typeName(const msg::Heartbeat*) { return "grapple::msg::Heartbeat"; }
 
 std::vector<TopicEntry> buildTable() {
   std::vector<TopicEntry> t;
@@ -79,6 +80,7 @@ std::string_view qosProfileName(bus::QosProfile q) {
     case bus::QosProfile::kPlan: return "plan";
     case bus::QosProfile::kEvent: return "event";
     case bus::QosProfile::kTrace: return "trace";
+    case bus::QosProfile::kHeartbeat: return "heartbeat";
   }
   return "unknown";
 }
@@ -90,6 +92,7 @@ std::string qosProfileDescription(bus::QosProfile q) {
     case bus::QosProfile::kPlan: return "reliable, transient-local, keep-last 1";
     case bus::QosProfile::kEvent: return "reliable, transient-local, keep-last 256";
     case bus::QosProfile::kTrace: return "reliable, transient-local, keep-last 16";
+    case bus::QosProfile::kHeartbeat: return "reliable, volatile, keep-last 32";
   }
   return "unknown";
 }

@@ -2,7 +2,7 @@
 # main.cpp only wires; each subcommand lives in <name>_command.cpp with its logic in libraries.
 grapple_executable(grapple-analyze
   SOURCES main.cpp impact_flags.cpp
-  DEPS CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt grapple_scenario grapple_contact)
+  DEPS CLI11::CLI11 grapple_number_flags nlohmann_json::nlohmann_json fmt::fmt grapple_scenario grapple_contact)
 
 # One line per subcommand: its source file, then the libraries it needs.
 function(grapple_analyze_command source)

@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "grapple/capture/from_scenario.hpp"
 #include "grapple/scenario/scenario.hpp"
+#include "grapple/participant/number_flags.hpp"
 
 namespace grapple::analyze {
 namespace {
@@ -166,7 +167,7 @@ void addCaptureCommand(CLI::App& app) {
                                      "Contact force limit [N] (> 0; overrides capture.max_contact_force_n): plan the "
                                      "largest approach speed whose predicted peak force stays within it, the "
                                      "scenario's approach_speed_m_s (if given) as its upper bound");
-  f->rate_opt = cmd->add_option("--rate-hz", f->rate_hz, "Integration rate [Hz] (default 100)")->check(CLI::PositiveNumber);
+  f->rate_opt = cmd->add_option("--rate-hz", f->rate_hz, "Integration rate [Hz] (default 100)")->check(grapple::participant::kPositiveNumber);
   cmd->add_option("--approach-velocity", f->approach,
                   "relative: touch moving with the grasp point + approach speed (v0 = speed, default); "
                   "inertial: approach speed along u_n in I (capture.md §5: v0 = speed - u_n . v_tp)")

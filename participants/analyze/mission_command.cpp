@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "grapple/mission/summary_keys.hpp"
 #include "mission_run.hpp"
+#include "grapple/participant/number_flags.hpp"
 
 namespace grapple::analyze {
 
@@ -25,10 +26,10 @@ void addMissionCommand(CLI::App& app) {
   cmd->add_option("scenario", f->run.scenario, "scenario YAML")->required();
   cmd->add_flag("--json", f->json, "print the summary as one JSON object (progress lines on stderr)");
   cmd->add_option("--end-time", f->run.end_time_s, "end of the run [s sim] (default: the scenario's sim.end_time_s)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   cmd->add_option("--end-after", f->run.end_after_terminal_s,
                   "after a terminal phase, command this long [s sim] before ending the run (default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   cmd->add_flag("--no-workspace", [f](std::int64_t) { f->run.workspace = false; },
                 "the detumbler without its IK workspace check (grapple-detumbler --no-workspace)");
   cmd->callback([f] {

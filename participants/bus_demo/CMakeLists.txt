@@ -1,1 +1,1 @@
-grapple_executable(grapple-bus-demo SOURCES main.cpp DEPS grapple_bus CLI11::CLI11 fmt::fmt)
+grapple_executable(grapple-bus-demo SOURCES main.cpp DEPS grapple_bus grapple_number_flags CLI11::CLI11 fmt::fmt)

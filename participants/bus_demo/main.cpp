@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/participant/number_flags.hpp"
 
 namespace {
 
@@ -90,10 +91,10 @@ int main(int argc, char** argv) {
   app.add_option("--dds", f.dds, "cyclonedds | fastdds (default: $GRAPPLE_DDS, else cyclonedds)");
   app.add_option("--domain", f.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--run-id", f.run_id, "run id (DDS partition)");
-  app.add_option("--rate", f.rate_hz, "publish rate [Hz]")->check(CLI::PositiveNumber);
-  app.add_option("--count", f.count, "stop after N steps (0: no limit)")->check(CLI::NonNegativeNumber);
+  app.add_option("--rate", f.rate_hz, "publish rate [Hz]")->check(grapple::participant::kPositiveNumber);
+  app.add_option("--count", f.count, "stop after N steps (0: no limit)")->check(grapple::participant::kNonNegativeNumber);
   app.add_option("--duration", f.duration_s, "stop after S seconds of sim time (0: no limit)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_option("--wait-readers", f.wait_readers, "wait for N robot_state readers first");
   try {
     app.parse(argc, argv);

@@ -7,6 +7,6 @@ grapple_library(grapple_campaign
   PUBLIC_DEPS nlohmann_json::nlohmann_json SQLite::SQLite3
   PRIVATE_DEPS grapple_scenario grapple_mission grapple_gnuplot yaml-cpp fmt::fmt)
 target_include_directories(grapple_campaign PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-grapple_executable(grapple-campaign SOURCES main.cpp DEPS grapple_campaign grapple_process grapple_scenario CLI11::CLI11 fmt::fmt)
+grapple_executable(grapple-campaign SOURCES main.cpp DEPS grapple_campaign grapple_process grapple_scenario grapple_number_flags CLI11::CLI11 fmt::fmt)
 # It runs these per run.
 add_dependencies(grapple-campaign grapple-analyze grapple-launch)

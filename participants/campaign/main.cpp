@@ -39,6 +39,7 @@
 #include "grapple/scenario/scenario.hpp"
 #include "process.hpp"
 #include "store.hpp"
+#include "grapple/participant/number_flags.hpp"
 
 namespace {
 
@@ -362,7 +363,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"in-process", "processes"}));
   app.add_flag("--resume", o.resume, "do the runs the results folder does not hold yet");
   app.add_option("--only-run", o.only_run, "run this one run alone (as recorded: the same values)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_flag("--json", o.json, "print the campaign's figures as one JSON object");
   app.add_option("--domain-base", o.domain_base, "--mode processes: job slot k runs on DDS domain D + k (default 150)")
       ->check(CLI::Range(0, 200));

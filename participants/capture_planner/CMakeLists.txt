@@ -9,5 +9,5 @@ target_include_directories(grapple_capture_planner_core PUBLIC ${CMAKE_CURRENT_S
 grapple_library(grapple_capture_planner_node
   SOURCES capture_planner_node.cpp
   PUBLIC_DEPS grapple_capture_planner_core grapple_bus grapple_participant_options
-  PRIVATE_DEPS grapple_participant_convert grapple_participant_one_writer fmt::fmt)
+  PRIVATE_DEPS grapple_participant_convert grapple_participant_one_writer grapple_participant_heartbeat fmt::fmt)
 grapple_executable(grapple-capture-planner SOURCES main.cpp DEPS grapple_capture_planner_node grapple_participant_cli)

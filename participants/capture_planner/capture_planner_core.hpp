@@ -28,9 +28,16 @@ class Core {
  public:
   // Throws scenario / capture errors on a scenario the planner cannot take. `sc` outlives the core.
   explicit Core(const scenario::Scenario& sc, std::FILE* out = stdout);
-  // The plant's state of a step (in step order): the plan it calls for, if any. Prints a line
+  // The plant's state of a step (in step order; a step seen already is dropped): the plan it
+  // calls for, if any. Prints a line
   // per plan on `out` (and per failure to plan on stderr).
   std::optional<msg::CapturePlan> onState(const msg::StepState& s);
+  // The plant's step-0 state as grapple/initial_state keeps it (transient-local). Lockstep
+  // flies only the plan that answers step 0 (mission::ControllerOptions), so until it has a
+  // plan a lockstep core plans from this state and drops later steps' states: a planner that
+  // joins at step k (a restart) publishes the very plan the first one did, bit for bit. Real
+  // time plans from the newest state and ignores it.
+  std::optional<msg::CapturePlan> onInitialState(const msg::StepState& s);
   bool hasPlan() const { return have_plan_; }
   // Why no plan can follow any more ("" while one may): the target is latched, or the capture
   // is too close to change the plan.
@@ -49,6 +56,7 @@ class Core {
   capture::PlanResult current_;
   std::optional<msg::RobotState> robot_;
   std::optional<msg::TargetState> target_;
+  std::optional<std::uint64_t> last_step_;  // the last step taken (re-sends are dropped)
   bool have_plan_ = false;
   double last_plan_sim_s_ = -1e300;
   std::string done_;

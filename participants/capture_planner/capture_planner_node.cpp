@@ -1,6 +1,7 @@
 #include "capture_planner_node.hpp"
 #include "grapple/participant/one_writer.hpp"
 #include "grapple/participant/acks.hpp"
+#include "grapple/participant/heartbeat.hpp"
 #include "grapple/participant/convert.hpp"
 
 #include <fmt/core.h>
@@ -22,7 +23,9 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
 
   auto participant = bus::Participant::open(o.participantOptions("capture-planner"));
   auto step_r = participant->createReader(bus::kStepState);  // robot + target state of a step
+  auto initial_r = participant->createReader(bus::kInitialState);  // step 0's, transient-local
   auto plan_w = participant->createWriter(bus::kCapturePlan);
+  participant::Heartbeat heartbeat(*participant, "capture-planner");
 
   RunSummary summary;
   msg::StepState ss;
@@ -33,11 +36,15 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   // vendor's wait primitive; the 100 ms slices are a deadline for the stop flag, not a poll).
   auto ws = participant->createWaitSet();
   ws->attach(*step_r);
+  ws->attach(*initial_r);
   // States from the run's one plant only (RunSummary::foreign_samples).
   participant::OneWriter from_plant(std::string(bus::kStepState.name), "states", "the capture planner", "plant",
                                     o.strict_writers);
+  participant::OneWriter from_plant_initial(std::string(bus::kInitialState.name), "initial states",
+                                            "the capture planner", "plant", o.strict_writers);
   const auto report = participant::stderrReport("grapple-capture-planner");
   while (!stop) {
+    heartbeat.beat();
     const bus::ReadySet ready = ws->wait(std::chrono::milliseconds(100));
     if (!core.hasPlan() && wall() > o.wait_s) {
       throw std::runtime_error(fmt::format("no step_state within --wait-s {} s (domain {}, run id '{}')",
@@ -48,10 +55,19 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     // keep-all reader that stops taking fills its history and stops acknowledging, and the
     // plant's writer then blocks. (Closing the reader instead was tried: a Fast DDS plant kept a
     // Cyclone planner's deleted reader matched at times, and blocked 1000 samples later.)
+    // Step 0's state first (a planner that joined late plans from it, Core::onInitialState).
+    while (initial_r->take(ss, std::chrono::nanoseconds(0))) {
+      const bool ours = from_plant_initial.accept(*participant, *initial_r, ss.header.writer_id, report);
+      summary.foreign_samples = from_plant.refused() + from_plant_initial.refused();
+      if (!ours) continue;
+      if (std::optional<msg::CapturePlan> plan = core.onInitialState(ss))
+        plan_w->publish(*plan, plan->header.step, plan->header.sim_time_s);
+    }
     while (step_r->take(ss, std::chrono::nanoseconds(0))) {
       const bool ours = from_plant.accept(*participant, *step_r, ss.header.writer_id, report);
-      summary.foreign_samples = from_plant.refused();
+      summary.foreign_samples = from_plant.refused() + from_plant_initial.refused();
       if (!ours) continue;
+      heartbeat.step(ss.header.step, ss.header.sim_time_s);
       if (std::optional<msg::CapturePlan> plan = core.onState(ss))
         plan_w->publish(*plan, plan->header.step, plan->header.sim_time_s);
     }

@@ -1,7 +1,7 @@
 # The flags and exit-code handling every participant main shares.
 grapple_library(grapple_participant_cli
   SOURCES src/cli.cpp
-  PUBLIC_DEPS grapple_bus CLI11::CLI11)
+  PUBLIC_DEPS grapple_bus grapple_number_flags CLI11::CLI11)
 
 # The per-step wall-time profile of a participant's loop (header only).
 add_library(grapple_participant_profile INTERFACE)
@@ -24,3 +24,14 @@ grapple_library(grapple_participant_one_writer
 add_library(grapple_participant_options INTERFACE)
 target_include_directories(grapple_participant_options INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(grapple_participant_options INTERFACE grapple_bus)
+
+# A participant's sign of life on grapple/heartbeat, sent from its own loop (heartbeat.hpp).
+grapple_library(grapple_participant_heartbeat
+  SOURCES src/heartbeat.cpp
+  PUBLIC_DEPS grapple_bus)
+
+# Number flag checks that refuse nan and inf and say what they want (number_flags.hpp, header
+# only; no bus: grapple-analyze and grapple-campaign take it too).
+add_library(grapple_number_flags INTERFACE)
+target_include_directories(grapple_number_flags INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(grapple_number_flags INTERFACE CLI11::CLI11)

@@ -10,5 +10,5 @@ grapple_library(grapple_controller_node
   SOURCES controller_node.cpp
   PUBLIC_DEPS grapple_controller_core grapple_bus grapple_scenario grapple_participant_options grapple_participant_convert
               grapple_participant_profile nlohmann_json::nlohmann_json
-  PRIVATE_DEPS grapple_participant_one_writer fmt::fmt)
+  PRIVATE_DEPS grapple_participant_one_writer grapple_participant_heartbeat fmt::fmt)
 grapple_executable(grapple-controller SOURCES main.cpp DEPS grapple_controller_node grapple_participant_cli)

@@ -1,6 +1,7 @@
 // grapple-controller: the message checks and the loop on the bus around mission::Controller.
 // docs/controller.md.
 #include "controller_node.hpp"
+#include "grapple/participant/heartbeat.hpp"
 #include "grapple/participant/discovery.hpp"
 #include "grapple/participant/acks.hpp"
 #include "grapple/participant/mission_convert.hpp"
@@ -61,7 +62,8 @@ class Loop {
                               o.strict_writers),
         from_detumbler_(std::string(bus::kDetumblePlan.name), "detumble plans", "the controller", "detumbler",
                         o.strict_writers),
-        report_(participant::stderrReport("grapple-controller")) {
+        report_(participant::stderrReport("grapple-controller")),
+        heartbeat_(*participant_, "controller") {
     // Every input on one wait-set (the vendor's own wait primitive: a sample on any reader
     // wakes it at once; never a sleep or a timed poll).
     ws_ = participant_->createWaitSet();
@@ -112,6 +114,7 @@ class Loop {
   participant::OneWriter from_plant_states_, from_plant_contacts_, from_plant_captures_, from_capture_planner_,
       from_detumbler_;
   std::function<void(bool, const std::string&)> report_;
+  participant::Heartbeat heartbeat_;  // from waitFor and each answer
   std::unique_ptr<bus::WaitSet> ws_;
   int in_step_ = 0, in_contact_ = 0, in_capture_ = 0, in_cplan_ = 0, in_dplan_ = 0;
 
@@ -195,6 +198,7 @@ template <class Ready>
 bool Loop::waitFor(const Ready& ready, Clock::duration limit) {
   const auto deadline = Clock::now() + limit;
   while (!ready() && !stop_) {
+    heartbeat_.beat();
     const auto now = Clock::now();
     if (now >= deadline) break;
     takeReady(ws_->waitUntil(std::min<Clock::time_point>(deadline, now + std::chrono::milliseconds(100))));
@@ -207,8 +211,18 @@ bool Loop::waitFor(const Ready& ready, Clock::duration limit) {
 std::optional<std::uint64_t> Loop::nextStep() {
   drain(step_r_, from_plant_states_, ss_, &Loop::storeStep);
   if (!realtime_) {
-    if (waitFor([&] { return steps_.count(k_) > 0; }, wait_)) return k_;
-    return std::nullopt;
+    // Before the first answer, the first step seen: step 0 at the start of a run; a later one
+    // for a controller restarted mid-run (the plant re-sends the state it waits on), whose
+    // mission is then rebuilt from the transient-local plans and events as they come.
+    if (!waitFor([&] { return steps_.count(k_) > 0 || (!answered_any_ && !steps_.empty()); }, wait_))
+      return std::nullopt;
+    if (!answered_any_ && steps_.count(k_) == 0) {
+      k_ = steps_.begin()->first;
+      std::printf("grapple-controller: joined the run at step %llu (t = %.3f s)\n", static_cast<unsigned long long>(k_),
+                  steps_.begin()->second.robot.header.sim_time_s);
+      std::fflush(stdout);
+    }
+    return k_;
   }
   if (!waitFor([&] { return !steps_.empty(); }, wait_)) return std::nullopt;
   drain(step_r_, from_plant_states_, ss_, &Loop::storeStep);
@@ -249,6 +263,8 @@ bool Loop::answer(std::uint64_t step) {
   cmd_w_->write(cmd_);
   last_cmd_ = cmd_;
   answered_any_ = true;
+  heartbeat_.step(step, cmd_.header.sim_time_s);
+  heartbeat_.beat();
   core_.reportStatus(step);
   prof.lap(prof.publish_s);
   ++prof.steps;

@@ -23,10 +23,10 @@ int main(int argc, char** argv) {
                  "command (default 0; negative: never, answer every step until stopped)");
   app.add_option("--command-readers", o.command_readers,
                  "wait (up to --wait-s) for this many readers of actuator_command before the first command")
-      ->check(CLI::PositiveNumber);
+      ->check(grapple::participant::kPositiveNumber);
   app.add_option("--status-readers", o.status_readers,
                  "... and for this many readers of mission_status")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_flag("--strict-writers", o.strict_writers,
                "take inputs only from writers announced as their role in this run (grapple-launch sets it)");
   if (const auto code = gp::parse(app, argc, argv, "grapple-controller", dds, o.vendor)) return *code;

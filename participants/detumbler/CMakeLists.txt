@@ -9,5 +9,5 @@ target_include_directories(grapple_detumbler_core PUBLIC ${CMAKE_CURRENT_SOURCE_
 grapple_library(grapple_detumbler_node
   SOURCES detumbler_node.cpp
   PUBLIC_DEPS grapple_detumbler_core grapple_bus grapple_participant_options
-  PRIVATE_DEPS grapple_participant_convert grapple_participant_one_writer fmt::fmt)
+  PRIVATE_DEPS grapple_participant_convert grapple_participant_one_writer grapple_participant_heartbeat fmt::fmt)
 grapple_executable(grapple-detumbler SOURCES main.cpp DEPS grapple_detumbler_node grapple_participant_cli)

@@ -1,6 +1,7 @@
 #include "detumbler_node.hpp"
 #include "grapple/participant/one_writer.hpp"
 #include "grapple/participant/acks.hpp"
+#include "grapple/participant/heartbeat.hpp"
 #include "grapple/participant/convert.hpp"
 
 #include <fmt/core.h>
@@ -27,6 +28,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   auto participant = bus::Participant::open(o.participantOptions("detumbler"));
   auto event_r = participant->createReader(bus::kCaptureEvent);
   auto plan_w = participant->createWriter(bus::kDetumblePlan);
+  participant::Heartbeat heartbeat(*participant, "detumbler");
 
   RunSummary summary;
   msg::CaptureEvent ev;
@@ -39,6 +41,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
                                     o.strict_writers);
   const auto report = participant::stderrReport("grapple-detumbler");
   while (!stop) {
+    heartbeat.beat();
     if (!event_r->take(ev, std::chrono::milliseconds(50))) {
       if (core.plans() == 0 && o.wait_s > 0.0 && wall() > o.wait_s)
         throw std::runtime_error(fmt::format(
@@ -49,6 +52,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     const bool ours = from_plant.accept(*participant, *event_r, ev.header.writer_id, report);
     summary.foreign_samples = from_plant.refused();
     if (!ours) continue;
+    heartbeat.step(ev.header.step, ev.header.sim_time_s);
     if (std::optional<msg::DetumblePlan> plan = core.onCapture(ev))
       plan_w->publish(*plan, plan->header.step, plan->header.sim_time_s);
   }

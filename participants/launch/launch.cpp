@@ -11,6 +11,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -210,6 +211,15 @@ class Launcher {
   bool remotePlantGone();
   bool failedParticipant();
   bool stalled();
+  Process* process(const std::string& name);
+  int niceOf(const std::string& name) const;
+  // A fault of `kind` fired on `name` whose restart / SIGCONT is still to come.
+  bool pending(const std::string& name, Fault::Kind kind) const;
+  void applyFaults();
+  bool stoppedParticipant();
+  bool silentParticipant();
+  std::string faultNote(const std::string& name) const;
+  nlohmann::ordered_json faultsJson() const;
   void stopAll(bool include_logger);
   void teardown();
   void measureFromLog();
@@ -239,6 +249,23 @@ class Launcher {
   std::optional<std::uint64_t> seen_step_;  // the mission's progress (the controller's status)
   Clock::time_point last_advance_ = Clock::now();
   double stall_s_ = 0.0;
+
+  // Faults (--inject): each as given and what became of it.
+  struct FaultRun {
+    Fault f;
+    bool fired = false, done = false;
+    double sim_s = 0.0;      // sim time and step when it fired
+    std::uint64_t step = 0;
+    double wall_s = -1.0;    // launcher wall time when it fired [s]
+    double then_wall_s = -1.0;  // ... when restarted / continued
+    std::string result;      // "killed", "restarted", "stopped", "continued", "not running"
+    std::string exit;        // the killed process's exit description
+    Clock::time_point due;   // restart / continue
+  };
+  std::vector<FaultRun> faults_;
+  std::map<std::string, Clock::time_point> stopped_since_;
+  Clock::time_point last_stop_look_ = Clock::now();
+  Clock::time_point last_beat_look_ = Clock::now();
 };
 
 Launcher::Launcher(const LaunchOptions& o) : o_(o), sc_(scenario::loadScenario(o.scenario)) {
@@ -261,6 +288,17 @@ Launcher::Launcher(const LaunchOptions& o) : o_(o), sc_(scenario::loadScenario(o
   }
   if (here_names_.empty()) throw std::invalid_argument("--only: no participant of this scenario left to start here");
   stall_s_ = o.stall_s > 0 ? o.stall_s : std::max(10.0, o.realtime > 0 ? 5.0 / o.realtime : 0.0);
+  for (const Fault& f : o.faults) {
+    if (!runs(f.participant))
+      throw std::invalid_argument(fmt::format("--inject '{}': {} does not run {}", f.text, f.participant,
+                                              inRun(f.participant) ? "on this host (--only)" : "in this mission"));
+    if (f.kind == Fault::Kind::kKill && f.then_s >= 0 && f.participant == "plant")
+      throw std::invalid_argument(fmt::format("--inject '{}': the plant cannot be restarted (its state is the "
+                                              "mission's); kill it without 'restart after'", f.text));
+    FaultRun r;
+    r.f = f;
+    faults_.push_back(r);
+  }
 }
 
 void Launcher::validate() const {
@@ -276,6 +314,19 @@ void Launcher::validate() const {
     throw std::invalid_argument("--only and --without do not combine (--only: the others run on other hosts; "
                                 "--without: they do not run at all)");
   if (!started("plant")) throw std::invalid_argument("--without plant: a mission needs the plant");
+  // --secure: every identity started here (and the launcher's own) is in DIR, before anything starts.
+  if (!o_.security.dir.empty()) {
+    const auto check = [&](const std::string& vendor, const std::string& name) {
+      bus::ParticipantOptions po;
+      po.vendor = bus::parseVendor(vendor);
+      po.name = name;
+      po.security = o_.security;
+      bus::checkSecurity(po);
+    };
+    check(o_.dds, "launch");
+    for (const std::string& n : kParticipants)
+      if (runs(n)) check(o_.dds_of.count(n) ? o_.dds_of.at(n) : o_.dds, n);
+  }
 }
 
 // Before anything starts: a run id given twice on one domain would mix two runs silently (each
@@ -315,6 +366,7 @@ std::vector<std::string> Launcher::argvFor(const std::string& n) const {
   if (n != "logger") argv.push_back("--strict-writers");
   if (!o_.net.iface.empty()) argv.insert(argv.end(), {"--iface", o_.net.iface});
   if (!o_.net.peers.empty()) argv.insert(argv.end(), {"--peers", fmt::format("{}", fmt::join(o_.net.peers, ","))});
+  if (!o_.security.dir.empty()) argv.insert(argv.end(), {"--secure", o_.security.dir});
   if (o_.realtime > 0) argv.insert(argv.end(), {"--realtime", fmt::format("{}", o_.realtime)});
   if (n == "logger") {
     argv.insert(argv.end(), {"--log", log_path_});
@@ -349,8 +401,7 @@ std::vector<std::string> Launcher::argvFor(const std::string& n) const {
 void Launcher::startProcesses() {
   for (const std::string& n : kParticipants) {
     if (!runs(n)) continue;
-    const bool off_path = std::find(kOffStepPath.begin(), kOffStepPath.end(), n) != kOffStepPath.end();
-    procs_.push_back(std::make_unique<Process>(n, argvFor(n), off_path ? o_.off_path_nice : 0));
+    procs_.push_back(std::make_unique<Process>(n, argvFor(n), niceOf(n)));
   }
   std::string list;
   for (auto& p : procs_) {
@@ -364,7 +415,7 @@ void Launcher::startProcesses() {
 // The plant on another host: seen on the bus, then gone (its run is over, or it died). The
 // mission is over for this host when the controller here has ended it (terminal phase, END
 // sent, exited 0) or the plant has left the bus (a participant that leaves cleanly is gone at
-// once; one that died, after its lease: 10 s on Cyclone, 20 s on Fast DDS).
+// once; one that died, after its participant lease, bus.hpp kParticipantLeaseS).
 bool Launcher::remotePlantGone() {
   bool present = false;
   for (const bus::Announcement& a : observer_->runAnnouncements())
@@ -389,8 +440,8 @@ bool Launcher::remotePlantGone() {
 // description and its last error line.
 bool Launcher::failedParticipant() {
   for (auto& p : procs_) {
-    if (p.get() != plant_ && !p->running() && p->exitCode() != 0) {
-      failure_ = fmt::format("{} {}{}", p->name(), p->exitDescription(), errorTail(*p));
+    if (p.get() != plant_ && !pending(p->name(), Fault::Kind::kKill) && !p->running() && p->exitCode() != 0) {
+      failure_ = fmt::format("{} {}{}{}", p->name(), p->exitDescription(), errorTail(*p), faultNote(p->name()));
       return true;
     }
   }
@@ -398,7 +449,8 @@ bool Launcher::failedParticipant() {
 }
 
 // Stalled: no progress for stall_s (before the first status: start-up, discovery and the first
-// plan get 20 s more). A stopped participant (SIGSTOP, a debugger) is named.
+// plan get 20 s more). A stopped participant (SIGSTOP, a debugger) is named (stoppedParticipant
+// ends the run sooner when it is here).
 bool Launcher::stalled() {
   const Observations& ob = observer_->observations();
   if (ob.status_seen && (!seen_step_ || ob.last_step > *seen_step_)) {
@@ -426,6 +478,7 @@ void Launcher::supervise(const std::atomic<bool>& stop) {
   while (true) {
     for (auto& p : procs_) p->pump(stderr);
     observer_->poll();
+    if (!faults_.empty()) applyFaults();
     const Observations& ob = observer_->observations();
     if (ob.phase != shown) {
       shown = ob.phase;
@@ -451,7 +504,7 @@ void Launcher::supervise(const std::atomic<bool>& stop) {
       failure_ = fmt::format("wall-clock limit of {:.0f} s reached (--timeout)", timeout_s_);
       return;
     }
-    if (stalled()) return;
+    if (stoppedParticipant() || silentParticipant() || stalled()) return;
     if (ob.terminal && !terminal_seen && plant_ != nullptr) terminal_seen = Clock::now();
     if (terminal_seen && Clock::now() - *terminal_seen > std::chrono::seconds(15)) {
       // The controller reached a terminal phase but the plant runs on (no END command).
@@ -462,6 +515,160 @@ void Launcher::supervise(const std::atomic<bool>& stop) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+}
+
+Process* Launcher::process(const std::string& name) {
+  for (auto& p : procs_)
+    if (p->name() == name) return p.get();
+  return nullptr;
+}
+
+int Launcher::niceOf(const std::string& name) const {
+  const bool off_path = std::find(kOffStepPath.begin(), kOffStepPath.end(), name) != kOffStepPath.end();
+  return off_path ? o_.off_path_nice : 0;
+}
+
+bool Launcher::pending(const std::string& name, Fault::Kind kind) const {
+  return std::any_of(faults_.begin(), faults_.end(), [&](const FaultRun& r) {
+    return r.fired && !r.done && r.f.kind == kind && r.f.participant == name;
+  });
+}
+
+// " (fault: <text>)" when a fault fired on `name`: a death or stop the launcher caused itself.
+std::string Launcher::faultNote(const std::string& name) const {
+  for (const FaultRun& r : faults_)
+    if (r.fired && r.f.participant == name) return fmt::format(" (injected: {})", r.f.text);
+  return "";
+}
+
+// Fires the faults whose sim time the plant's clock has reached, and restarts or continues the
+// participants whose delay has passed (a restarted one gets the same command line; the logger
+// appends to its log). A fault on a participant that is no longer running is recorded as such.
+void Launcher::applyFaults() {
+  const Observer::SimClock& clk = observer_->clock();
+  const double wall = std::chrono::duration<double>(Clock::now() - t0_).count();
+  for (FaultRun& r : faults_) {
+    if (r.done) continue;
+    const std::string& n = r.f.participant;
+    Process* p = process(n);
+    if (!r.fired) {
+      if (!clk.seen || clk.t_s < r.f.at_s - 1e-9) continue;
+      r.fired = true;
+      r.sim_s = clk.t_s;
+      r.step = clk.step;
+      r.wall_s = wall;
+      if (p == nullptr || !p->running()) {
+        r.result = "not running";
+        r.done = true;
+        continue;
+      }
+      const bool kill = r.f.kind == Fault::Kind::kKill;
+      fmt::print(stderr, "[launch] fault at t = {:.3f} s (step {}): {} {} (pid {}){}\n", clk.t_s, clk.step,
+                 kill ? "SIGKILL to" : "SIGSTOP to", n, p->pid(),
+                 r.f.then_s < 0 ? "" : fmt::format(", {} after {} s", kill ? "restart" : "SIGCONT", r.f.then_s));
+      p->signal(kill ? SIGKILL : SIGSTOP);
+      r.result = kill ? "killed" : "stopped";
+      r.done = r.f.then_s < 0;
+      r.due = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.f.then_s));
+      continue;
+    }
+    if (Clock::now() < r.due) continue;
+    if (r.f.kind == Fault::Kind::kStop) {
+      if (p != nullptr) p->signal(SIGCONT);
+      r.result = "continued";
+      r.then_wall_s = wall;
+      r.done = true;
+      observer_->forget(n);  // its heartbeat is judged again from its next beat
+      fmt::print(stderr, "[launch] fault: SIGCONT to {} ({:.1f} s after its stop)\n", n, wall - r.wall_s);
+      continue;
+    }
+    if (p != nullptr && p->running()) continue;  // not reaped yet
+    if (p != nullptr) {
+      p->pump(stderr);
+      r.exit = p->exitDescription();
+    }
+    std::vector<std::string> argv = argvFor(n);
+    // The same log file, continued; the samples of the gap are counted from their seq.
+    if (n == "logger") argv.push_back("--append");
+    auto fresh = std::make_unique<Process>(n, argv, niceOf(n));
+    for (auto& q : procs_)
+      if (q.get() == p) q = std::move(fresh);
+    if (n == "controller") ctl_ = process(n);
+    observer_->forget(n);  // the killed one's last beat; the new one is judged from its first
+    r.result = "restarted";
+    r.then_wall_s = wall;
+    r.done = true;
+    fmt::print(stderr, "[launch] fault: {} restarted (pid {}), {:.1f} s after it was killed\n", n, process(n)->pid(),
+               wall - r.wall_s);
+  }
+}
+
+// A participant stopped (SIGSTOP, SIGTSTP, a debugger) for kStoppedLimitS, unless a fault
+// stopped it for a while: the run is ended naming it (its peers would wait on it until the stall
+// limit). Looked at every 100 ms (its /proc state).
+bool Launcher::stoppedParticipant() {
+  const auto now = Clock::now();
+  if (now - last_stop_look_ < std::chrono::milliseconds(100)) return false;
+  last_stop_look_ = now;
+  for (auto& p : procs_) {
+    if (pending(p->name(), Fault::Kind::kStop) || !p->running() || !p->isStopped()) {
+      stopped_since_.erase(p->name());
+      continue;
+    }
+    const auto since = stopped_since_.emplace(p->name(), now).first->second;
+    const double for_s = std::chrono::duration<double>(now - since).count();
+    if (for_s < kStoppedLimitS) continue;
+    const Observer::SimClock& clk = observer_->clock();
+    const Observations& ob = observer_->observations();
+    failure_ = fmt::format("{} (pid {}) is stopped (SIGSTOP or a debugger) for {:.1f} s, at t = {:.3f} s, step {}{}",
+                           p->name(), p->pid(), for_s, clk.seen ? clk.t_s : ob.sim_time_s,
+                           clk.seen ? clk.step : ob.last_step, faultNote(p->name()));
+    return true;
+  }
+  return false;
+}
+
+// A participant of the mission, here or elsewhere, whose heartbeat stopped for heartbeat_s: its
+// loop hangs, or it is stopped on a host whose /proc this launcher cannot see. Not judged: one
+// not heard from yet (start-up), one that said it leaves, one a fault killed or stopped (until
+// its restart or SIGCONT), one that exited here (failedParticipant judges that), and nobody once
+// the mission is over (participants end in their own time then). Looked at every 100 ms.
+bool Launcher::silentParticipant() {
+  const auto now = Clock::now();
+  if (o_.heartbeat_s <= 0 || now - last_beat_look_ < std::chrono::milliseconds(100)) return false;
+  last_beat_look_ = now;
+  const Observations& ob = observer_->observations();
+  if (ob.terminal) return false;
+  for (const auto& [name, b] : observer_->beats()) {
+    if (!inRun(name) || b.last.leaving || pending(name, Fault::Kind::kKill) || pending(name, Fault::Kind::kStop)) continue;
+    if (Process* p = process(name); p != nullptr && !p->running()) continue;
+    const double silent_s = std::chrono::duration<double>(now - b.at).count();
+    if (silent_s < o_.heartbeat_s) continue;
+    failure_ = fmt::format("{} (pid {}, host {}{}) sent no heartbeat for {:.1f} s (--heartbeat-timeout {} s; its last, "
+                           "beat {}, at step {}, t = {:.3f} s): it hangs, or it is stopped{}",
+                           name, b.last.pid, b.last.host, here(name) ? "" : ", another launcher's", silent_s,
+                           o_.heartbeat_s, b.last.beat, b.last.header.step, b.last.header.sim_time_s, faultNote(name));
+    return true;
+  }
+  return false;
+}
+
+nlohmann::ordered_json Launcher::faultsJson() const {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const FaultRun& r : faults_) {
+    nlohmann::ordered_json j;
+    j["fault"] = r.f.text;
+    j["participant"] = r.f.participant;
+    j["fired"] = r.fired;
+    j["result"] = r.fired ? nlohmann::ordered_json(r.result) : nlohmann::ordered_json("not reached");
+    j["sim_time_s"] = r.fired ? nlohmann::ordered_json(r.sim_s) : nlohmann::ordered_json(nullptr);
+    j["step"] = r.fired ? nlohmann::ordered_json(r.step) : nlohmann::ordered_json(nullptr);
+    j["wall_s"] = r.fired ? nlohmann::ordered_json(r.wall_s) : nlohmann::ordered_json(nullptr);
+    j["then_wall_s"] = r.then_wall_s >= 0 ? nlohmann::ordered_json(r.then_wall_s) : nlohmann::ordered_json(nullptr);
+    if (!r.exit.empty()) j["exit"] = r.exit;
+    out.push_back(j);
+  }
+  return out;
 }
 
 void Launcher::stopAll(bool include_logger) {
@@ -531,7 +738,8 @@ int Launcher::run() {
   // anyway; states are volatile). It announces what this launcher starts (bus Announcement).
   observer_ = std::make_unique<Observer>(sc_, bus::ParticipantOptions{.vendor = bus::parseVendor(o_.dds), .domain = o_.domain,
                                                                       .run_id = run_id_, .name = "launch", .net = o_.net,
-                                                                      .starts = here_names_});
+                                                                      .starts = here_names_, .security = o_.security});
+  if (!faults_.empty()) observer_->watchClock();  // the faults fire at sim times
   if (!meetOthers(stop)) return 130;
   startProcesses();
   supervise(stop);
@@ -539,7 +747,7 @@ int Launcher::run() {
   measureFromLog();
   if (failure_.empty() && plant_ != nullptr && plant_->exitCode() != 0 &&
       !(stopped_plant_after_terminal_ && plant_->exitCode() == 130))
-    failure_ = fmt::format("plant {}{}", plant_->exitDescription(), errorTail(*plant_));
+    failure_ = fmt::format("plant {}{}{}", plant_->exitDescription(), errorTail(*plant_), faultNote("plant"));
   return summarize();
 }
 
@@ -638,6 +846,16 @@ void Launcher::addMissionKeys(nlohmann::ordered_json& j, const nlohmann::ordered
                           ? nlohmann::json(logger_summary["samples_lost"].get<long long>() +
                                            logger_summary.value("samples_missed_at_start", 0LL))
                           : nlohmann::json(nullptr);
+  // Steps of the plant's states the log lacks, as ranges (a logger that was down: killed, or
+  // restarted by a fault). The summary's figures are measured over the logged states only.
+  if (const auto& log_gaps = observer_->logGaps()) {
+    nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
+    for (const mission_log::StepGap& g : *log_gaps)
+      gaps.push_back({{"topic", bus::kRobotState.name}, {"writer_id", g.writer_id}, {"from_step", g.from_step},
+                      {"to_step", g.to_step}, {"steps", g.to_step - g.from_step + 1}});
+    j["log_gaps"] = gaps;
+    if (!gaps.empty()) fmt::print(stderr, "[launch] the log lacks the states of {}\n", gaps.dump());
+  }
   j["state_digest"] = plant_summary.is_object() ? plant_summary.value("state_digest", "") : "";
   // Without the plant here (--summary-here), the digest recomputed from the states in the log.
   j["state_digest_source"] = plant_summary.is_object() ? nlohmann::json("plant") : nlohmann::json(nullptr);
@@ -650,7 +868,15 @@ void Launcher::addMissionKeys(nlohmann::ordered_json& j, const nlohmann::ordered
     }
   }
   if (!elsewhere_.empty()) j["elsewhere"] = hosts;
-  j["controller"] = controller_summary;  // the controller's own figures (its summary line)
+  if (!faults_.empty()) {
+    j["faults"] = faultsJson();
+    std::map<std::string, int> restarts;  // by participant
+    for (const FaultRun& r : faults_)
+      if (r.result == "restarted") ++restarts[r.f.participant];
+    j["restarts"] = restarts;
+  }
+  // The controller's own figures (its summary line; after a restart, its last incarnation's).
+  j["controller"] = controller_summary;
   j["profile"] = stepProfile(plant_summary, controller_summary);
 }
 

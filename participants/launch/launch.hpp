@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "faults.hpp"
 #include "grapple/bus/bus.hpp"
 
 namespace grapple::launch {
@@ -40,6 +41,9 @@ struct LaunchOptions {
   // and, when its logger runs here, the log: the state digest recomputed from the logged states).
   bool summary_here = false;
   bus::NetworkOptions net;  // --iface / --peers, passed to every participant started here
+  // --secure DIR (docs/security.md): the launcher's own participant as identity `launch`, and
+  // passed to every participant started here (each its own name's identity).
+  bus::SecurityOptions security;
   // Nice increment of the participants off the lockstep step path (logger, capture planner,
   // detumbler): on a machine with fewer cores than runnable threads, their wake-ups then queue
   // behind the plant's and the controller's instead of beside them (docs/performance.md).
@@ -49,7 +53,21 @@ struct LaunchOptions {
   // wall time ends the run as ABORTED, naming a stopped participant if there is one. 0: 10 s,
   // or 5 status periods of wall time when paced slower than that (5 / realtime s).
   double stall_s = 0.0;
+  // A participant of the mission, here or on another host, whose heartbeat (grapple/heartbeat,
+  // participant::Heartbeat: from its own loop, every 0.2 s) stops for this wall time ends the run
+  // as ABORTED, named: it hangs, or it is stopped where this launcher cannot see its process.
+  // 0: not watched. Default 6 s: above the participant lease (bus kParticipantLeaseS, 5 s),
+  // the time for which a reliable keep-all writer may block on a killed reader's history (the
+  // plant's states to a dead logger or capture planner) before discovery drops it, which is a
+  // wait, not a hang.
+  double heartbeat_s = 6.0;
+  // --inject (faults.hpp): fired at their sim times, reported in the summary's `faults`.
+  std::vector<Fault> faults;
 };
+
+// How long a participant may be stopped (SIGSTOP, a debugger) before the launcher ends the run
+// naming it [s wall]; an injected `stop ... for D` is exempt for its D.
+inline constexpr double kStoppedLimitS = 0.5;
 
 // Parses "plant=fastdds,logger=cyclonedds"; throws std::invalid_argument naming the bad entry.
 std::map<std::string, std::string> parseDdsOf(const std::string& text);

@@ -20,6 +20,7 @@ Observer::Observer(const scenario::Scenario& scenario, const bus::ParticipantOpt
   capture_plan_r_ = participant_->createReader(bus::kCapturePlan);
   detumble_plan_r_ = participant_->createReader(bus::kDetumblePlan);
   status_r_ = participant_->createReader(bus::kMissionStatus);
+  heartbeat_r_ = participant_->createReader(bus::kHeartbeat);
 }
 
 bool Observer::measureFromLog(const std::string& path) {
@@ -33,6 +34,7 @@ bool Observer::measureFromLog(const std::string& path) {
       return false;
     }
     filled_from_log_ = mission_.completeFromLog(log);
+    log_gaps_ = log.stepGaps(bus::kRobotState.name);
     return mission_.measureStatesFromLog(log);
   } catch (const std::exception& e) {
     mission_.failStates(e.what());
@@ -122,6 +124,18 @@ bool Observer::poll() {
   while (detumble_plan_r_->take(dp, now)) changed |= mission_.apply(dp);
   msg::MissionStatus st;
   while (status_r_->take(st, now)) changed |= mission_.apply(st);
+  if (clock_r_) {
+    while (clock_r_->take(clock_sample_, now)) {
+      const msg::Header& h = clock_sample_.header;
+      if (clock_.seen && h.step < clock_.step) continue;  // a re-send
+      clock_ = {.seen = true, .t_s = h.sim_time_s, .step = h.step};
+    }
+  }
+  while (heartbeat_r_->take(beat_sample_, now)) {
+    Beat& b = beats_[beat_sample_.name];
+    b.last = beat_sample_;
+    b.at = std::chrono::steady_clock::now();
+  }
   return changed;
 }
 

@@ -8,12 +8,15 @@
 #pragma once
 
 #include <chrono>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "grapple/bus/bus.hpp"
 #include "grapple/bus/messages.hpp"
+#include "grapple/mission_log/log_file.hpp"
 #include "grapple/mission_log/mission_observer.hpp"
 #include "grapple/scenario/scenario.hpp"
 
@@ -35,6 +38,9 @@ class Observer {
   // completeFromLog; their names in filled_from_log).
   bool measureFromLog(const std::string& path);
   const std::vector<std::string>& filledFromLog() const { return filled_from_log_; }
+  // The steps of the plant's robot states the log read by measureFromLog lacks (a logger that
+  // was down); nullopt when no log of this run was read.
+  const std::optional<std::vector<mission_log::StepGap>>& logGaps() const { return log_gaps_; }
   const Observations& observations() const { return mission_.observations(); }
   // Before this launcher starts anything: participants of this run already live that clash
   // with the ones it starts (`here`): a participant of one of those names, or another
@@ -45,16 +51,42 @@ class Observer {
   // The announcements of this run's grapple participants (launchers included) discovery sees
   // now. [no block] [allocates]
   std::vector<bus::Announcement> runAnnouncements();
+  // Reads the plant's clock too from now on (runs with faults: they fire at a sim time; the
+  // mission status comes once a sim second only). poll() keeps the newest.
+  void watchClock() {
+    if (!clock_r_) clock_r_ = participant_->createReader(bus::kClock);
+  }
+  struct SimClock {
+    bool seen = false;
+    double t_s = 0.0;
+    std::uint64_t step = 0;
+  };
+  const SimClock& clock() const { return clock_; }
+  // The newest heartbeat of each participant of this run, by name (poll() takes them), and when
+  // it arrived. forget(name): judged again from its next beat (a restarted or continued one).
+  struct Beat {
+    msg::Heartbeat last;
+    std::chrono::steady_clock::time_point at;
+  };
+  const std::map<std::string, Beat>& beats() const { return beats_; }
+  void forget(const std::string& name) { beats_.erase(name); }
 
  private:
   mission_log::MissionObserver mission_;
   std::vector<std::string> filled_from_log_;
+  std::optional<std::vector<mission_log::StepGap>> log_gaps_;
   std::unique_ptr<bus::Participant> participant_;
   std::unique_ptr<bus::Reader<msg::ContactEvent>> contact_r_;
   std::unique_ptr<bus::Reader<msg::CaptureEvent>> capture_r_;
   std::unique_ptr<bus::Reader<msg::CapturePlan>> capture_plan_r_;
   std::unique_ptr<bus::Reader<msg::DetumblePlan>> detumble_plan_r_;
   std::unique_ptr<bus::Reader<msg::MissionStatus>> status_r_;
+  std::unique_ptr<bus::Reader<msg::Clock>> clock_r_;
+  msg::Clock clock_sample_;  // taken into (no allocation per poll)
+  SimClock clock_;
+  std::unique_ptr<bus::Reader<msg::Heartbeat>> heartbeat_r_;
+  msg::Heartbeat beat_sample_;
+  std::map<std::string, Beat> beats_;
 };
 
 }  // namespace grapple::launch

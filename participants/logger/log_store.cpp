@@ -57,6 +57,12 @@ CREATE TABLE seq_gaps (
   lost INTEGER NOT NULL,
   receive_wall_time REAL NOT NULL
 );
+CREATE TABLE logger_restarts (
+  pid INTEGER NOT NULL,
+  host TEXT NOT NULL,
+  restart_wall_time REAL NOT NULL,
+  rows_before INTEGER NOT NULL
+);
 CREATE TABLE topic_stats (
   topic TEXT PRIMARY KEY,
   logged INTEGER NOT NULL,
@@ -154,15 +160,108 @@ void checkPath(const std::string& path, bool overwrite) {
 
 LogStore::LogStore(const std::string& path, const RunInfo& run, const StoreOptions& options)
     : path_(path), options_(options) {
-  checkPath(path, options.overwrite);
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+  if (options.append && options.overwrite) throw LogError("log file " + inQuotes(path) + ": --append and --overwrite exclude each other");
+  if (options.append) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+      throw LogError("--append: log file " + inQuotes(path) + " does not exist (or is not a file)");
+  } else {
+    checkPath(path, options.overwrite);
+  }
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | (options.append ? 0 : SQLITE_OPEN_CREATE), nullptr) !=
       SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
-    throw LogError("cannot create log file " + inQuotes(path) + ": " + why);
+    throw LogError((options.append ? "cannot open log file " : "cannot create log file ") + inQuotes(path) + ": " + why);
   }
   try {
+    if (options.append) reopen(run);
+    else create(run);
+    if (sqlite3_prepare_v2(db_, kInsert, -1, &insert_, nullptr) != SQLITE_OK) fail("prepare insert");
+    if (sqlite3_prepare_v2(db_, kInsertGap, -1, &gap_, nullptr) != SQLITE_OK) fail("prepare gap insert");
+  } catch (...) {
+    sqlite3_finalize(insert_);
+    sqlite3_finalize(gap_);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+// An existing log of this run, continued: its WAL (a killed logger's) is recovered by SQLite on
+// open; the restart is recorded.
+void LogStore::reopen(const RunInfo& run) {
+  exec("PRAGMA journal_mode=WAL");
+  exec("PRAGMA synchronous=NORMAL");
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v2(db_, "SELECT run_id, schema_version FROM run", -1, &st, nullptr) != SQLITE_OK)
+    fail("--append: not a grapple log (no run table)");
+  std::string run_id;
+  int version = -1;
+  if (sqlite3_step(st) == SQLITE_ROW) {
+    run_id = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+    version = sqlite3_column_int(st, 1);
+  }
+  sqlite3_finalize(st);
+  if (version < 0) fail("--append: the run table is empty");
+  if (version != kSchemaVersion)
+    throw LogError("--append: log file " + inQuotes(path_) + " has schema version " + std::to_string(version) +
+                   ", this logger writes " + std::to_string(kSchemaVersion));
+  if (run_id != run.run_id)
+    throw LogError("--append: log file " + inQuotes(path_) + " is the log of run '" + run_id + "', not of run '" +
+                   run.run_id + "'");
+  exec("BEGIN");
+  exec("CREATE TABLE IF NOT EXISTS logger_restarts (pid INTEGER NOT NULL, host TEXT NOT NULL, "
+       "restart_wall_time REAL NOT NULL, rows_before INTEGER NOT NULL)");
+  if (sqlite3_prepare_v2(db_,
+                         "INSERT INTO logger_restarts (pid, host, restart_wall_time, rows_before) "
+                         "SELECT ?1, ?2, ?3, COUNT(*) FROM samples",
+                         -1, &st, nullptr) != SQLITE_OK)
+    fail("prepare logger_restarts row");
+  sqlite3_bind_int64(st, 1, run.pid);
+  sqlite3_bind_text(st, 2, run.host.c_str(), -1, SQLITE_TRANSIENT);
+  sqlite3_bind_double(st, 3, run.start_wall_time);
+  const int rc = sqlite3_step(st);
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) fail("write logger_restarts row");
+  exec("UPDATE run SET clean_shutdown = 0");
+  exec("COMMIT");
+}
+
+std::vector<LoggedWriter> LogStore::logged() const {
+  std::vector<LoggedWriter> out;
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v2(db_, "SELECT topic, writer_id, MIN(seq), MAX(seq), COUNT(*) FROM samples GROUP BY topic, writer_id",
+                         -1, &st, nullptr) != SQLITE_OK)
+    fail("read logged writers");
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    LoggedWriter w;
+    w.topic = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+    w.writer_id = reinterpret_cast<const char*>(sqlite3_column_text(st, 1));
+    w.first_seq = static_cast<std::uint64_t>(sqlite3_column_int64(st, 2));
+    w.last_seq = static_cast<std::uint64_t>(sqlite3_column_int64(st, 3));
+    w.rows = static_cast<std::uint64_t>(sqlite3_column_int64(st, 4));
+    out.push_back(std::move(w));
+  }
+  sqlite3_finalize(st);
+  return out;
+}
+
+std::vector<std::pair<std::string, std::uint64_t>> LogStore::lostByTopic() const {
+  std::vector<std::pair<std::string, std::uint64_t>> out;
+  sqlite3_stmt* st = nullptr;
+  if (sqlite3_prepare_v2(db_, "SELECT topic, SUM(lost) FROM seq_gaps GROUP BY topic", -1, &st, nullptr) != SQLITE_OK)
+    fail("read seq gaps");
+  while (sqlite3_step(st) == SQLITE_ROW)
+    out.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)),
+                     static_cast<std::uint64_t>(sqlite3_column_int64(st, 1)));
+  sqlite3_finalize(st);
+  return out;
+}
+
+void LogStore::create(const RunInfo& run) {
+  {
     exec("PRAGMA page_size=16384");  // 2 kB rows: 1.7x the insert rate of the 4 kB default (bench)
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=NORMAL");
@@ -205,14 +304,6 @@ LogStore::LogStore(const std::string& path, const RunInfo& run, const StoreOptio
       if (src_rc != SQLITE_DONE) fail("write sources row");
     }
     exec("COMMIT");
-    if (sqlite3_prepare_v2(db_, kInsert, -1, &insert_, nullptr) != SQLITE_OK) fail("prepare insert");
-    if (sqlite3_prepare_v2(db_, kInsertGap, -1, &gap_, nullptr) != SQLITE_OK) fail("prepare gap insert");
-  } catch (...) {
-    sqlite3_finalize(insert_);
-    sqlite3_finalize(gap_);
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw;
   }
 }
 

@@ -49,6 +49,15 @@ struct StoreOptions {
   std::size_t batch_rows = 1000;  // commit after this many rows ...
   double batch_s = 0.1;           // ... or when the open batch is this old [s]
   bool overwrite = false;         // replace an existing file (else it is an error)
+  // Continue an existing log of the same run (a restarted logger): no new schema or run row, a
+  // row in `logger_restarts`; the gap's samples are counted lost from their seq (seq_gaps).
+  bool append = false;
+};
+
+// What a log holds already, per topic and writer (LogStore::logged), to continue it.
+struct LoggedWriter {
+  std::string topic, writer_id;
+  std::uint64_t first_seq = 0, last_seq = 0, rows = 0;
 };
 
 // Per-topic counts written to `topic_stats` at close.
@@ -73,6 +82,8 @@ class LogStore {
  public:
   // Checks the path (parent directory exists and is writable; an existing file needs
   // `overwrite`), creates the file, the schema and the run row. Throws LogError naming the path.
+  // With options.append: opens the existing log of run.run_id instead (LogError naming the file
+  // when it is missing, not a grapple log of this schema, or another run's).
   LogStore(const std::string& path, const RunInfo& run, const StoreOptions& options);
   ~LogStore();  // closes without RunEnd if close() was not called (rows of the open batch kept)
   LogStore(const LogStore&) = delete;
@@ -94,12 +105,18 @@ class LogStore {
   void close(const RunEnd& end);
 
   const std::string& path() const { return path_; }
+  // The samples already in the log, per (topic, writer), and the samples its seq_gaps count
+  // lost per topic (an appended log: its earlier logger's part).
+  std::vector<LoggedWriter> logged() const;
+  std::vector<std::pair<std::string, std::uint64_t>> lostByTopic() const;
   std::uint64_t rowsCommitted() const { return committed_; }
   std::uint64_t rowsPending() const { return pending_; }
   std::uint64_t commits() const { return commits_; }
 
  private:
   void exec(const char* sql);
+  void create(const RunInfo& run);
+  void reopen(const RunInfo& run);
   void begin(double now_s);
   [[noreturn]] void fail(std::string_view what) const;
 

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <fstream>
 #include <optional>
@@ -16,6 +17,7 @@
 
 #include <fmt/format.h>
 
+#include "grapple/participant/heartbeat.hpp"
 #include "grapple/monitor/topic_table.hpp"
 #include "grapple/scenario/scenario.hpp"
 #include "seq_tracker.hpp"
@@ -84,16 +86,39 @@ struct TopicPart {
   std::uint64_t logged = 0;
   SeqTracker seq;
 
-  // Appends one sample (its JSON in `payload`) unless it is a re-send; records gaps.
-  void log(LogStore& store, const msg::Header& h, double wall, double now, const std::string& payload) {
-    const SeqResult r = seq.observe(h.writer_id, h.seq);
+  std::uint64_t unloggable = 0;  // samples without a finite header.sim_time_s (not logged)
+
+  void recordGap(LogStore& store, const msg::Header& h, SeqResult gap, double wall, double now) {
+    const std::uint64_t missing = gap.lost;
+    store.recordGap(topic, h.writer_id, gap.previous, h.seq, wall, now);
+    std::fprintf(stderr, "grapple-logger: warning: %s from '%s': %llu samples missing before seq %llu (step %llu)\n",
+                 topic.c_str(), h.writer_id.c_str(), static_cast<unsigned long long>(missing),
+                 static_cast<unsigned long long>(h.seq), static_cast<unsigned long long>(h.step));
+  }
+  void refuseUnloggable(const msg::Header& h) {
+    if (unloggable++ == 0)
+      std::fprintf(stderr, "grapple-logger: warning: %s: a sample from '%s' with header.sim_time_s %g not logged "
+                   "(counted as unloggable)\n", topic.c_str(), h.writer_id.c_str(), h.sim_time_s);
+  }
+
+  // Appends one sample (its JSON in `payload`) unless it is a re-send; records gaps. A sample
+  // whose header time is not finite (no participant of a mission writes one; a malformed
+  // sample from a peer can hold anything) has no place in `samples` (sim_time_s NOT NULL, and
+  // SQLite stores NaN as NULL): counted, reported once per topic, not logged.
+  void log(LogStore& store, const msg::Header& h, std::uint64_t instance, double wall, double now,
+           const std::string& payload) {
+    if (!std::isfinite(h.sim_time_s)) {
+      refuseUnloggable(h);
+      return;
+    }
+    const SeqResult r = seq.observe(h.writer_id, h.seq, instance);
     if (r.verdict == SeqVerdict::kDuplicate) return;
     if (r.verdict == SeqVerdict::kFirst && h.seq > 0) {
       std::fprintf(stderr, "grapple-logger: warning: %s from '%s' starts at seq %llu (sent before this logger "
                    "matched the writer, or beyond its history depth)\n",
                    topic.c_str(), h.writer_id.c_str(), static_cast<unsigned long long>(h.seq));
     }
-    if (r.verdict == SeqVerdict::kGap) store.recordGap(topic, h.writer_id, r.previous, h.seq, wall, now);
+    if (r.verdict == SeqVerdict::kGap) recordGap(store, h, r, wall, now);
     store.append(topic, h, wall, payload, now);
     ++logged;
   }
@@ -124,7 +149,7 @@ class TypedSink final : public TopicSink {
     while (n < max && reader_->take(sample_, std::chrono::nanoseconds(0))) {
       ++n;
       payload_ = monitor::toJson(sample_).dump();
-      parts[0].log(store, sample_.header, unixS(), monotonicS(), payload_);
+      parts[0].log(store, sample_.header, reader_->lastWriter(), unixS(), monotonicS(), payload_);
       if constexpr (std::is_same_v<T, msg::MissionStatus>) {
         // The logger reads no scenario: CAPTURED never ends it (a capture-only mission's
         // launcher stops it after the controller's last step).
@@ -176,7 +201,7 @@ class StepStateSink final : public TopicSink {
   template <class M>
   void logPart(LogStore& store, int part, const M& m, double wall, double now) {
     payload_ = monitor::toJson(m).dump();
-    parts[static_cast<std::size_t>(part)].log(store, m.header, wall, now, payload_);
+    parts[static_cast<std::size_t>(part)].log(store, m.header, reader_->lastWriter(), wall, now, payload_);
   }
   std::unique_ptr<bus::Reader<msg::StepState>> reader_;
   msg::StepState sample_{};
@@ -214,6 +239,7 @@ Json summaryJson(const RunSummary& s) {
          {"samples_logged", s.samples_logged},
          {"samples_lost", s.samples_lost},
          {"samples_missed_at_start", s.samples_missed_at_start},
+         {"samples_unloggable", s.samples_unloggable},
          {"stop_reason", s.stop_reason}};
   if (!s.terminal_phase.empty()) j["terminal_phase"] = s.terminal_phase;
   j["wall_time_s"] = s.wall_time_s;
@@ -237,7 +263,8 @@ std::vector<const monitor::TopicEntry*> selectTopics(const std::vector<std::stri
   std::vector<const monitor::TopicEntry*> entries;
   for (const monitor::TopicEntry& e : monitor::topicTable()) {
     if (topics.empty()) {
-      if (!isStatePart(e.name)) entries.push_back(&e);
+      // All: not the heartbeats (supervision, not the mission; --topics grapple/heartbeat logs them).
+      if (!isStatePart(e.name) && e.name != bus::kHeartbeat.name) entries.push_back(&e);
       continue;
     }
     for (const std::string& name : topics) {
@@ -334,7 +361,7 @@ void waitForWriters(const NodeOptions& o, const std::atomic<bool>& stop, Sinks& 
 // Logs until a signal, the drain time after a terminal phase (--until-terminal) or --timeout
 // without samples; then what the readers already hold (bounded: writers may still be sending).
 void logUntilTheEnd(const NodeOptions& o, const std::atomic<bool>& stop, const Sinks& sinks, LogStore& store,
-                    RunSummary& summary) {
+                    RunSummary& summary, participant::Heartbeat& heartbeat) {
   double last_sample = monotonicS();
   double terminal_at = -1.0;
   const auto pass = [&] {
@@ -343,6 +370,7 @@ void logUntilTheEnd(const NodeOptions& o, const std::atomic<bool>& stop, const S
     return n;
   };
   while (true) {
+    heartbeat.beat();
     if (stop.load()) {
       summary.stop_reason = "signal";
       break;
@@ -392,6 +420,7 @@ void countTopics(const Sinks& sinks, RunSummary& summary) {
       summary.samples_logged += t.logged;
       summary.samples_lost += t.lost;
       summary.samples_missed_at_start += t.missed_at_start;
+      summary.samples_unloggable += part.unloggable;
       summary.topics.push_back(t);
     }
   }
@@ -408,6 +437,29 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   const RunInfo info = runInfo(o, topicList(entries));
   LogStore store(summary.log, info, o.store);  // before DDS: a bad path fails fast
 
+  // A continued log (--append): each topic's counts and each writer's last seq as the log holds
+  // them, so the samples of the gap are counted lost (a seq gap) and the re-sent history of the
+  // transient-local topics is not logged twice.
+  const std::vector<LoggedWriter> before = o.store.append ? store.logged() : std::vector<LoggedWriter>{};
+  const auto lost_before = o.store.append ? store.lostByTopic() : std::vector<std::pair<std::string, std::uint64_t>>{};
+  const auto resume = [&](TopicSink& sink) {
+    for (TopicPart& part : sink.parts) {
+      for (const LoggedWriter& w : before)
+        if (w.topic == part.topic) {
+          part.seq.resume(w.writer_id, w.first_seq, w.last_seq);
+          part.logged += w.rows;
+        }
+      for (const auto& [topic, lost] : lost_before)
+        if (topic == part.topic) part.seq.resumeLost(lost);
+    }
+  };
+  if (o.store.append) {
+    std::uint64_t rows = 0;
+    for (const LoggedWriter& w : before) rows += w.rows;
+    std::fprintf(stderr, "grapple-logger: continuing %s (%llu samples logged before)\n", summary.log.c_str(),
+                 static_cast<unsigned long long>(rows));
+  }
+
   const std::unique_ptr<bus::Participant> participant = bus::Participant::open(o.participantOptions("logger"));
   Sinks sinks;
   const monitor::TopicEntry* gate = nullptr;  // contact_trace: created last, see waitForWriters
@@ -417,15 +469,20 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
       continue;
     }
     addSink(*participant, e, sinks);
+    resume(*sinks.back());
   }
   if (!o.wait_writers.empty()) waitForWriters(o, stop, sinks, store);
-  if (gate != nullptr) addSink(*participant, gate, sinks);
+  if (gate != nullptr) {
+    addSink(*participant, gate, sinks);
+    resume(*sinks.back());
+  }
   std::size_t logged_topics = 0;
   for (const auto& sk : sinks) logged_topics += sk->parts.size();
   std::fprintf(stderr, "grapple-logger: logging %zu topics (%s, domain %d, run id '%s') to %s\n",
                logged_topics, info.vendor.c_str(), o.domain, o.run_id.c_str(), summary.log.c_str());
 
-  logUntilTheEnd(o, stop, sinks, store, summary);
+  participant::Heartbeat heartbeat(*participant, "logger");
+  logUntilTheEnd(o, stop, sinks, store, summary, heartbeat);
   countTopics(sinks, summary);
   RunEnd end;
   end.stop_reason = summary.stop_reason;

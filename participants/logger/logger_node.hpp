@@ -40,6 +40,7 @@ struct RunSummary {
   std::uint64_t samples_logged = 0;
   std::uint64_t samples_lost = 0;            // samples the log lacks: seq gaps + missed at start
   std::uint64_t samples_missed_at_start = 0; // sum of each writer's first seq (sent before we matched)
+  std::uint64_t samples_unloggable = 0;      // taken but not logged: header.sim_time_s not finite
   std::vector<TopicStats> topics;  // in topic-table order
   std::string stop_reason;         // "signal" | "terminal" | "timeout"
   std::string terminal_phase;      // with "terminal": STABILIZED | ABORTED | SAFE | TIMEOUT
@@ -51,7 +52,7 @@ struct RunSummary {
 // grapple-<run-id>.sqlite, or grapple-<UTC yyyymmdd-hhmmss>.sqlite without a run id.
 std::string defaultLogPath(const std::string& run_id);
 
-// The exit line: {"log", "samples_logged", "samples_lost", "samples_missed_at_start",
+// The exit line: {"log", "samples_logged", "samples_lost", "samples_missed_at_start", "samples_unloggable",
 // "stop_reason", ["terminal_phase"], "wall_time_s", "cpu_time_s", "commits", "topics": {name:
 // {"logged", "lost", "gaps", "missed_at_start", "duplicates", "restarts", "writers"}}}.
 // lost = gaps (between received samples) + missed_at_start (before the first one), per writer.

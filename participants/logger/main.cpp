@@ -20,18 +20,22 @@ int main(int argc, char** argv) {
   app.get_option("--scenario")->required(false)->description("Scenario YAML file (optional; recorded in the run table)");
   app.add_option("--log", o.log, "SQLite file to create (default: grapple-<run-id>.sqlite here)");
   app.add_flag("--overwrite", o.store.overwrite, "replace an existing --log file");
+  app.add_flag("--append", o.store.append,
+               "continue the existing --log file of this run (a restarted logger): what it missed meanwhile is "
+               "counted lost (table seq_gaps), table logger_restarts records the restart")
+      ->excludes("--overwrite");
   app.add_option("--topics", o.topics, "comma-separated subset (robot_state,clock,...; default: all)")
       ->delimiter(',');
   app.add_flag("--until-terminal", o.until_terminal,
                "stop after a terminal mission_status (STABILIZED/ABORTED/SAFE/TIMEOUT) + --drain");
   app.add_option("--drain", o.drain_s, "with --until-terminal: keep logging this long after it [s]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_option("--timeout", o.timeout_s, "stop after this long without any sample [s] (0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_option("--batch-rows", o.store.batch_rows, "commit every N rows (crash loses at most one batch)")
-      ->check(CLI::PositiveNumber);
+      ->check(grapple::participant::kPositiveNumber);
   double batch_ms = o.store.batch_s * 1e3;
-  app.add_option("--batch-ms", batch_ms, "... or every T ms, whichever first")->check(CLI::PositiveNumber);
+  app.add_option("--batch-ms", batch_ms, "... or every T ms, whichever first")->check(grapple::participant::kPositiveNumber);
   std::vector<std::string> wait_writers;
   app.add_option("--wait-writers", wait_writers,
                  "TOPIC=N,...: before reading step_state (the plant waits for that reader), wait until N writers "

@@ -12,7 +12,8 @@ enum class SeqVerdict {
   kFirst,      // first sample of this writer; missed_at_start += seq
   kNext,       // seq == last + 1
   kGap,        // seq > last + 1; lost += seq - last - 1
-  kRestart,    // seq == 0 after last > 0: the writer started again (new process, same id)
+  kRestart,    // the writer started again (new process, same id): another DDS writer under the id
+               // (or, without `instance`, seq 0 after last > 0); missed_at_start += seq
   kDuplicate,  // seq <= last otherwise: a re-send (the plant re-sends step 0 with its seq)
 };
 
@@ -25,7 +26,19 @@ struct SeqResult {
 // One per topic.
 class SeqTracker {
  public:
-  SeqResult observe(const std::string& writer_id, std::uint64_t seq);
+  // `instance`: the DDS writer the sample came from (bus Reader::lastWriter, non-zero); 0 when
+  // unknown. A writer id is one participant's; a new instance under it is that participant
+  // restarted, whose seq starts again (its first samples are not re-sends).
+  SeqResult observe(const std::string& writer_id, std::uint64_t seq, std::uint64_t instance = 0);
+  // A log continued (grapple-logger --append): a writer already logged from first_seq to
+  // last_seq (its first_seq counted as missed at start, as observe() counted it), and the
+  // samples the log's seq_gaps already count as lost for this topic.
+  // The writer's DDS instance is not in the log: the first one seen adopts the entry.
+  void resume(const std::string& writer_id, std::uint64_t first_seq, std::uint64_t last_seq) {
+    last_[writer_id] = {last_seq, 0};
+    missed_at_start_ += first_seq;
+  }
+  void resumeLost(std::uint64_t lost) { lost_ += lost; }
 
   std::uint64_t lost() const { return lost_; }
   std::uint64_t missedAtStart() const { return missed_at_start_; }
@@ -34,7 +47,11 @@ class SeqTracker {
   std::uint64_t writers() const { return last_.size(); }
 
  private:
-  std::map<std::string, std::uint64_t, std::less<>> last_;
+  struct Last {
+    std::uint64_t seq = 0;
+    std::uint64_t instance = 0;
+  };
+  std::map<std::string, Last, std::less<>> last_;
   std::uint64_t lost_ = 0, missed_at_start_ = 0, duplicates_ = 0, restarts_ = 0;
 };
 

@@ -21,19 +21,19 @@ int main(int argc, char** argv) {
   gp::addCommonFlags(app, o, dds, print_dds_config, "pace at X times wall clock (default: lockstep)",
                      "lockstep: how long to wait for a command (and a command writer) [s]");
   app.add_option("--end-time", o.end_time_s, "end of the run [s sim] (default: the scenario's sim.end_time_s)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_option("--readers", o.state_readers,
                  "wait (up to --wait-s) for this many readers of the state (step_state or robot_state) before step 0")
-      ->check(CLI::PositiveNumber);
+      ->check(grapple::participant::kPositiveNumber);
   app.add_option("--event-readers", o.event_readers,
                  "wait (up to --wait-s) for this many readers of contact_event before step 0 (default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_option("--clock-readers", o.clock_readers,
                  "wait (up to --wait-s) for this many readers of clock before step 0 (default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_option("--trace-readers", o.trace_readers,
                  "wait (up to --wait-s) for this many readers of contact_trace before step 0 (default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_flag("--json", json, "print the run summary as one JSON object on the last line of stdout");
   app.add_flag("--strict-writers", o.strict_writers,
                "take inputs only from writers announced as their role in this run (grapple-launch sets it)");

@@ -15,6 +15,7 @@
 
 #include "grapple/participant/convert.hpp"
 #include "grapple/participant/discovery.hpp"
+#include "grapple/participant/heartbeat.hpp"
 #include "grapple/mission_log/state_digest.hpp"
 #include "grapple/participant/acks.hpp"
 #include "grapple/participant/one_writer.hpp"
@@ -65,6 +66,7 @@ class Loop : Outputs {
   const std::chrono::milliseconds wait_;
   std::unique_ptr<bus::Participant> participant_;
   std::unique_ptr<bus::Writer<msg::StepState>> step_w_;
+  std::unique_ptr<bus::Writer<msg::StepState>> initial_w_;  // step 0's, once (transient-local)
   std::unique_ptr<bus::Writer<msg::Clock>> clock_w_;
   std::unique_ptr<bus::Writer<msg::RobotState>> robot_w_;
   std::unique_ptr<bus::Writer<msg::TargetState>> target_w_;
@@ -74,6 +76,7 @@ class Loop : Outputs {
   std::unique_ptr<bus::Writer<msg::MissionStatus>> status_w_;
   std::unique_ptr<bus::Reader<msg::ActuatorCommand>> cmd_r_;
   std::unique_ptr<Core> core_;  // after the writers: it stamps with their stampers
+  std::unique_ptr<participant::Heartbeat> heartbeat_;
   // Commands from the run's one controller only (RunSummary::foreign_commands).
   participant::OneWriter controller_writer_;
 
@@ -95,6 +98,7 @@ Loop::Loop(const NodeOptions& o)
   const double end_time = o.end_time_s > 0 ? o.end_time_s : sc_.sim.end_time_s;  // checked by the core
   participant_ = bus::Participant::open(o.participantOptions("plant"));
   step_w_ = participant_->createWriter(bus::kStepState);
+  initial_w_ = participant_->createWriter(bus::kInitialState);
   clock_w_ = participant_->createWriter(bus::kClock);
   robot_w_ = participant_->createWriter(bus::kRobotState);
   target_w_ = participant_->createWriter(bus::kTargetState);
@@ -103,6 +107,7 @@ Loop::Loop(const NodeOptions& o)
   capture_w_ = participant_->createWriter(bus::kCaptureEvent);
   status_w_ = participant_->createWriter(bus::kMissionStatus);
   cmd_r_ = participant_->createReader(bus::kActuatorCommand);
+  heartbeat_ = std::make_unique<participant::Heartbeat>(*participant_, "plant");
   core_ = std::make_unique<Core>(sc_, end_time, o.realtime,
                                  Stampers{.clock = &clock_w_->stamper(), .robot = &robot_w_->stamper(),
                                           .target = &target_w_->stamper(), .step = &step_w_->stamper(),
@@ -156,7 +161,7 @@ void Loop::waitForPeers() {
 // The step sample first (the controller waits on it); the contract topics only when someone
 // reads them: volatile samples nobody has matched are not kept, so skipping them changes
 // nothing on the wire and saves their serialization. Called again as it is (same seq) to re-send
-// step 0: a re-send is not a new state, and equal runs must keep equal headers whatever
+// the state waited on: a re-send is not a new state, and equal runs must keep equal headers whatever
 // discovery did.
 void Loop::writeState() {
   const msg::StepState& s = core_->lastState();
@@ -183,13 +188,17 @@ Loop::Wait Loop::lockstepCommand(std::uint64_t k) {
   const auto deadline = Clock::now() + wait_;
   auto resend = Clock::now() + std::chrono::milliseconds(500);
   while (!stopRequested()) {
+    heartbeat_->beat();
     const auto now = Clock::now();
     if (now >= deadline) {
       core_->enterSafe(k, fmt::format("lockstep: no actuator command for step {} (t = {} s) within --wait-s {} s", k,
                                       core_->plant().time_s(), o_.wait_s));  // logs "SAFE: <why>"
       return Wait::kSafe;
     }
-    if (k == 0 && now >= resend) {  // a reader may have matched after the first write
+    // The state waited on, again every 500 ms: a reader may have matched after the first write
+    // (step 0), or the controller died and a restarted one has just joined (volatile states:
+    // it never saw the first write). Readers dedupe by step (a re-send has the same seq).
+    if (now >= resend) {
       writeState();
       resend = now + std::chrono::milliseconds(500);
     }
@@ -226,6 +235,7 @@ void Loop::realtimeCommands(std::uint64_t k) {
   while (take(std::chrono::nanoseconds(0))) {
   }
   while (!have_k && !stopRequested()) {
+    heartbeat_->beat();
     const auto now = Clock::now();
     if (now >= slot_end) break;
     take(std::chrono::duration_cast<std::chrono::nanoseconds>(std::min<Clock::duration>(slot_end - now, std::chrono::milliseconds(50))));
@@ -245,7 +255,10 @@ RunSummary Loop::run() {
   for (;; ++k) {
     prof.start();
     core_->state(k, std::chrono::duration<double>(Clock::now() - start_).count());
+    heartbeat_->step(k, core_->plant().time_s());
+    heartbeat_->beat();
     writeState();
+    if (k == 0) initial_w_->write(core_->lastState());  // the same sample, kept for late joiners
     prof.lap(prof.publish_s);
     if (const std::string why = core_->endsHere(); !why.empty()) {
       sum_.ended_by = why;
@@ -283,7 +296,7 @@ RunSummary Loop::run() {
   sum_.digest = core_->digest();
   sum_.rejected_commands = core_->rejectedCommands();
   sum_.safe = core_->safe();
-  participant::waitForAcknowledgments(stopRequested(), *step_w_, *robot_w_, *target_w_, *clock_w_, *contact_w_, *trace_w_,
+  participant::waitForAcknowledgments(stopRequested(), *step_w_, *initial_w_, *robot_w_, *target_w_, *clock_w_, *contact_w_, *trace_w_,
                                       *capture_w_, *status_w_);
   return sum_;
 }

@@ -1,5 +1,5 @@
 // grapple-replay LOG [--rate X] [--dds V] [--domain N] [--run-id ID] [--topics a,b,...]
-//   [--wait-readers N] [--wait-s S]
+//   [--wait-readers N] [--wait-s S] [--secure DIR [--identity NAME]]
 // Publishes a logged run back onto the bus (docs/replay.md), so grapple-monitor, a second logger
 // or any DDS tool sees it as live. One JSON line on stdout at the end. Bad flags -> exit 2; a bad
 // log or a bus error -> one line on stderr, exit 1. SIGINT/SIGTERM stop it.
@@ -20,13 +20,14 @@ int main(int argc, char** argv) {
   app.add_option("--run-id", o.run_id, "run id (DDS partition) to publish in (default: the log's own)")
       ->check([](const std::string& v) { return grapple::bus::runIdProblem(v); });
   app.add_option("--rate", o.rate, "x the logged timing (2: twice as fast); 0: as fast as the readers take it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
   app.add_option("--topics", o.topics, "comma-separated subset (robot_state,clock,...; default: all)")->delimiter(',');
   app.add_option("--wait-readers", o.wait_readers, "wait for this many readers on every topic before the first sample")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--wait-s", o.wait_s, "... within this long [s]")->check(CLI::NonNegativeNumber);
+      ->check(grapple::participant::kNonNegativeNumber);
+  app.add_option("--wait-s", o.wait_s, "... within this long [s]")->check(grapple::participant::kNonNegativeNumber);
   bool print_dds_config = false;
   gp::addNetworkFlags(app, o.net, print_dds_config);
+  gp::addSecurityFlags(app, o.security, true);
   if (const auto code = gp::parse(app, argc, argv, "grapple-replay", dds, o.vendor)) return *code;
   if (const auto code = gp::printDdsConfigIf(print_dds_config, "grapple-replay", o, "replay")) return *code;
   const std::atomic<bool>& stop = gp::installStopHandlers();

@@ -102,8 +102,10 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   std::vector<const monitor::TopicEntry*> entries;
   bool assemble = o.topics.empty();
   if (o.topics.empty()) {
+    // Not the heartbeats either: an old run's signs of life on the bus would speak for
+    // participants that are gone (only when asked for by name).
     for (const monitor::TopicEntry& e : monitor::topicTable())
-      if (e.name != bus::kStepState.name) entries.push_back(&e);
+      if (e.name != bus::kStepState.name && e.name != bus::kHeartbeat.name) entries.push_back(&e);
   } else {
     for (const std::string& t : o.topics) {
       const monitor::TopicEntry& e = monitor::resolveTopic(t);
@@ -125,6 +127,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   po.run_id = o.run_id.empty() ? log.run().run_id : o.run_id;
   po.name = "replay";
   po.net = o.net;
+  po.security = o.security;
   const std::unique_ptr<bus::Participant> participant = bus::Participant::open(po);
   std::map<std::string, std::unique_ptr<TopicWriter>, std::less<>> writers;
   for (const monitor::TopicEntry* e : entries) {

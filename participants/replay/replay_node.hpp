@@ -20,6 +20,7 @@ struct NodeOptions {
   int domain = 0;
   std::string run_id;              // "": the log's own run id
   bus::NetworkOptions net;         // --iface / --peers
+  bus::SecurityOptions security;   // --secure DIR [--identity NAME] (default identity: replay)
   double rate = 1.0;               // x the logged timing; 0: as fast as possible
   std::vector<std::string> topics; // subset (names as grapple-monitor takes them); empty: all
   int wait_readers = 0;            // before the first sample: this many readers on every topic

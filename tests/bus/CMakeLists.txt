@@ -21,3 +21,22 @@ grapple_test(grapple_bus_waitset_test
   DEPS grapple_bus_testing grapple_test_support grapple_test_alloc_counter
   TIMEOUT 90
   LABELS bus)
+
+# A hostile peer writing malformed samples on every topic (issue 14), and the test that feeds
+# them to the logger's readers (every topic) and the plant's command reader, on both vendors.
+grapple_executable(grapple-test-payload-fuzzer SOURCES payload_fuzzer.cpp DEPS grapple_bus grapple_idl_fastdds CLI11::CLI11)
+if(TARGET grapple-plant AND TARGET grapple-logger)
+  grapple_test(grapple_bus_payload_fuzz_test
+    SOURCES payload_fuzz_test.cpp
+    DEPS grapple_test_support nlohmann_json::nlohmann_json
+    TIMEOUT 120
+    LABELS bus)
+  add_dependencies(grapple_bus_payload_fuzz_test grapple-test-payload-fuzzer grapple-plant grapple-logger)
+endif()
+
+# DDS Security set-up in one process: make-security.sh, the bus's missing-file errors, the
+# printed configuration (docs/security.md). The secured missions: tests/participants/launch.
+grapple_test(grapple_bus_security_test
+  SOURCES security_test.cpp
+  DEPS grapple_bus grapple_test_support
+  TIMEOUT 60)

@@ -217,4 +217,18 @@ msg::MissionStatus makeSample<msg::MissionStatus>(std::uint64_t i, std::size_t n
   return s;
 }
 
+template <>
+msg::Heartbeat makeSample<msg::Heartbeat>(std::uint64_t i, std::size_t n) {
+  Gen g{i};
+  msg::Heartbeat s;
+  fill(s.header, g, n);
+  s.name = "participant-" + std::to_string(i) + std::string(n % 32, 'n');
+  s.host = "host-\xc3\xa9-" + std::to_string(i);
+  s.pid = g.u32();
+  s.beat = g.u64();
+  s.period_s = g.d();
+  s.leaving = i % 2 == 1;
+  return s;
+}
+
 }  // namespace grapple::bus::testing

@@ -82,7 +82,7 @@ TEST(Json, RoundTripEveryMessageType) {
                                    f.d(), 7, f.vec(3), f.vec(21), f.vec(21), f.vec(21), f.d(),
                                    f.vec(7), f.pose(), f.d(), f.d(), f.vec(7), f.d(), f.d()});
   expectRoundTrip(msg::DetumblePlan{f.header("detumbler"), f.u(), 4, 5, f.vec(18), f.v3(), f.d(),
-                                    f.d(), f.d(), 200, 150, f.d()});
+                                    f.d(), f.d(), 200, 150, f.d(), "no admissible path"});
   expectRoundTrip(msg::MissionStatus{f.header("controller"), msg::Phase::kDetumbling,
                                      "latched: rates falling", f.d(), f.d()});
 }
@@ -132,6 +132,21 @@ TEST(Json, NonFiniteBecomesNullAndReadsBackAsNaN) {
   const std::string text = toJson(s).dump();
   EXPECT_NE(text.find("\"target_rate_rad_s\":null"), std::string::npos) << text;
   EXPECT_TRUE(std::isnan(fromJsonAs<msg::MissionStatus>(json::parse(text)).target_rate_rad_s));
+}
+
+// A string that is not UTF-8 (a peer's malformed sample; IDL strings are octets): each invalid
+// byte shown as U+FFFD, so dump() never throws; valid UTF-8 (up to 4-byte forms) unchanged.
+TEST(Json, InvalidUtf8InAStringIsShownAsReplacementCharacters) {
+  msg::MissionStatus s;
+  s.reason = std::string("ok \x94 \xC0\xAF end \xED\xA0\x80 \xF0\x9F", 18);
+  std::string text;
+  ASSERT_NO_THROW(text = toJson(s).dump());
+  EXPECT_NE(text.find("\"reason\":\"ok \xEF\xBF\xBD \xEF\xBF\xBD\xEF\xBF\xBD end \xEF\xBF\xBD\xEF\xBF\xBD\xEF\xBF\xBD \xEF\xBF\xBD\xEF\xBF\xBD\""),
+            std::string::npos)
+      << text;
+  s.reason = "\xCE\xA9mega \xE2\x9C\x93 \xF0\x9D\x84\x9E";  // Omega, check mark, G clef
+  EXPECT_EQ(toJson(s)["reason"], s.reason);
+  EXPECT_EQ(fromJsonAs<msg::MissionStatus>(json::parse(toJson(s).dump())).reason, s.reason);
 }
 
 TEST(Json, StrictReaderNamesThePath) {
@@ -272,7 +287,11 @@ TEST(Topics, ResolveFullShortAndSlashedNames) {
   EXPECT_EQ(resolveTopic("grapple/robot_state").name, bus::kRobotState.name);
   EXPECT_EQ(resolveTopic("robot_state").name, bus::kRobotState.name);
   EXPECT_EQ(resolveTopic("/grapple/detumble_plan").qos, bus::QosProfile::kPlan);
-  EXPECT_EQ(topicTable().size(), 11u);
+  EXPECT_EQ(topicTable().size(), 13u);
+  EXPECT_EQ(resolveTopic("initial_state").message_type, "grapple::msg::StepState");
+  EXPECT_EQ(resolveTopic("initial_state").qos, bus::QosProfile::kPlan);
+  EXPECT_EQ(resolveTopic("heartbeat").message_type, "grapple::msg::Heartbeat");
+  EXPECT_EQ(resolveTopic("heartbeat").qos, bus::QosProfile::kHeartbeat);
   EXPECT_EQ(resolveTopic("step_state").message_type, "grapple::msg::StepState");
   EXPECT_EQ(resolveTopic("step_state").qos, bus::QosProfile::kState);
   EXPECT_EQ(resolveTopic("contact_trace").message_type, "grapple::msg::ContactTrace");

@@ -2,11 +2,13 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "../backend.hpp"
 #include "cyclone.hpp"
+#include "security.hpp"
 
 namespace grapple::bus {
 namespace cyclone {
@@ -69,7 +71,8 @@ std::string domainConfigXml(int domain, const Network& net) {
       // Multicast for discovery only (data goes unicast) when no peers are given on a real
       // interface; else none at all (Cyclone does not multicast on lo).
       "<AllowMulticast>{}</AllowMulticast></General>"
-      "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
+      // A dead participant leaves its peers within the lease (bus.hpp, kParticipantLeaseS).
+      "<Discovery><ParticipantIndex>auto</ParticipantIndex><LeaseDuration>{} s</LeaseDuration>"
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
       "{}</Discovery>"
       "<Compatibility><ExplicitlyPublishQosSetToDefault>true</ExplicitlyPublishQosSetToDefault>"
@@ -81,7 +84,7 @@ std::string domainConfigXml(int domain, const Network& net) {
       "<Internal><SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
       "<WriterLingerDuration>100 ms</WriterLingerDuration></Internal>"
       "</Domain></CycloneDDS>",
-      iface, net.multicast ? "spdp" : "false", kMaxParticipantIndex,
+      iface, net.multicast ? "spdp" : "false", kParticipantLeaseS, kMaxParticipantIndex,
       peers.empty() ? std::string() : "<Peers>" + peers + "</Peers>");
 }
 
@@ -93,32 +96,62 @@ bool userConfig() {
 namespace {
 
 // A Cyclone domain is configured once per process and id; later participants share it (and
-// its network: the first participant's options decide).
-void ensureDomain(int domain, const ParticipantOptions& options) {
-  if (userConfig()) return;  // the user's config wins (bus.hpp)
+// its network: the first participant's options decide). It is deleted with its last participant:
+// a domain left to the process's exit keeps its receive threads running while the exit handlers
+// run, and with DDS Security one of them then decrypts with an OpenSSL that atexit has already
+// freed (SIGSEGV in EVP_CipherInit_ex at every few secured exits, seen here).
+std::mutex g_domains_mutex;
+struct Domain {
+  dds_entity_t handle = 0;
+  int users = 0;
+};
+std::map<int, Domain> g_domains;
+
+void acquireDomain(int domain, const ParticipantOptions& options) {
+  if (userConfig()) return;  // the user's config wins (bus.hpp); Cyclone's implicit domain goes with its last participant
   const Network net = resolveNetwork(options);
-  static std::mutex mutex;
-  static std::map<int, dds_entity_t> domains;
-  std::lock_guard<std::mutex> lock(mutex);
-  if (domains.count(domain) != 0) return;
+  std::lock_guard<std::mutex> lock(g_domains_mutex);
+  Domain& d = g_domains[domain];
+  if (d.users++ > 0) return;
   const std::string xml = domainConfigXml(domain, net);
-  const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain), xml.c_str());
-  if (d == DDS_RETCODE_PRECONDITION_NOT_MET) return;  // already created in this process
-  check(d, fmt::format("creating domain {}", domain));
-  domains[domain] = d;
+  const dds_entity_t h = dds_create_domain(static_cast<dds_domainid_t>(domain), xml.c_str());
+  if (h == DDS_RETCODE_PRECONDITION_NOT_MET) return;  // created in this process outside the bus
+  if (h < 0) {
+    g_domains.erase(domain);
+    fail(h, fmt::format("creating domain {}", domain));
+  }
+  d.handle = h;
+}
+
+void releaseDomain(int domain) {
+  if (userConfig()) return;
+  std::lock_guard<std::mutex> lock(g_domains_mutex);
+  const auto it = g_domains.find(domain);
+  if (it == g_domains.end() || --it->second.users > 0) return;
+  if (it->second.handle > 0) dds_delete(it->second.handle);
+  g_domains.erase(it);
 }
 
 }  // namespace
 
 CycloneParticipant::CycloneParticipant(const ParticipantOptions& options) : options_(options) {
-  ensureDomain(options.domain, options);
+  const std::optional<detail::SecurityFiles> security = detail::securityFiles(options);
   QosPtr qos(dds_create_qos());
+  if (security) setSecurityQos(qos.get(), *security);  // before the domain: a missing plugin creates nothing
   if (!options.name.empty()) dds_qset_entity_name(qos.get(), options.name.c_str());
   const std::string announcement = encodeAnnouncement(selfAnnouncement(options));
   dds_qset_userdata(qos.get(), announcement.data(), announcement.size());
-  participant_ = check(dds_create_participant(static_cast<dds_domainid_t>(options.domain),
-                                              qos.get(), nullptr),
-                       fmt::format("creating participant on domain {}", options.domain));
+  acquireDomain(options.domain, options);
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(options.domain), qos.get(), nullptr);
+  if (pp < 0) releaseDomain(options.domain);
+  if (pp < 0 && security) {
+    // The plugins refused the files (Cyclone's log, stderr with CYCLONEDDS_URI tracing, says why).
+    fail(pp, fmt::format("creating participant on domain {} with DDS security identity '{}' from {} ({}: "
+                         "certificate, key, permissions and governance must be signed by {}/ca.pem and match; "
+                         "remake them with scripts/make-security.sh)",
+                         options.domain, security->identity, security->dir, detail::kPluginsText, security->dir));
+  }
+  participant_ = check(pp, fmt::format("creating participant on domain {}", options.domain));
   try {
     check(dds_get_guid(participant_, &guid_), "participant guid");
     publications_ = check(dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPUBLICATION,
@@ -132,21 +165,41 @@ CycloneParticipant::CycloneParticipant(const ParticipantOptions& options) : opti
                           "builtin participant reader");
   } catch (...) {
     dds_delete(participant_);
+    releaseDomain(options.domain);
     throw;
   }
 }
 
-CycloneParticipant::~CycloneParticipant() { dds_delete(participant_); }
+CycloneParticipant::~CycloneParticipant() {
+  dds_delete(participant_);
+  releaseDomain(options_.domain);
+}
 
 }  // namespace cyclone
 
 namespace detail {
 std::string cycloneConfig(const ParticipantOptions& options) {
   if (cyclone::userConfig()) {
-    return fmt::format("<!-- CYCLONEDDS_URI is set ({}): that configuration applies, not grapple's -->",
-                       std::getenv("CYCLONEDDS_URI"));
+    std::string out = fmt::format("<!-- CYCLONEDDS_URI is set ({}): that configuration applies, not grapple's -->",
+                                  std::getenv("CYCLONEDDS_URI"));
+    if (const auto security = securityFiles(options))
+      out += fmt::format("\n<!-- DDS security applies over it, as participant QoS properties (dds.sec.*, replacing "
+                         "the file's <Security>): identity '{}' from {}: -->\n{}",
+                         security->identity, security->dir, cyclone::securityXml(*security));
+    return out;
   }
-  return cyclone::domainConfigXml(options.domain, resolveNetwork(options));
+  std::string xml = cyclone::domainConfigXml(options.domain, resolveNetwork(options));
+  if (const auto security = securityFiles(options)) {
+    // grapple sets these as the participant's dds.sec.* QoS properties, per participant (one
+    // process can hold several identities); in a file, this element does the same for every
+    // participant without such properties.
+    const std::string at = "</Domain>";
+    xml.insert(xml.rfind(at), cyclone::securityXml(*security));
+    xml = fmt::format("<!-- DDS security: identity '{}' from {}; grapple passes it as participant QoS properties "
+                      "(dds.sec.*), the <Security> element below is the same for a CYCLONEDDS_URI file -->\n{}",
+                      security->identity, security->dir, xml);
+  }
+  return xml;
 }
 
 std::unique_ptr<Participant> openCyclone(const ParticipantOptions& options) {

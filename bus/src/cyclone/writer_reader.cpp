@@ -49,12 +49,16 @@ void createEntities(Entities& e, CycloneParticipant& p, const Topic<T>& topic, b
   QosPtr group = groupQos(p.options().run_id);
   if (is_writer) {
     e.group = check(dds_create_publisher(p.handle(), group.get(), nullptr), "creating publisher");
-    e.endpoint = check(dds_create_writer(e.group, e.topic, qos.get(), nullptr),
-                       "creating writer on " + name);
+    e.endpoint = dds_create_writer(e.group, e.topic, qos.get(), nullptr);
+    if (e.endpoint == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+      throw BusError(detail::refusedBySecurity(p.options(), detail::describeEndpoint(true, name, p.options()), true));
+    check(e.endpoint, "creating writer on " + name);
   } else {
     e.group = check(dds_create_subscriber(p.handle(), group.get(), nullptr), "creating subscriber");
-    e.endpoint = check(dds_create_reader(e.group, e.topic, qos.get(), nullptr),
-                       "creating reader on " + name);
+    e.endpoint = dds_create_reader(e.group, e.topic, qos.get(), nullptr);
+    if (e.endpoint == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+      throw BusError(detail::refusedBySecurity(p.options(), detail::describeEndpoint(false, name, p.options()), false));
+    check(e.endpoint, "creating reader on " + name);
   }
 }
 

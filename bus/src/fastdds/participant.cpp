@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <set>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -11,6 +12,7 @@
 
 #include "../backend.hpp"
 #include "fastdds.hpp"
+#include "security.hpp"
 
 namespace grapple::bus {
 namespace fastdds {
@@ -102,17 +104,19 @@ bool userProfiles() {
   return profiles != nullptr && *profiles != '\0';
 }
 
-std::string profileName(int domain, const Network& net) {
+std::string profileName(int domain, const Network& net, const std::optional<detail::SecurityFiles>& security) {
   // One profile per distinct configuration in this process (profiles cannot be reloaded).
   std::size_t h = std::hash<std::string>{}(net.address + "/" + (net.multicast ? "m" : "u"));
   for (const std::string& p : net.peer_addresses) h = h * 31 + std::hash<std::string>{}(p);
+  if (security) h = h * 31 + std::hash<std::string>{}(security->dir + "/" + security->identity);
   return fmt::format("grapple_d{}_{:016x}", domain, h);
 }
 
 // The participant profile of bus.hpp's "Transport defaults" for one domain and network: the
 // participant loads exactly this text (load_XML_profiles_string), so what --print-dds-config
 // shows is what runs. The flow controller of plans and events is added in code.
-std::string profileXml(int domain, const Network& net, const std::string& name) {
+std::string profileXml(int domain, const Network& net, const std::string& name,
+                       const std::optional<detail::SecurityFiles>& security) {
   std::string peers;
   // Initial peers: the SPDP unicast port of every participant index on each peer host, so a
   // Fast DDS participant finds Cyclone ones started before it (Cyclone does not multicast on lo).
@@ -141,19 +145,32 @@ std::string profileXml(int domain, const Network& net, const std::string& name) 
       "    <rtps>\n"
       "      <userTransports><transport_id>{0}_udp</transport_id></userTransports>\n"
       "      <useBuiltinTransports>false</useBuiltinTransports>\n"
+      "      <builtin>\n"
+      "        <!-- a dead participant leaves its peers within the lease (grapple bus.hpp) -->\n"
+      "        <discovery_config>\n"
+      "          <leaseDuration><sec>{3}</sec></leaseDuration>\n"
+      "          <leaseAnnouncement><sec>1</sec></leaseAnnouncement>\n"
+      "        </discovery_config>\n"
       "{2}"
+      "      </builtin>\n"
+      "{4}"
       "    </rtps>\n"
       "  </participant>\n"
       "</profiles>\n"
       "</dds>\n",
       name, net.address,
-      net.multicast ? "      <!-- no initial peers: discovery by multicast (239.255.0.1) -->\n"
-                    : "      <builtin>\n        <initialPeersList>\n" + peers + "        </initialPeersList>\n      </builtin>\n");
+      net.multicast ? "        <!-- no initial peers: discovery by multicast (239.255.0.1) -->\n"
+                    : "        <initialPeersList>\n" + peers + "        </initialPeersList>\n",
+      kParticipantLeaseS,
+      security ? fmt::format("      <!-- DDS security: identity '{}' from {} -->\n{}", security->identity, security->dir,
+                             securityPropertiesXml(*security))
+               : std::string());
 }
 
 }  // namespace
 
 FastDdsParticipant::FastDdsParticipant(const ParticipantOptions& options) : options_(options) {
+  const std::optional<detail::SecurityFiles> security = detail::securityFiles(options);
   dds::DomainParticipantFactory* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
   if (userProfiles()) {
@@ -164,17 +181,19 @@ FastDdsParticipant::FastDdsParticipant(const ParticipantOptions& options) : opti
     factory->get_default_participant_qos(qos);
   } else {
     const Network net = resolveNetwork(options);
-    const std::string name = profileName(options.domain, net);
+    const std::string name = profileName(options.domain, net, security);
     static std::mutex mutex;
     static std::set<std::string> loaded;
     std::lock_guard<std::mutex> lock(mutex);
     if (loaded.count(name) == 0) {
-      const std::string xml = profileXml(options.domain, net, name);
+      const std::string xml = profileXml(options.domain, net, name, security);
       check(factory->load_XML_profiles_string(xml.c_str(), xml.size()), "loading the generated XML profile " + name);
       loaded.insert(name);
     }
     check(factory->get_participant_qos_from_profile(name, qos), "participant profile " + name);
   }
+  // The generated profile has them already; over a user's profile they replace its own.
+  if (security) setSecurityProperties(qos, *security);
   // Paces large samples (see writerQos): at most 64 KiB per millisecond per writer.
   auto paced = std::make_shared<eprosima::fastdds::rtps::FlowControllerDescriptor>();
   paced->name = kPacedFlowController;
@@ -186,6 +205,14 @@ FastDdsParticipant::FastDdsParticipant(const ParticipantOptions& options) : opti
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(announcement.begin(), announcement.end()));
   participant_ = factory->create_participant(static_cast<dds::DomainId_t>(options.domain), qos,
                                              &listener_, dds::StatusMask::none());
+  if (participant_ == nullptr && security) {
+    // The plugins refused the files; Fast DDS's log line ("[SECURITY Error] ...") says why.
+    throw BusError(fmt::format("fastdds: creating participant on domain {} with DDS security identity '{}' from {} "
+                               "failed ({}: certificate, key, permissions and governance must be signed by "
+                               "{}/ca.pem and match; remake them with scripts/make-security.sh)",
+                               options.domain, security->identity, security->dir, detail::kPluginsText,
+                               security->dir));
+  }
   if (participant_ == nullptr) {
     throw BusError(fmt::format("fastdds: creating participant on domain {} failed", options.domain));
   }
@@ -218,12 +245,18 @@ dds::Topic* FastDdsParticipant::topic(const std::string& name, dds::TypeSupport 
 namespace detail {
 std::string fastddsConfig(const ParticipantOptions& options) {
   if (fastdds::userProfiles()) {
-    return fmt::format("<!-- FASTRTPS_DEFAULT_PROFILES_FILE is set ({}): its default participant profile applies, "
-                       "not grapple's -->",
-                       std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"));
+    std::string out = fmt::format("<!-- FASTRTPS_DEFAULT_PROFILES_FILE is set ({}): its default participant profile "
+                                  "applies, not grapple's -->",
+                                  std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"));
+    if (const auto security = securityFiles(options))
+      out += fmt::format("\n<!-- DDS security applies over it (these properties replace the profile's own of the "
+                         "same name): identity '{}' from {}: -->\n{}",
+                         security->identity, security->dir, fastdds::securityPropertiesXml(*security));
+    return out;
   }
   const Network net = resolveNetwork(options);
-  return fastdds::profileXml(options.domain, net, fastdds::profileName(options.domain, net));
+  const auto security = securityFiles(options);
+  return fastdds::profileXml(options.domain, net, fastdds::profileName(options.domain, net, security), security);
 }
 
 std::unique_ptr<Participant> openFastDds(const ParticipantOptions& options) {

@@ -38,6 +38,40 @@ eprosima::fastrtps::Duration_t toDuration(std::chrono::nanoseconds d) {
                                         static_cast<uint32_t>((d - s).count()));
 }
 
+// The generated type support with a deserializer that never throws: fastddsgen 2.3's code
+// catches only fastcdr's NotEnoughMemoryException, so a malformed sample from a peer (a bad
+// encapsulation header: BadParamException) escaped take() and ended the participant (found by
+// tests/bus/payload_fuzz_test.cpp). Here any fastcdr error is a sample that does not deserialize:
+// Fast DDS drops it, as it drops a short one.
+template <class Inner>
+class CheckedType final : public dds::TopicDataType {
+ public:
+  CheckedType() {
+    setName(inner_.getName());
+    m_typeSize = inner_.m_typeSize;
+    m_isGetKeyDefined = inner_.m_isGetKeyDefined;
+  }
+  bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
+    return inner_.serialize(data, payload);
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return inner_.deserialize(payload, data);
+    } catch (const std::exception&) {  // fastcdr's exceptions derive from it; std::bad_alloc for a huge length
+      return false;
+    }
+  }
+  std::function<uint32_t()> getSerializedSizeProvider(void* data) override { return inner_.getSerializedSizeProvider(data); }
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override {
+    return inner_.getKey(data, handle, force_md5);
+  }
+  void* createData() override { return inner_.createData(); }
+  void deleteData(void* data) override { inner_.deleteData(data); }
+
+ private:
+  Inner inner_;
+};
+
 template <class T>
 class FastDdsWriter final : public Writer<T> {
  public:
@@ -46,7 +80,7 @@ class FastDdsWriter final : public Writer<T> {
         description_(detail::describeEndpoint(true, topic.name, p.options())) {
     const detail::QosSpec spec = detail::qosSpec(topic.qos);
     dds::Topic* t = p.topic(std::string(topic.name),
-                            dds::TypeSupport(new typename Traits<T>::PubSubType()), spec);
+                            dds::TypeSupport(new CheckedType<typename Traits<T>::PubSubType>()), spec);
     dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
     if (!p.options().run_id.empty()) pq.partition().push_back(p.options().run_id.c_str());
     publisher_ = participant_->create_publisher(pq);
@@ -54,6 +88,10 @@ class FastDdsWriter final : public Writer<T> {
     writer_ = publisher_->create_datawriter(t, writerQos(spec));
     if (writer_ == nullptr) {
       participant_->delete_publisher(publisher_);
+      // Fast DDS says no more than nullptr; with security the likely cause is the permissions.
+      if (!p.options().security.dir.empty())
+        throw BusError(detail::refusedBySecurity(p.options(), description_, true) +
+                       "; or another failure: Fast DDS's log line above says which");
       throw BusError(description_ + ": creating writer failed");
     }
   }
@@ -119,7 +157,7 @@ class FastDdsReader final : public Reader<T>, public WaitableReader {
         description_(detail::describeEndpoint(false, topic.name, p.options())) {
     const detail::QosSpec spec = detail::qosSpec(topic.qos);
     dds::Topic* t = p.topic(std::string(topic.name),
-                            dds::TypeSupport(new typename Traits<T>::PubSubType()), spec);
+                            dds::TypeSupport(new CheckedType<typename Traits<T>::PubSubType>()), spec);
     dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
     if (!p.options().run_id.empty()) sq.partition().push_back(p.options().run_id.c_str());
     subscriber_ = participant_->create_subscriber(sq);
@@ -127,6 +165,9 @@ class FastDdsReader final : public Reader<T>, public WaitableReader {
     reader_ = subscriber_->create_datareader(t, readerQos(spec));
     if (reader_ == nullptr) {
       participant_->delete_subscriber(subscriber_);
+      if (!p.options().security.dir.empty())
+        throw BusError(detail::refusedBySecurity(p.options(), description_, false) +
+                       "; or another failure: Fast DDS's log line above says which");
       throw BusError(description_ + ": creating reader failed");
     }
   }

@@ -23,6 +23,15 @@ void addNetworkFlags(CLI::App& app, bus::NetworkOptions& net, bool& print) {
                "CYCLONEDDS_URI / FASTRTPS_DEFAULT_PROFILES_FILE) and exit");
 }
 
+void addSecurityFlags(CLI::App& app, bus::SecurityOptions& security, bool identity) {
+  app.add_option("--secure", security.dir,
+                 "DDS Security: the CA, governance and identities of scripts/make-security.sh DIR (docs/security.md)")
+      ->check([](const std::string& dir) { return bus::securityDirProblem(dir); });
+  if (identity)
+    app.add_option("--identity", security.identity, "with --secure: the identity (a folder of DIR) to use")
+        ->needs("--secure");
+}
+
 int printDdsConfig(const char* program, const bus::ParticipantOptions& options) {
   return run(program, [&] {
     std::printf("%s\n", bus::ddsConfig(options).c_str());

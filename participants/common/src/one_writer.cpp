@@ -46,6 +46,19 @@ OneWriter::Verdict OneWriter::judge(std::uint64_t writer, int matched, std::stri
     bound_is_role_ = is_role;
     return v;
   }
+  // A second writer of the role while the bound one is still matched: the role's participant
+  // restarted and its old incarnation has not left yet (a killed one leaves its peers after the
+  // DDS lease, bus.hpp kParticipantLeaseS). Refused for now and judged again at its next sample,
+  // so it binds once the old one has left; counted, and reported once.
+  if (strict_ && is_role) {
+    ++refused_;
+    v.accept = false;
+    if (waiting_.insert(writer).second)
+      v.note = fmt::format("{} from a second writer of {} of the run's {} ('{}', {} writers matched): refused until "
+                           "the bound one has left (a restarted {}?)",
+                           what_, topic_, role_, claimed, matched, role_);
+    return v;
+  }
   return refuse(writer, matched, claimed, "is a second one");
 }
 

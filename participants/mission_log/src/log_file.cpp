@@ -170,6 +170,23 @@ long long LogFile::count(std::string_view topic) const {
   return sqlite3_column_int64(q.s, 0);
 }
 
+std::vector<StepGap> LogFile::stepGaps(std::string_view topic) const {
+  Stmt q;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT writer_id, prev + 1, step - 1 FROM (SELECT writer_id, step, LAG(step) OVER "
+                         "(PARTITION BY writer_id ORDER BY step) AS prev FROM samples WHERE topic = ?1) "
+                         "WHERE prev IS NOT NULL AND step > prev + 1 ORDER BY prev",
+                         -1, &q.s, nullptr) != SQLITE_OK)
+    fail("finding step gaps");
+  sqlite3_bind_text(q.s, 1, topic.data(), static_cast<int>(topic.size()), SQLITE_STATIC);
+  std::vector<StepGap> out;
+  while (sqlite3_step(q.s) == SQLITE_ROW)
+    out.push_back({reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0)),
+                   static_cast<unsigned long long>(sqlite3_column_int64(q.s, 1)),
+                   static_cast<unsigned long long>(sqlite3_column_int64(q.s, 2))});
+  return out;
+}
+
 void LogFile::writeSummary(const std::string& path, const std::string& summary_json) {
   sqlite3* db = nullptr;
   const auto bad = [&](const char* what) {

@@ -53,6 +53,12 @@ TEST(LaunchFlags, BadInputNamesIt) {
                         Case{kScenario + " --dds-of plant", "plant"},
                         Case{kScenario + " --without plant", "plant"},
                         Case{kScenario + " --realtime -1", "--realtime"},
+                        // A NaN compares false with every bound: refused by name, not flown.
+                        Case{kScenario + " --realtime nan", "--realtime: 'nan' is not a finite number > 0"},
+                        Case{kScenario + " --stall-timeout nan", "--stall-timeout: 'nan' is not a finite number > 0"},
+                        Case{kScenario + " --timeout inf", "--timeout: 'inf' is not a finite number > 0"},
+                        Case{kScenario + " --heartbeat-timeout -1", "--heartbeat-timeout: '-1' is not a finite number >= 0"},
+                        Case{kScenario + " --heartbeat-timeout nan", "--heartbeat-timeout: 'nan' is not a finite number >= 0"},
                         Case{kScenario + " --run-id '*'", "partition wildcard"},
                         Case{kScenario + " --run-id 'my run'", "' ' is not allowed"},
                         Case{kScenario + " --only rover", "rover"},
@@ -60,7 +66,21 @@ TEST(LaunchFlags, BadInputNamesIt) {
                         Case{kScenario + " --iface nosuch0", "interface 'nosuch0'"},
                         Case{kScenario + " --iface 203.0.113.77", "interface '203.0.113.77'"},
                         Case{kScenario + " --peers 203.0.113.7", "need a network interface, not loopback"},
-                        Case{kScenario + " --iface lo --peers no-such-host.invalid", "no-such-host.invalid"}}) {
+                        Case{kScenario + " --iface lo --peers no-such-host.invalid", "no-such-host.invalid"},
+                        // --inject (faults.hpp): the fault and the word that is wrong, before anything starts.
+                        Case{kScenario + " --inject 'crash plant at 3'", "'crash plant at 3': a fault is 'kill NAME"},
+                        Case{kScenario + " --inject 'kill rover at 3'", "unknown participant 'rover'"},
+                        Case{kScenario + " --inject 'kill plant 3'", "expected 'at' where it says '3'"},
+                        Case{kScenario + " --inject 'kill plant at soon'", "sim time 'soon' is not a number of seconds >= 0"},
+                        Case{kScenario + " --inject 'kill plant at -1'", "sim time '-1' is not a number"},
+                        Case{kScenario + " --inject 'kill controller at 3 restart after 0'", "restart delay '0' is not a number of seconds > 0"},
+                        Case{kScenario + " --inject 'kill controller at 3 restart'", "expected 'after' at the end"},
+                        Case{kScenario + " --inject 'stop plant at 3 for'", "no duration after 'for'"},
+                        Case{kScenario + " --inject 'stop plant at 3 for 1 now'", "unexpected 'now' at the end"},
+                        Case{kScenario + " --inject 'kill plant at 3;'", "an empty fault"},
+                        Case{kScenario + " --inject 'kill plant at 3 restart after 1'", "the plant cannot be restarted"},
+                        Case{kScenario + " --without logger --inject 'kill logger at 3'", "logger does not run in this mission"},
+                        Case{kScenario + " --only plant --inject 'kill logger at 3'", "logger does not run on this host (--only)"}}) {
     const auto r = grapple::test_support::runCommand(kBin + "/grapple-launch " + c.args);
     EXPECT_NE(r.exit_code, 0) << c.args;
     EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << ": " << r.err;
@@ -150,8 +170,9 @@ TEST(LaunchSupervision, ChildrenDieWithTheLauncherEvenBySigkill) {
   const auto t0 = std::chrono::steady_clock::now();
   while (processesOfRun(m.run_id) > 0 && std::chrono::steady_clock::now() - t0 < 10s) std::this_thread::sleep_for(100ms);
   EXPECT_EQ(processesOfRun(m.run_id), 0);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3.0)
-      << "every participant gone about as fast as its own SIGTERM teardown";
+  const double outlived_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("the last participant outlived the launcher by at most %.2f s\n", outlived_s);
+  EXPECT_LT(outlived_s, 2.0) << "issue 14: no participant outlives the launcher by more than 2 s";
   const auto r = grapple::test_support::runCommand("sqlite3 " + m.log + " 'select clean_shutdown, stop_reason from run'");
   EXPECT_EQ(r.out, "1|signal\n") << r.err;
 }
@@ -311,11 +332,12 @@ TEST(LaunchSupervision, AKilledParticipantIsNamedBySignalAndTheRunEndsPromptly) 
   EXPECT_EQ(processesOfRun(m.run_id), 0);
 }
 
-// A stalled participant is noticed: SIGSTOP the plant, the mission's status stops advancing,
-// and after --stall-timeout the run ends ABORTED naming the stopped plant; the teardown
-// continues it (SIGCONT) so it can act on its SIGINT, and nothing is left.
-TEST(LaunchSupervision, AStoppedPlantIsNamedAfterTheStallTimeout) {
-  RunningMission m("stall", {"--stall-timeout", "3"});
+// A stopped participant is noticed: SIGSTOP the plant (from outside, as a debugger or a Ctrl-Z
+// would), and within 2 s the run ends ABORTED naming it (stopped kStoppedLimitS = 0.5 s, then
+// the teardown); the teardown continues it (SIGCONT) so it can act on its SIGINT, and nothing is
+// left. (issue 14: "kill or stop the plant: the launcher ends the run within 2 s naming it".)
+TEST(LaunchSupervision, AStoppedPlantIsNamedWithinTwoSeconds) {
+  RunningMission m("stall");
   ASSERT_EQ(grapple::test_support::runCommand("pkill -STOP -f -- 'grapple-plant.*--run-id " + m.run_id + "( |$)'").exit_code, 0);
   const auto t0 = std::chrono::steady_clock::now();
   const auto rc = m.launch->wait(60s);
@@ -325,10 +347,10 @@ TEST(LaunchSupervision, AStoppedPlantIsNamedAfterTheStallTimeout) {
   const nlohmann::json j = lastJson(m.launch->out());
   EXPECT_EQ(j["outcome"], "ABORTED");
   const std::string reason = j["reason"];
-  EXPECT_NE(reason.find("no progress for 3 s"), std::string::npos) << reason;
-  EXPECT_NE(reason.find("stopped: plant"), std::string::npos) << reason;
-  std::printf("stall noticed and torn down in %.1f s\n", s);
-  EXPECT_LT(s, 15.0);
+  EXPECT_EQ(reason.rfind("plant (pid ", 0), 0u) << reason;
+  EXPECT_NE(reason.find("is stopped (SIGSTOP or a debugger) for 0.5 s, at t = "), std::string::npos) << reason;
+  std::printf("stopped plant noticed and torn down in %.2f s\n", s);
+  EXPECT_LT(s, 2.0);
   EXPECT_EQ(processesOfRun(m.run_id), 0);
 }
 

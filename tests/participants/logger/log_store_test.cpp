@@ -228,6 +228,25 @@ TEST(LogStore, BadPathsAreOneClearErrorNamingThePath) {
   EXPECT_NE(message(file_as_dir).find("is not a directory"), std::string::npos) << message(file_as_dir);
 }
 
+// A writer id is one participant's: another DDS writer under it is that participant restarted,
+// whose seq starts again (its seq-0 sample is not a re-send of the old one's seq 0); a writer
+// resumed from a log adopts the first instance seen.
+TEST(SeqTracker, ANewWriterInstanceUnderAnIdIsARestart) {
+  ln::SeqTracker t;
+  EXPECT_EQ(t.observe("detumbler", 0, 11).verdict, ln::SeqVerdict::kFirst);
+  EXPECT_EQ(t.observe("detumbler", 0, 11).verdict, ln::SeqVerdict::kDuplicate);
+  EXPECT_EQ(t.observe("detumbler", 0, 12).verdict, ln::SeqVerdict::kRestart);
+  EXPECT_EQ(t.observe("detumbler", 1, 12).verdict, ln::SeqVerdict::kNext);
+  EXPECT_EQ(t.observe("detumbler", 5, 13).verdict, ln::SeqVerdict::kRestart);  // joined 5 samples late
+  EXPECT_EQ(t.restarts(), 2u);
+  EXPECT_EQ(t.missedAtStart(), 5u);
+  t.resume("plant", 0, 99);
+  const ln::SeqResult gap = t.observe("plant", 120, 21);
+  EXPECT_EQ(gap.verdict, ln::SeqVerdict::kGap);
+  EXPECT_EQ(gap.lost, 20u);
+  EXPECT_EQ(t.observe("plant", 121, 21).verdict, ln::SeqVerdict::kNext);
+}
+
 TEST(SeqTracker, VerdictsAndCounts) {
   ln::SeqTracker t;
   EXPECT_EQ(t.observe("a", 3).verdict, ln::SeqVerdict::kFirst);  // joined late: 0..2 missed
@@ -249,6 +268,78 @@ TEST(SeqTracker, VerdictsAndCounts) {
   EXPECT_EQ(t.duplicates(), 3u);
   EXPECT_EQ(t.restarts(), 1u);
   EXPECT_EQ(t.writers(), 2u);
+}
+
+}  // namespace
+
+namespace {
+
+// A killed logger's log (its open batch lost), continued by a restarted one (--append): the
+// rows before are kept and reported per writer, the restart is recorded, new rows follow.
+TEST(LogStore, AppendContinuesAKilledLoggersLog) {
+  const std::string path = tempPath(".sqlite");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    auto* store = new ln::LogStore(path, info(), {.batch_rows = 100, .batch_s = 1e9, .overwrite = false});
+    for (std::uint64_t k = 0; k < 250; ++k) appendRobot(*store, k, 0.0);
+    _exit(store->rowsCommitted() == 200 ? 0 : 3);  // killed: 50 rows of the open batch lost
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  {
+    ln::LogStore store(path, info(), {.batch_rows = 100, .batch_s = 1e9, .overwrite = false, .append = true});
+    const std::vector<ln::LoggedWriter> w = store.logged();
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_EQ(w[0].topic, "grapple/robot_state");
+    EXPECT_EQ(w[0].writer_id, "w");
+    EXPECT_EQ(w[0].first_seq, 0u);
+    EXPECT_EQ(w[0].last_seq, 199u);
+    EXPECT_EQ(w[0].rows, 200u);
+    ln::SeqTracker seq;
+    seq.resume(w[0].writer_id, w[0].first_seq, w[0].last_seq);
+    const ln::SeqResult r = seq.observe("w", 300);
+    EXPECT_EQ(r.verdict, ln::SeqVerdict::kGap);
+    EXPECT_EQ(r.lost, 100u);  // 200..299: the lost batch and the time it was down
+    store.recordGap("grapple/robot_state", "w", r.previous, 300, 0.0, 0.0);
+    for (std::uint64_t k = 300; k < 310; ++k) appendRobot(store, k, 0.0);
+    store.close({.end_wall_time = 2.0, .stop_reason = "signal", .topics = {}});
+  }
+  Db db(path);
+  EXPECT_EQ(db.count("SELECT count(*) FROM samples"), 210);
+  EXPECT_EQ(db.count("SELECT count(*) FROM logger_restarts WHERE rows_before = 200"), 1);
+  EXPECT_EQ(db.count("SELECT lost FROM seq_gaps"), 100);
+  EXPECT_EQ(db.scalar("SELECT clean_shutdown FROM run"), "1");
+}
+
+TEST(LogStore, AppendRefusesWhatIsNotThisRunsLog) {
+  const auto message = [](const std::string& path, const ln::RunInfo& run) -> std::string {
+    try {
+      ln::LogStore store(path, run, {.batch_rows = 1000, .batch_s = 0.1, .overwrite = false, .append = true});
+    } catch (const ln::LogError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string missing = tempPath(".sqlite");
+  EXPECT_EQ(message(missing, info()), "--append: log file '" + missing + "' does not exist (or is not a file)");
+  const std::string other = tempPath("-other.sqlite");
+  { ln::LogStore first(other, info(), {}); }
+  ln::RunInfo mine = info();
+  mine.run_id = "mine";
+  EXPECT_EQ(message(other, mine), "--append: log file '" + other + "' is the log of run 'unit', not of run 'mine'");
+  const std::string text = tempPath(".txt");
+  std::FILE* f = std::fopen(text.c_str(), "w");
+  std::fputs("not a database, just some text that is long enough to be read as a header by SQLite\n", f);
+  std::fclose(f);
+  EXPECT_NE(message(text, info()).find("log file '" + text + "'"), std::string::npos) << message(text, info());
+  try {
+    ln::LogStore both(other, info(), {.batch_rows = 1000, .batch_s = 0.1, .overwrite = true, .append = true});
+    ADD_FAILURE() << "--append with --overwrite accepted";
+  } catch (const ln::LogError& e) {
+    EXPECT_NE(std::string(e.what()).find("--append and --overwrite exclude each other"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

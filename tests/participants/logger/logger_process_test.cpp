@@ -432,6 +432,8 @@ TEST(LoggerProcess, BadInputIsOneLineAndNonZeroExit) {
       {"--domain x", 2, "grapple-logger: "},
       {"--dds opendds", 2, "grapple-logger: "},
       {"--timeout -1", 2, "grapple-logger: "},
+      {"--drain nan", 2, "grapple-logger: --drain: 'nan' is not a finite number >= 0"},
+      {"--batch-ms inf", 2, "grapple-logger: --batch-ms: 'inf' is not a finite number > 0"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.args);

@@ -142,6 +142,14 @@ inline void fill(std::uint64_t k, msg::MissionStatus& s) {
   s.target_rate_rad_s = awkward(k, 1);
   s.base_rate_rad_s = awkward(k, 2);
 }
+inline void fill(std::uint64_t k, msg::Heartbeat& s) {
+  s.name = k % 2 ? "controller" : "plant \"ü\"";
+  s.host = "host-" + std::to_string(k);
+  s.pid = static_cast<std::uint32_t>(1000 + k);
+  s.beat = k + 1;
+  s.period_s = awkward(k, 1);
+  s.leaving = k % 3 == 0;
+}
 
 // Sample k of writer `writer`: header.step = k, header.seq = seq.
 template <class T>

@@ -1,9 +1,11 @@
 // grapple-test-zero-commander: a trivial command source for the grapple-plant tests. For every
 // robot_state it receives it answers an actuator_command of the same step with zero torques
 // (mode torque), optionally a bad one at one step (--bad nan|count|mode --bad-step K), and stops
-// answering after --answer N states; --end-step K answers step K with mode END. Exits after --idle-s without a robot_state. Prints one line:
+// answering after --answer N states; --end-step K answers step K with mode END. Exits after --idle-s without a robot_state
+// (the first one: --start-s). Prints one line:
 // "states N answered M rate_hz R" (R: receive rate of robot_state by wall clock, first 20 skipped)
-// and the SAFE reasons it saw on mission_status.
+// and the SAFE reasons it saw on mission_status. --secure DIR [--identity NAME]: as a DDS Security
+// identity (default controller; docs/security.md).
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <algorithm>
@@ -17,10 +19,10 @@ int main(int argc, char** argv) {
   namespace bus = grapple::bus;
   namespace msg = grapple::msg;
   CLI::App app{"zero-torque command source for grapple-plant tests"};
-  std::string dds, run_id, bad;
+  std::string dds, run_id, bad, secure, identity;
   int domain = 0;
   long answer = -1, bad_step = -1, end_step = -1;
-  double idle_s = 5.0;
+  double idle_s = 5.0, start_s = -1.0;
   app.add_option("--dds", dds);
   app.add_option("--domain", domain);
   app.add_option("--run-id", run_id);
@@ -28,7 +30,11 @@ int main(int argc, char** argv) {
   app.add_option("--bad", bad, "nan | count | mode")->check(CLI::IsMember({"nan", "count", "mode"}));
   app.add_option("--bad-step", bad_step);
   app.add_option("--idle-s", idle_s);
+  app.add_option("--start-s", start_s, "wait this long for the first robot_state (default: --idle-s)");
   app.add_option("--end-step", end_step, "answer step K with mode END (the plant's last step)");
+  app.add_option("--secure", secure, "DDS Security directory (scripts/make-security.sh)")
+      ->check([](const std::string& d) { return bus::securityDirProblem(d); });
+  app.add_option("--identity", identity, "with --secure: the identity to use (default: controller)")->needs("--secure");
   CLI11_PARSE(app, argc, argv);
   try {
     bus::ParticipantOptions po;
@@ -36,6 +42,7 @@ int main(int argc, char** argv) {
     po.domain = domain;
     po.run_id = run_id;
     po.name = "controller";
+    po.security = {.dir = secure, .identity = identity};
     auto p = bus::Participant::open(po);
     auto state_r = p->createReader(bus::kRobotState);
     auto status_r = p->createReader(bus::kMissionStatus);
@@ -70,7 +77,8 @@ int main(int argc, char** argv) {
     using Clock = std::chrono::steady_clock;
     Clock::time_point first{}, last{};
     std::string safe_reasons;
-    while (state_r->take(rs, std::chrono::milliseconds(static_cast<long long>(idle_s * 1000)))) {
+    const auto ms = [](double s) { return std::chrono::milliseconds(static_cast<long long>(s * 1000)); };
+    while (state_r->take(rs, ms(states == 0 && start_s >= 0 ? start_s : idle_s))) {
       last = Clock::now();
       if (states == kSkip) first = last;  // rate after start-up (discovery can bunch the first ones)
       ++states;

@@ -19,6 +19,10 @@
 //    multi-MB samples reach Cyclone readers; state/command writers send synchronously (low
 //    latency) and must stay below ~64 KB per sample towards Cyclone readers (tests/bus checks
 //    2,000-element sequences there, 100,000 on plans and events).
+//  * Both: a participant lease of kParticipantLeaseS (announced every second), not the vendors'
+//    10 s (Cyclone) / 20 s (Fast DDS): a participant that dies (SIGKILL, a lost host) leaves its
+//    peers' matches within that time, so a reliable keep-all writer to a dead reader blocks at
+//    most that long (below the 10 s write bound) and a restarted participant takes its place.
 //  Entity QoS (reliability, durability, history, resource limits, ...) is always ours: it is the
 //  contract of the topic table, and both sides must agree.
 #pragma once
@@ -47,6 +51,12 @@ enum class Vendor { kCycloneDds, kFastDds };
 
 // Highest participant index (per host and domain) the default loopback discovery reaches.
 inline constexpr int kMaxParticipantIndex = 31;
+// How long the peers of a participant that stops announcing itself (it died) keep it [s]. Also
+// how long a participant may pause (SIGSTOP, a debugger, starved) before its peers drop its
+// matches and what it had in flight: 5 s (announced every second) rides out a few lost
+// announcements on a real network and keeps a dead reader's block of a keep-all writer below
+// the 10 s write bound.
+inline constexpr int kParticipantLeaseS = 5;
 
 // Throws the BusError of Writer/Reader::requireMatch (out of line so the message is one place).
 [[noreturn]] void throwNoMatch(const std::string& endpoint, std::string_view peer_kind, int wanted,
@@ -78,6 +88,27 @@ struct NetworkOptions {
   std::vector<std::string> peers;
 };
 
+// DDS Security (docs/security.md): both vendors' builtin plugins (PKI-DH authentication,
+// Access-Permissions access control, AES-GCM-GMAC cryptography) loaded from the files
+// scripts/make-security.sh writes into `dir`:
+//   dir/ca.pem (identity and permissions CA), dir/governance.p7s,
+//   dir/<identity>/cert.pem, key.pem, permissions.p7s.
+// dir "" = unsecured. A secured participant meets only participants the CA authenticated, and
+// creates a writer/reader only where its permissions allow (else BusError at creation or, on
+// the remote side, no match). Security applies also over a user's CYCLONEDDS_URI /
+// FASTRTPS_DEFAULT_PROFILES_FILE (its settings replace the file's security ones).
+struct SecurityOptions {
+  std::string dir;
+  std::string identity;  // "" = ParticipantOptions::name
+};
+// "" when `dir` holds the files every identity shares (ca.pem, governance.p7s), else a message
+// naming the missing or unreadable one (for command-line validators). [allocates]
+std::string securityDirProblem(std::string_view dir);
+struct ParticipantOptions;
+// Throws the BusError Participant::open(options) would throw for its security files (a missing
+// file, identity or plugin library named), before anything is created. [allocates]
+void checkSecurity(const ParticipantOptions& options);
+
 struct ParticipantOptions {
   Vendor vendor = Vendor::kCycloneDds;
   int domain = 0;              // DDS domain id, 0..232
@@ -87,6 +118,7 @@ struct ParticipantOptions {
   // A launcher's participant: the participants it starts, announced (Announcement::starts) so
   // launchers on other hosts know who runs where before anything starts.
   std::vector<std::string> starts;
+  SecurityOptions security;  // --secure DIR (and --identity NAME where a program takes it)
 };
 
 // The network of a participant, resolved (interface and peers looked up on this host).
@@ -107,7 +139,10 @@ std::vector<std::string> splitList(std::string_view text);
 // The vendor configuration Participant::open generates for `options` (Cyclone: the domain XML;
 // Fast DDS: the XML profile it loads), as a user would adapt it and pass it back through
 // CYCLONEDDS_URI / FASTRTPS_DEFAULT_PROFILES_FILE; when that variable is already set, a line
-// saying the user's file applies. Throws BusError like resolveNetwork. [allocates]
+// saying the user's file applies. With options.security, the security settings too (Cyclone:
+// a <Security> element; Fast DDS: a propertiesPolicy), which apply even over a user's file.
+// Throws BusError like resolveNetwork, and like Participant::open for missing security files.
+// [allocates]
 std::string ddsConfig(const ParticipantOptions& options);
 
 // What every grapple participant announces in discovery (its participant USER_DATA): who it is

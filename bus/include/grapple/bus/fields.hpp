@@ -37,6 +37,7 @@
   F(start_time_s) F(cost) F(iterations) F(converged_iteration) F(solve_time_s) F(rejected_reason)
 #define GRAPPLE_FIELDS_MissionStatus(F) \
   F(header) F(phase) F(reason) F(target_rate_rad_s) F(base_rate_rad_s)
+#define GRAPPLE_FIELDS_Heartbeat(F) F(header) F(name) F(host) F(pid) F(beat) F(period_s) F(leaving)
 
 // (msg type, IDL type name) for every struct, nested ones first.
 #define GRAPPLE_FOR_EACH_STRUCT(S)                                                     \
@@ -44,9 +45,10 @@
   S(RobotState, RobotState) S(TargetState, TargetState) S(StepState, StepState)                  \
   S(ActuatorCommand, ActuatorCommand) \
   S(ContactEvent, ContactEvent) S(ContactTrace, ContactTrace) S(CaptureEvent, CaptureEvent) \
-  S(CapturePlan, CapturePlan) S(DetumblePlan, DetumblePlan) S(MissionStatus, MissionStatus)
+  S(CapturePlan, CapturePlan) S(DetumblePlan, DetumblePlan) S(MissionStatus, MissionStatus) \
+  S(Heartbeat, Heartbeat)
 
-// The eleven topic types.
+// The twelve topic types.
 #define GRAPPLE_FOR_EACH_TOPIC_TYPE(S)                                                      \
   S(Clock) S(RobotState) S(TargetState) S(StepState) S(ActuatorCommand) S(ContactEvent) S(ContactTrace) \
-  S(CaptureEvent) S(CapturePlan) S(DetumblePlan) S(MissionStatus)
+  S(CaptureEvent) S(CapturePlan) S(DetumblePlan) S(MissionStatus) S(Heartbeat)

@@ -233,6 +233,19 @@ using mission::Phase;
 using mission::phaseName;
 using mission::isTerminal;
 
+// A participant's sign of life, from its own loop every period_s (idl/grapple.idl).
+struct Heartbeat {
+  Header header;              // step and sim time: the newest step it has handled (0 before any)
+  std::string name;           // its role: plant, controller, capture-planner, detumbler, logger, ...
+  std::string host;
+  std::uint32_t pid = 0;
+  std::uint64_t beat = 0;     // 1, 2, ... since it started
+  double period_s = 0.0;
+  bool leaving = false;       // its last beat, on a clean exit
+
+  bool operator==(const Heartbeat&) const = default;
+};
+
 struct MissionStatus {
   Header header;
   Phase phase = Phase::kInit;

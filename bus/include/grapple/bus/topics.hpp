@@ -15,6 +15,7 @@ enum class QosProfile {
   kPlan,     // reliable, transient-local, keep-last 1: late joiners get the latest plan
   kEvent,    // reliable, transient-local, keep-last 256: contact/capture/status history
   kTrace,    // reliable, transient-local, keep-last 16: contact traces (large: up to 20,000 sub-steps)
+  kHeartbeat,  // reliable, volatile, keep-last 32: signs of life, a writer never blocks on them
 };
 
 template <class T>
@@ -29,6 +30,10 @@ inline constexpr Topic<msg::RobotState> kRobotState{"grapple/robot_state", QosPr
 inline constexpr Topic<msg::TargetState> kTargetState{"grapple/target_state", QosProfile::kState};
 // The three above in one sample per step (what the mission's own participants read).
 inline constexpr Topic<msg::StepState> kStepState{"grapple/step_state", QosProfile::kState};
+// Step 0's step_state once more, transient-local (kPlan: keep-last 1): the mission's initial
+// conditions outlive the moment they were published, so a capture planner that joins late (a
+// restart) plans from them as the first one did (lockstep: the plan answers step 0).
+inline constexpr Topic<msg::StepState> kInitialState{"grapple/initial_state", QosProfile::kPlan};
 inline constexpr Topic<msg::ActuatorCommand> kActuatorCommand{"grapple/actuator_command",
                                                               QosProfile::kCommand};
 inline constexpr Topic<msg::ContactEvent> kContactEvent{"grapple/contact_event", QosProfile::kEvent};
@@ -39,6 +44,9 @@ inline constexpr Topic<msg::CapturePlan> kCapturePlan{"grapple/capture_plan", Qo
 inline constexpr Topic<msg::DetumblePlan> kDetumblePlan{"grapple/detumble_plan", QosProfile::kPlan};
 inline constexpr Topic<msg::MissionStatus> kMissionStatus{"grapple/mission_status",
                                                           QosProfile::kEvent};
+// Every participant's sign of life (participant::Heartbeat; grapple-launch names one that falls
+// silent). Supervision, not mission data: the logger logs it only when asked (--topics).
+inline constexpr Topic<msg::Heartbeat> kHeartbeat{"grapple/heartbeat", QosProfile::kHeartbeat};
 
 // Calls f(topic) for every topic above, in a fixed order (monitor, logger, tests).
 template <class F>
@@ -47,6 +55,7 @@ void forEachTopic(F&& f) {
   f(kRobotState);
   f(kTargetState);
   f(kStepState);
+  f(kInitialState);
   f(kActuatorCommand);
   f(kContactEvent);
   f(kContactTrace);
@@ -54,6 +63,7 @@ void forEachTopic(F&& f) {
   f(kCapturePlan);
   f(kDetumblePlan);
   f(kMissionStatus);
+  f(kHeartbeat);
 }
 
 }  // namespace grapple::bus

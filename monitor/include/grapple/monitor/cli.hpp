@@ -44,6 +44,7 @@ struct Options {
   std::size_t window = 1000;          // hz --window (periods)
   bus::NetworkOptions net;            // --iface / --peers (docs/distributed.md)
   bool print_dds_config = false;      // --print-dds-config: print it, no subcommand needed
+  bus::SecurityOptions security;      // --secure DIR [--identity NAME] (docs/security.md)
 };
 
 // Parses argv. Returns Options, or an exit code after printing: --help to `out` (0), or a

@@ -58,6 +58,7 @@ Json toJson(const msg::CaptureEvent& v);
 Json toJson(const msg::CapturePlan& v);
 Json toJson(const msg::DetumblePlan& v);
 Json toJson(const msg::MissionStatus& v);
+Json toJson(const msg::Heartbeat& v);
 
 // json object -> struct, strict: a missing key, an extra key, a wrong type, a wrong array
 // length or an unknown enum name throws IntrospectError naming the key path (e.g.
@@ -77,6 +78,7 @@ void fromJson(const Json& j, msg::CaptureEvent& out, std::string_view path = "")
 void fromJson(const Json& j, msg::CapturePlan& out, std::string_view path = "");
 void fromJson(const Json& j, msg::DetumblePlan& out, std::string_view path = "");
 void fromJson(const Json& j, msg::MissionStatus& out, std::string_view path = "");
+void fromJson(const Json& j, msg::Heartbeat& out, std::string_view path = "");
 
 // Convenience: T from json, same errors as fromJson.
 template <class T>

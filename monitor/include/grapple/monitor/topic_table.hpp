@@ -48,12 +48,13 @@ template <class F>
 decltype(auto) visitTopic(const TopicEntry& entry, F&& f) {
   using bus::kActuatorCommand, bus::kCaptureEvent, bus::kCapturePlan, bus::kClock,
       bus::kContactEvent, bus::kContactTrace, bus::kDetumblePlan, bus::kMissionStatus, bus::kRobotState,
-      bus::kStepState, bus::kTargetState;
+      bus::kStepState, bus::kTargetState, bus::kInitialState, bus::kHeartbeat;
   const std::string_view n = entry.name;
   if (n == kClock.name) return f(kClock);
   if (n == kRobotState.name) return f(kRobotState);
   if (n == kTargetState.name) return f(kTargetState);
   if (n == kStepState.name) return f(kStepState);
+  if (n == kInitialState.name) return f(kInitialState);
   if (n == kActuatorCommand.name) return f(kActuatorCommand);
   if (n == kContactEvent.name) return f(kContactEvent);
   if (n == kContactTrace.name) return f(kContactTrace);
@@ -61,6 +62,7 @@ decltype(auto) visitTopic(const TopicEntry& entry, F&& f) {
   if (n == kCapturePlan.name) return f(kCapturePlan);
   if (n == kDetumblePlan.name) return f(kDetumblePlan);
   if (n == kMissionStatus.name) return f(kMissionStatus);
+  if (n == kHeartbeat.name) return f(kHeartbeat);
   throw TopicError("topic '" + std::string(n) + "' has no type binding");
 }
 

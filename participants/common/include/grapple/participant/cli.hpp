@@ -11,6 +11,7 @@
 #include <string>
 
 #include "grapple/bus/bus.hpp"
+#include "grapple/participant/number_flags.hpp"
 
 namespace grapple::participant {
 
@@ -18,13 +19,19 @@ namespace grapple::participant {
 // --print-dds-config into `print`: every participant, the launcher and the monitor take them.
 void addNetworkFlags(CLI::App& app, bus::NetworkOptions& net, bool& print);
 
+// --secure DIR into security.dir (docs/security.md: the files of scripts/make-security.sh; a DIR
+// without ca.pem or governance.p7s is refused naming the file), and with `identity` also
+// --identity NAME (default: the participant's name). Every participant, the launcher and the
+// monitor take --secure.
+void addSecurityFlags(CLI::App& app, bus::SecurityOptions& security, bool identity = false);
+
 // The --print-dds-config action: ddsConfig(options) on stdout. Returns the exit code (0; 1 with
 // "<program>: error: ..." for an interface or peer that does not resolve).
 int printDdsConfig(const char* program, const bus::ParticipantOptions& options);
 
-// Adds --scenario (required), --dds, --domain, --run-id, --realtime, --wait-s and the network
-// flags to `app`, writing into any options struct with the fields scenario, domain, run_id,
-// realtime, wait_s and net (bus::NetworkOptions).
+// Adds --scenario (required), --dds, --domain, --run-id, --realtime, --wait-s, the network
+// flags and --secure to `app`, writing into any options struct with the fields scenario, domain,
+// run_id, realtime, wait_s, net (bus::NetworkOptions) and security (bus::SecurityOptions).
 // The vendor is resolved by parse() below (flag, else $GRAPPLE_DDS, else cyclonedds).
 template <class Options>
 void addCommonFlags(CLI::App& app, Options& o, std::string& dds, bool& print_dds_config,
@@ -34,18 +41,20 @@ void addCommonFlags(CLI::App& app, Options& o, std::string& dds, bool& print_dds
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--run-id", o.run_id, "run id (DDS partition): keeps concurrent runs apart")
       ->check([](const std::string& v) { return grapple::bus::runIdProblem(v); });
-  app.add_option("--realtime", o.realtime, realtime_help)->check(CLI::PositiveNumber);
-  app.add_option("--wait-s", o.wait_s, wait_help)->check(CLI::NonNegativeNumber);
+  app.add_option("--realtime", o.realtime, realtime_help)->check(grapple::participant::kPositiveNumber);
+  app.add_option("--wait-s", o.wait_s, wait_help)->check(grapple::participant::kNonNegativeNumber);
   addNetworkFlags(app, o.net, print_dds_config);
+  addSecurityFlags(app, o.security);
 }
 
 // For a participant main after parse(): nullopt to go on, else the exit code of
-// --print-dds-config (printed for a participant of `name` with o's vendor, domain and run id).
+// --print-dds-config (printed for a participant of `name` with o's vendor, domain, run id,
+// network and security).
 template <class Options>
 std::optional<int> printDdsConfigIf(bool print, const char* program, const Options& o, const char* name) {
   if (!print) return std::nullopt;
   return printDdsConfig(program, {.vendor = o.vendor, .domain = o.domain, .run_id = o.run_id, .name = name,
-                                  .net = o.net, .starts = {}});
+                                  .net = o.net, .starts = {}, .security = o.security});
 }
 
 // Parses argv and resolves `dds` into `vendor`. Returns std::nullopt on success, else the exit

@@ -16,6 +16,7 @@ struct CommonOptions {
   int domain = 0;
   std::string run_id;
   bus::NetworkOptions net;  // --iface / --peers
+  bus::SecurityOptions security;  // --secure DIR (the identity: the participant's name)
   // Take inputs only from writers whose participant announces the expected role in this run
   // (participant/one_writer.hpp; grapple-launch sets it). false: the first writer binds. The
   // logger records every writer of its run and ignores it.
@@ -25,7 +26,8 @@ struct CommonOptions {
 
   // The bus options of this participant, announced under `name`.
   bus::ParticipantOptions participantOptions(std::string name) const {
-    return {.vendor = vendor, .domain = domain, .run_id = run_id, .name = std::move(name), .net = net, .starts = {}};
+    return {.vendor = vendor, .domain = domain, .run_id = run_id, .name = std::move(name), .net = net, .starts = {},
+            .security = security};
   }
 };
 

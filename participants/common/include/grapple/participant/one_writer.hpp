@@ -11,6 +11,9 @@
 // and a writer announced as the role displaces a bound one that is not. Either way a bound writer
 // is replaced only when it has left and the new one is the only writer matched (the role's
 // participant restarted); every refused writer is reported once and its samples counted.
+// Strict, a second writer of the role is refused while the bound one is matched and judged again
+// at each sample: it binds once the old one has left (a killed participant leaves after the DDS
+// lease); a writer refused as another participant's or unannounced stays refused.
 #pragma once
 
 #include <cstdint>
@@ -61,6 +64,7 @@ class OneWriter {
   bool bound_is_role_ = false;
   std::uint64_t refused_ = 0;
   std::set<std::uint64_t> strangers_;
+  std::set<std::uint64_t> waiting_;  // strict: the role's second writers, reported once
 };
 
 // The identity of the participant owning a writer (hex GUID prefix, bus

@@ -31,6 +31,13 @@ struct RunRow {
   std::optional<long long> samples_logged, samples_lost;
 };
 
+// Steps missing from one writer's samples of a topic, between two logged ones (a logger that
+// was down: its gap).
+struct StepGap {
+  std::string writer_id;
+  unsigned long long from_step = 0, to_step = 0;  // the first and last missing step
+};
+
 // One logged sample.
 struct SampleRow {
   long long id = 0;
@@ -62,6 +69,8 @@ class LogFile {
   void forEachSample(const std::vector<std::string_view>& topics, const std::function<void(const SampleRow&)>& f) const;
   // Samples per topic.
   long long count(std::string_view topic) const;
+  // The gaps in the steps of a topic's samples, per writer, in step order.
+  std::vector<StepGap> stepGaps(std::string_view topic) const;
 
   // Writes (replaces) the summary table: grapple-launch, after the logger closed the log.
   static void writeSummary(const std::string& path, const std::string& summary_json);
