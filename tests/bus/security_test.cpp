@@ -7,10 +7,12 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "grapple/bus/bus.hpp"
 #include "grapple/test_support/run_command.hpp"
+#include "grapple/test_support/security_files.hpp"
 
 namespace {
 
@@ -18,20 +20,18 @@ namespace fs = std::filesystem;
 namespace bus = grapple::bus;
 using grapple::test_support::runCommand;
 
-const std::string kScript = std::string(GRAPPLE_SOURCE_DIR) + "/scripts/make-security.sh";
+const std::string kScript = grapple::test_support::SecurityFiles::script();
 
 class Security : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    char tmpl[] = "/tmp/grapple_security_test_XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    root_ = tmpl;
-    dir_ = root_ + "/sec";
-    const auto r = runCommand(kScript + " " + dir_);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    out_ = r.out;
+    files_ = std::make_unique<grapple::test_support::SecurityFiles>("grapple_security_test_");
+    ASSERT_EQ(files_->error, "");
+    root_ = files_->root;
+    dir_ = files_->dir;
+    out_ = files_->out;
   }
-  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static void TearDownTestSuite() { files_.reset(); }
 
   static bus::ParticipantOptions options(bus::Vendor v, const std::string& name, const std::string& dir,
                                          const std::string& identity = "") {
@@ -52,8 +52,10 @@ class Security : public ::testing::Test {
     return "opened";
   }
 
+  static std::unique_ptr<grapple::test_support::SecurityFiles> files_;
   static std::string root_, dir_, out_;
 };
+std::unique_ptr<grapple::test_support::SecurityFiles> Security::files_;
 std::string Security::root_, Security::dir_, Security::out_;
 
 TEST_F(Security, ScriptWritesACaSignedIdentityPerParticipantAndSignedPolicies) {

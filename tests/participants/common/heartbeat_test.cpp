@@ -20,14 +20,21 @@ namespace bus = grapple::bus;
 namespace ts = grapple::test_support;
 using namespace std::chrono_literals;
 
-class HeartbeatOnTheBus : public ::testing::TestWithParam<bus::Vendor> {};
+class HeartbeatOnTheBus : public ::testing::TestWithParam<bus::Vendor> {
+ protected:
+  // This test's vendor, domain and run id.
+  static bus::ParticipantOptions options(const std::string& test) {
+    const std::string name = test + "-" + std::string(bus::vendorName(GetParam()));
+    bus::ParticipantOptions po;
+    po.vendor = GetParam();
+    po.domain = ts::testDomain(name, 100, 100);
+    po.run_id = ts::testRunId(name, "hb-");
+    return po;
+  }
+};
 
 TEST_P(HeartbeatOnTheBus, OneBeatAPeriodNumberedAndALastOneOnLeaving) {
-  const std::string test = std::string("heartbeat-") + std::string(bus::vendorName(GetParam()));
-  bus::ParticipantOptions po;
-  po.vendor = GetParam();
-  po.domain = ts::testDomain(test, 100, 100);
-  po.run_id = ts::testRunId(test, "hb-");
+  bus::ParticipantOptions po = options("heartbeat");
   po.name = "launch";
   auto watcher = bus::Participant::open(po);
   auto r = watcher->createReader(bus::kHeartbeat);
@@ -61,11 +68,7 @@ TEST_P(HeartbeatOnTheBus, OneBeatAPeriodNumberedAndALastOneOnLeaving) {
 }
 
 TEST_P(HeartbeatOnTheBus, BeatsAgainOnceAPeriodHasPassed) {
-  const std::string test = std::string("heartbeat-period-") + std::string(bus::vendorName(GetParam()));
-  bus::ParticipantOptions po;
-  po.vendor = GetParam();
-  po.domain = ts::testDomain(test, 100, 100);
-  po.run_id = ts::testRunId(test, "hb-");
+  const bus::ParticipantOptions po = options("heartbeat-period");
   auto watcher = bus::Participant::open(po);
   auto r = watcher->createReader(bus::kHeartbeat);
   auto p = bus::Participant::open(po);

@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <thread>
+#include <vector>
 
 #include "grapple/test_support/child_process.hpp"
 #include "grapple/test_support/run_command.hpp"
@@ -50,6 +51,18 @@ void expectFinishedWithinBounds(const Launched& l) {
   // The torques as logged, re-measured from the log alone.
   const mission_checks::FromLog f = mission_checks::fromLog(l.log, 0.01);
   for (int i = 0; i < 3; ++i) EXPECT_LE(f.torque[i], b.torque_nm) << "logged torque, axis " << i;
+}
+
+// The log holds two plans on `topic` (the first planner's and the restarted one's), equal in
+// each of `fields` (JSON paths of the payload).
+void expectTheSamePlanTwice(const std::string& log, const std::string& topic, const std::vector<std::string>& fields) {
+  ASSERT_EQ(std::atoll(sqlite(log, "select count(*) from samples where topic = '" + topic + "'").c_str()), 2)
+      << "the plan of the first planner and the restarted one's";
+  for (const std::string& field : fields)
+    EXPECT_EQ(std::atoll(sqlite(log, "select count(distinct json_extract(payload, '" + field +
+                                         "')) from samples where topic = '" + topic + "'").c_str()),
+              1)
+        << field << ": " << sqlite(log, "select json_extract(payload, '" + field + "') from samples where topic = '" + topic + "'");
 }
 
 void expectControllerRestarted(const std::string& vendor, double at_s, const std::string& tag) {
@@ -172,15 +185,7 @@ TEST(LaunchFaults, ARestartedDetumblerRepublishesTheSamePlan) {
   EXPECT_EQ(l.summary["faults"][0]["result"], "restarted");
   EXPECT_EQ(l.summary["faults"][1]["result"], "continued");
   EXPECT_EQ(l.summary["state_digest"], inProcessDigest("wang7dof-20"));
-  ASSERT_EQ(std::atoll(sqlite(l.log, "select count(*) from samples where topic = 'grapple/detumble_plan'").c_str()), 2)
-      << "the plan of the first detumbler and the restarted one's";
-  EXPECT_EQ(std::atoll(sqlite(l.log, "select count(distinct json_extract(payload, '$.control_points_rad')) from samples "
-                                     "where topic = 'grapple/detumble_plan'").c_str()),
-            1)
-      << sqlite(l.log, "select json_extract(payload, '$.control_points_rad') from samples where topic = 'grapple/detumble_plan'");
-  EXPECT_EQ(std::atoll(sqlite(l.log, "select count(distinct json_extract(payload, '$.capture_id') || ' ' || "
-                                     "json_extract(payload, '$.T_s')) from samples where topic = 'grapple/detumble_plan'").c_str()),
-            1);
+  expectTheSamePlanTwice(l.log, "grapple/detumble_plan", {"$.control_points_rad", "$.capture_id", "$.T_s"});
 }
 
 }  // namespace
@@ -202,13 +207,8 @@ TEST(LaunchFaults, ARestartedCapturePlannerRepublishesTheSamePlan) {
   EXPECT_EQ(l.summary["restarts"]["capture-planner"], 1);
   EXPECT_EQ(l.summary["state_digest"], inProcessDigest("wang7dof-20"))
       << "the restarted controller flew the restarted planner's plan: it must be the first one";
-  ASSERT_EQ(std::atoll(sqlite(l.log, "select count(*) from samples where topic = 'grapple/capture_plan'").c_str()), 2)
-      << "the plan of the first planner and the restarted one's";
-  for (const char* field : {"$.q_rad", "$.capture_time_s", "$.plan_id", "$.header.step", "$.predicted_fmax_N"})
-    EXPECT_EQ(std::atoll(sqlite(l.log, std::string("select count(distinct json_extract(payload, '") + field +
-                                           "')) from samples where topic = 'grapple/capture_plan'").c_str()),
-              1)
-        << field;
+  expectTheSamePlanTwice(l.log, "grapple/capture_plan",
+                         {"$.q_rad", "$.capture_time_s", "$.plan_id", "$.header.step", "$.predicted_fmax_N"});
   EXPECT_EQ(std::atoll(sqlite(l.log, "select count(*) from samples where topic = 'grapple/initial_state'").c_str()), 1);
 }
 

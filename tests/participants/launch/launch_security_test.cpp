@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <ostream>
 #include <regex>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,6 +25,7 @@
 
 #include "grapple/test_support/child_process.hpp"
 #include "grapple/test_support/run_command.hpp"
+#include "grapple/test_support/security_files.hpp"
 #include "grapple/test_support/test_ids.hpp"
 #include "mission_checks.hpp"
 
@@ -38,20 +40,20 @@ using namespace mission_checks;
 class SecureRun : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    char tmpl[] = "/tmp/grapple_launch_security_XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    root_ = tmpl;
-    dir_ = root_ + "/sec";
-    const auto r = runCommand(std::string(GRAPPLE_SOURCE_DIR) + "/scripts/make-security.sh " + dir_);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
+    files_ = std::make_unique<grapple::test_support::SecurityFiles>("grapple_launch_security_");
+    ASSERT_EQ(files_->error, "");
+    root_ = files_->root;
+    dir_ = files_->dir;
   }
-  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static void TearDownTestSuite() { files_.reset(); }
   static grapple::test_support::ChildOptions logs(const std::string& tag) {
     const std::string base = root_ + "/" + tag;
     return {.stdout_path = base + ".out", .stderr_path = base + ".err", .env = {}, .unset_env = {}};
   }
+  static std::unique_ptr<grapple::test_support::SecurityFiles> files_;
   static std::string root_, dir_;
 };
+std::unique_ptr<grapple::test_support::SecurityFiles> SecureRun::files_;
 std::string SecureRun::root_, SecureRun::dir_;
 
 struct MissionCase {
