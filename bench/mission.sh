@@ -51,12 +51,16 @@ mission() {  # scenario tag flags...
 import json, sys
 s = json.load(open(sys.argv[1]))
 p = s.get("profile") or {}
-span = (p.get("plant") or {}).get("span_s", 0) or float("nan")
+# The stepping loop's wall time, without the wait for step 0's command (the mission's start: the
+# peers, discovery, the first capture plan; the summary's first_step_wait_ms).
+plant = p.get("plant") or {}
+span = (plant.get("span_s", 0) - plant.get("first_wait_s", 0)) or float("nan")
 print(json.dumps({"outcome": s["outcome"], "digest": s["state_digest"], "steps": p.get("steps"),
                   "steps_per_s": p.get("steps_per_s"), "rtf": s["sim_time_s"] / span,
                   "period_us": p.get("step_period_us"), "plant_compute_us": p.get("plant_compute_us"),
                   "plant_publish_us": p.get("plant_publish_us"), "controller_compute_us": p.get("controller_compute_us"),
                   "controller_publish_us": p.get("controller_publish_us"), "transport_us": p.get("transport_us"),
+                  "first_step_wait_ms": p.get("first_step_wait_ms"),
                   "ee_pos": s["max_ee_pos_err_m"], "ee_att": s["max_ee_att_err"], "wall_s": s["wall_time_s"]}))
 EOF
 }
@@ -69,8 +73,8 @@ print("%.6g" % statistics.median(v))' "$1"
 }
 
 scenario="$repo/scenarios/wang7dof-20.yaml"
-printf '%-10s %-8s %10s %8s %10s %10s %10s %10s %10s %12s %18s\n' pairing outcome steps/s RTF period_us \
-  plant_us ctl_us publish_us transport_us "transport/dp" digest
+printf '%-10s %-8s %10s %8s %10s %10s %10s %10s %10s %12s %9s %18s\n' pairing outcome steps/s RTF period_us \
+  plant_us ctl_us publish_us transport_us "transport/dp" start_ms digest
 # cy-nice0: Cyclone with the off-path participants at the launcher's own priority (grapple-launch
 # --off-path-nice 0; the default is 10), the same-run baseline of that choice (docs/performance.md).
 pairings=("cyclone:--dds cyclonedds" "fastdds:--dds fastdds" "mixed:--dds cyclonedds --dds-of plant=fastdds,logger=fastdds"
@@ -101,12 +105,14 @@ v = [json.loads(l) for l in open(sys.argv[1]) if l.strip()]
 print("%.1f" % statistics.median([x["plant_publish_us"] + x["controller_publish_us"] for x in v]))' "$work/$name.lines")"
   tr="$(median_of transport_us < "$work/$name.lines")"
   ratio="$(awk -v a="$tr" -v b="$dds_us" 'BEGIN { printf "%.2f", a / b }')"
-  printf '%-10s %-8s %10.0f %8.1f %10.1f %10.1f %10.1f %10s %10.1f %12s %18s\n' "$name" "$outcome" "$sps" "$rtf" "$per" \
-    "$pc" "$cc" "$pub" "$tr" "$ratio" "$digest"
+  start="$(median_of first_step_wait_ms < "$work/$name.lines")"
+  printf '%-10s %-8s %10.0f %8.1f %10.1f %10.1f %10.1f %10s %10.1f %12s %9.1f %18s\n' "$name" "$outcome" "$sps" "$rtf" "$per" \
+    "$pc" "$cc" "$pub" "$tr" "$ratio" "$start" "$digest"
 done
 echo "(median of $runs runs each; RTF = sim time / the plant's stepping wall time; transport = period -"
 echo " plant compute - controller compute, i.e. publishing, the wire and the wake-ups; transport/dp ="
-echo " transport over the ddsperf round trip above)"
+echo " transport over the ddsperf round trip above; start_ms = the plant's wait for step 0's command,"
+echo " once per run: the peers' start, discovery and the first capture plan, left out of the period and RTF)"
 
 # The floor: the same mission with no transport at all, the same cores in one process
 # (grapple-analyze mission, docs/in_process.md), measured in this run; the five processes' step

@@ -22,7 +22,11 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   Core core(sc);
 
   auto participant = bus::Participant::open(o.participantOptions("capture-planner"));
-  auto step_r = participant->createReader(bus::kStepState);  // robot + target state of a step
+  // Lockstep flies only the plan of step 0's state (mission::ControllerOptions): the planner
+  // reads grapple/initial_state alone and is off the step path (no state sample to it, no
+  // wake-up, each step; docs/performance.md). Real time re-plans from the states as they come.
+  const bool realtime = o.realtime > 0;
+  auto step_r = realtime ? participant->createReader(bus::kStepState) : nullptr;  // robot + target state of a step
   auto initial_r = participant->createReader(bus::kInitialState);  // step 0's, transient-local
   auto plan_w = participant->createWriter(bus::kCapturePlan);
   participant::Heartbeat heartbeat(*participant, "capture-planner");
@@ -35,7 +39,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
   // One sample per step holds both states (grapple/step_state), taken on a wait-set (the
   // vendor's wait primitive; the 100 ms slices are a deadline for the stop flag, not a poll).
   auto ws = participant->createWaitSet();
-  ws->attach(*step_r);
+  if (step_r) ws->attach(*step_r);
   ws->attach(*initial_r);
   // States from the run's one plant only (RunSummary::foreign_samples).
   participant::OneWriter from_plant(std::string(bus::kStepState.name), "states", "the capture planner", "plant",
@@ -47,11 +51,11 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
     heartbeat.beat();
     const bus::ReadySet ready = ws->wait(std::chrono::milliseconds(100));
     if (!core.hasPlan() && wall() > o.wait_s) {
-      throw std::runtime_error(fmt::format("no step_state within --wait-s {} s (domain {}, run id '{}')",
-                                           o.wait_s, o.domain, o.run_id));
+      throw std::runtime_error(fmt::format("no {} within --wait-s {} s (domain {}, run id '{}')",
+                                           realtime ? "step_state" : "initial_state", o.wait_s, o.domain, o.run_id));
     }
     if (ready.empty()) continue;
-    // Once no plan can follow (Core::done) the states are still taken, and dropped: a reliable
+    // Real time: once no plan can follow (Core::done) the states are still taken, and dropped: a reliable
     // keep-all reader that stops taking fills its history and stops acknowledging, and the
     // plant's writer then blocks. (Closing the reader instead was tried: a Fast DDS plant kept a
     // Cyclone planner's deleted reader matched at times, and blocked 1000 samples later.)
@@ -63,7 +67,7 @@ RunSummary run(const NodeOptions& o, const std::atomic<bool>& stop) {
       if (std::optional<msg::CapturePlan> plan = core.onInitialState(ss))
         plan_w->publish(*plan, plan->header.step, plan->header.sim_time_s);
     }
-    while (step_r->take(ss, std::chrono::nanoseconds(0))) {
+    while (step_r && step_r->take(ss, std::chrono::nanoseconds(0))) {
       const bool ours = from_plant.accept(*participant, *step_r, ss.header.writer_id, report);
       summary.foreign_samples = from_plant.refused() + from_plant_initial.refused();
       if (!ours) continue;

@@ -174,7 +174,9 @@ nlohmann::ordered_json Run::run() {
     robot_states_.push_back(s.robot);
     target_states_.push_back(s.target);
     if (!plant_.endsHere().empty()) break;
-    capturePlanner(k, s);
+    // Lockstep: the capture planner has step 0's state only (grapple-capture-planner reads it from
+    // grapple/initial_state; the plan of step 0 is the one flown).
+    if (k == 0) capturePlanner(k, s);
     if (!controller_done) {
       controller_done = answer(k, s);
       answered = k;

@@ -83,20 +83,24 @@ nlohmann::json lastPrefixedJson(const std::string& out, const std::string& prefi
 }
 
 // Per-step breakdown of a run from the participants' own loop profiles (docs/performance.md):
-// the plant's step period (its loop's span over its steps), the plant's and the controller's
-// compute and publish times per step, and the rest of the period: transport and hand-offs.
+// the plant's step period (its loop's span over its steps, without the wait for step 0's
+// command: the mission's start, reported as first_step_wait_ms), the plant's and the
+// controller's compute and publish times per step, and the rest of the period: transport and
+// hand-offs.
 nlohmann::json stepProfile(const nlohmann::json& plant, const nlohmann::json& controller) {
   if (!plant.is_object() || !plant.contains("profile")) return nullptr;
   const nlohmann::json& p = plant["profile"];
   const double steps = std::max(1.0, p.value("steps", 0.0));
   nlohmann::ordered_json out;
-  const double period = p.value("span_s", 0.0) / steps;
+  const double first_wait = p.value("first_wait_s", 0.0);
+  const double period = (p.value("span_s", 0.0) - first_wait) / steps;
   out["steps"] = p.value("steps", 0);
+  out["first_step_wait_ms"] = 1e3 * first_wait;
   out["step_period_us"] = 1e6 * period;
   out["steps_per_s"] = period > 0 ? 1.0 / period : 0.0;
   out["plant_compute_us"] = 1e6 * p.value("compute_s", 0.0) / steps;
   out["plant_publish_us"] = 1e6 * p.value("publish_s", 0.0) / steps;
-  out["plant_wait_us"] = 1e6 * p.value("wait_s", 0.0) / steps;
+  out["plant_wait_us"] = 1e6 * (p.value("wait_s", 0.0) - first_wait) / steps;
   double ctl_compute = 0.0, ctl_publish = 0.0;
   if (controller.is_object() && controller.contains("profile")) {
     const nlohmann::json& c = controller["profile"];
@@ -381,11 +385,14 @@ std::vector<std::string> Launcher::argvFor(const std::string& n) const {
                              std::to_string(1 + logger)});
   }
   if (n == "plant") {
-    // Every state reader must match before step 0 (states are volatile): the capture
-    // planner's, controller's and logger's when they run, each one reader of grapple/step_state
-    // (which carries the clock too; the launcher reads states from the log).
+    // Every state reader must match before step 0 (states are volatile): the controller's and
+    // logger's when they run, and in real time the capture planner's, each one reader of
+    // grapple/step_state (which carries the clock too; the launcher reads states from the log).
+    // In lockstep the capture planner reads step 0's state from grapple/initial_state only
+    // (transient-local: it may match late).
     int readers = 0;
-    for (const char* r : {"capture-planner", "controller", "logger"}) readers += started(r) ? 1 : 0;
+    for (const char* r : {"capture-planner", "controller", "logger"})
+      readers += started(r) && (o_.realtime > 0 || std::string(r) != "capture-planner") ? 1 : 0;
     // The launcher reads the events (not the states): it must have discovered the plant too.
     int event_readers = 1;
     for (const char* r : {"controller", "logger"}) event_readers += started(r) ? 1 : 0;

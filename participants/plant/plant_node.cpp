@@ -281,7 +281,9 @@ RunSummary Loop::run() {
     } else {
       realtimeCommands(k);
     }
+    const double waited_before = prof.wait_s;
     prof.lap(prof.wait_s);
+    if (k == 0) prof.first_wait_s = prof.wait_s - waited_before;
     core_->advance(k);  // SAFE and a throw on a numerical fault
     prof.lap(prof.compute_s);
     ++prof.steps;

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
     msg::StepState step;
+    step.step_clock.mode = msg::ClockMode::kRealtime;  // paced at --rate: the planner's re-plan mode
     msg::RobotState& rs = step.robot;
     rs.base_pose_I.position_m = {s0.p_B_I.x(), s0.p_B_I.y(), s0.p_B_I.z()};
     rs.base_pose_I.orientation = {s0.q_IB.w(), s0.q_IB.x(), s0.q_IB.y(), s0.q_IB.z()};

@@ -128,7 +128,8 @@ TEST_P(CapturePlannerNode, PublishesLatchesAndReplans) {
 
 // A robot that does not follow the plan (the fake holds it at rest): once the path has moved
 // more than replan_ee_error_m (2 cm, about 19.5 s into zhang3dof's quintic line) the planner
-// re-plans from where the robot is, for the same capture time.
+// re-plans from where the robot is, for the same capture time. In real time (lockstep flies only
+// the plan of step 0, and its planner reads grapple/initial_state alone).
 TEST(CapturePlannerNodeTracking, EndEffectorOffThePathReplans) {
   const int domain = domainId();
   const std::string run_id = "capture-test-ee-" + tag();
@@ -141,7 +142,8 @@ TEST(CapturePlannerNodeTracking, EndEffectorOffThePathReplans) {
   auto participant = bus::Participant::open(po);
   auto reader = participant->createReader(bus::kCapturePlan);
   Child planner(bin + "/grapple-capture-planner",
-                {"--scenario", kScenario, "--dds", "cyclonedds", "--domain", std::to_string(domain), "--run-id", run_id},
+                {"--scenario", kScenario, "--dds", "cyclonedds", "--domain", std::to_string(domain), "--run-id", run_id,
+                 "--realtime", "5"},
                 test_support::logFile("/tmp/grapple-capture-planner-" + run_id + ".log"));
   Child fake(bin + "/grapple-capture-fake-states",
              {"--scenario", kScenario, "--dds", "cyclonedds", "--domain", std::to_string(domain), "--run-id", run_id,

@@ -19,6 +19,10 @@ struct StepProfile {
   double compute_s = 0.0;   // the participant's own computation
   double publish_s = 0.0;   // filling and writing its samples
   double wait_s = 0.0;      // blocked on the inputs of a step (transport + the other side's work)
+  // Of wait_s, the wait for step 0's inputs: once per run, the start of the mission (the peers'
+  // start-up, discovery, the first capture plan), not a step's transport. The step period of
+  // docs/performance.md leaves it out and reports it beside.
+  double first_wait_s = 0.0;
   Clock::time_point first{}, last{};
 
   // Starts the clock of a part (and of the run at the first call).
@@ -35,8 +39,9 @@ struct StepProfile {
   double span_s() const { return std::chrono::duration<double>(last - first).count(); }
   // {"steps":..,"span_s":..,"compute_s":..,"publish_s":..,"wait_s":..}
   std::string json() const {
-    return fmt::format("{{\"steps\":{},\"span_s\":{:.9g},\"compute_s\":{:.9g},\"publish_s\":{:.9g},\"wait_s\":{:.9g}}}",
-                       steps, span_s(), compute_s, publish_s, wait_s);
+    return fmt::format("{{\"steps\":{},\"span_s\":{:.9g},\"compute_s\":{:.9g},\"publish_s\":{:.9g},\"wait_s\":{:.9g},"
+                       "\"first_wait_s\":{:.9g}}}",
+                       steps, span_s(), compute_s, publish_s, wait_s, first_wait_s);
   }
 
  private:
