@@ -21,8 +21,6 @@ std::string oneLine(std::string s) {
   return s;
 }
 
-// Refuses nan and inf too, and says what it wants (CLI::PositiveNumber prints DBL_MAX in full).
-const CLI::Validator& kPositive = grapple::participant::kPositiveNumber;
 
 }  // namespace
 
@@ -50,7 +48,7 @@ std::variant<Options, int> parseCommandLine(int argc, const char* const* argv, s
       app.add_option("--timeout", timeout,
                      "seconds: echo/hz exit 2 after this long without a sample; list/info "
                      "discover this long (default 2) and exit 2 if nothing was seen")
-          ->check(kPositive);
+          ->check(grapple::participant::kPositiveNumber);
   app.add_flag("--json", o.json, "one JSON object per line");
   app.add_option("--iface", o.net.iface,
                  "network interface (name or this host's IPv4 address) for DDS (default: $GRAPPLE_DDS_IFACE, else "
@@ -79,7 +77,7 @@ std::variant<Options, int> parseCommandLine(int argc, const char* const* argv, s
   std::string field;
   echo->add_flag("--once", once, "print one sample and exit");
   auto* echoCountOpt =
-      echo->add_option("--count", echoCount, "print N samples and exit")->check(kPositive);
+      echo->add_option("--count", echoCount, "print N samples and exit")->check(grapple::participant::kPositiveNumber);
   auto* fieldOpt = echo->add_option("--field", field, "print only this field: a.b.c, array index as q_rad.2");
   echo->add_option("--max-array", o.max_array,
                    "YAML: print arrays longer than N as <array of N> (0 = all)");
@@ -88,9 +86,9 @@ std::variant<Options, int> parseCommandLine(int argc, const char* const* argv, s
   hz->add_option("topic", topicName, "topic, e.g. grapple/robot_state or robot_state")->required();
   std::size_t hzCount = 0;
   auto* hzCountOpt =
-      hz->add_option("--count", hzCount, "stop after N reports")->check(kPositive);
+      hz->add_option("--count", hzCount, "stop after N reports")->check(grapple::participant::kPositiveNumber);
   hz->add_option("--window", o.window, "periods in the sliding window (default 1000)")
-      ->check(kPositive);
+      ->check(grapple::participant::kPositiveNumber);
 
   try {
     app.parse(argc, argv);

@@ -135,10 +135,6 @@ std::optional<msg::CapturePlan> Core::onInitialState(const msg::StepState& s) {
 std::optional<msg::CapturePlan> Core::onState(const msg::StepState& s) {
   // A step seen already: the plant re-sends the state it waits on (a restarted controller).
   if (last_step_ && s.header.step <= *last_step_) return std::nullopt;
-  // Lockstep without a plan: only step 0's state is planned from (onInitialState brings it to
-  // a planner that joined later).
-  if (!have_plan_ && !last_step_ && s.step_clock.mode == msg::ClockMode::kLockstep && s.header.step != 0)
-    return std::nullopt;
   last_step_ = s.header.step;
   if (!done_.empty()) return std::nullopt;
   robot_ = s.robot;

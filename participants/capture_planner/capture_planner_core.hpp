@@ -33,10 +33,11 @@ class Core {
   // per plan on `out` (and per failure to plan on stderr).
   std::optional<msg::CapturePlan> onState(const msg::StepState& s);
   // The plant's step-0 state as grapple/initial_state keeps it (transient-local). Lockstep
-  // flies only the plan that answers step 0 (mission::ControllerOptions), so until it has a
-  // plan a lockstep core plans from this state and drops later steps' states: a planner that
-  // joins at step k (a restart) publishes the very plan the first one did, bit for bit. Real
-  // time plans from the newest state and ignores it.
+  // flies only the plan that answers step 0 (mission::ControllerOptions), and a lockstep
+  // planner is given this state alone (grapple-capture-planner reads no step_state then; the
+  // in-process run feeds it step 0's): a planner that joins at step k (a restart) publishes the
+  // very plan the first one did, bit for bit. Real time plans from the newest state and
+  // ignores it.
   std::optional<msg::CapturePlan> onInitialState(const msg::StepState& s);
   bool hasPlan() const { return have_plan_; }
   // Why no plan can follow any more ("" while one may): the target is latched, or the capture

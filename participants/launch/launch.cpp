@@ -268,8 +268,7 @@ class Launcher {
   };
   std::vector<FaultRun> faults_;
   std::map<std::string, Clock::time_point> stopped_since_;
-  Clock::time_point last_stop_look_ = Clock::now();
-  Clock::time_point last_beat_look_ = Clock::now();
+  Clock::time_point last_liveness_look_ = Clock::now();  // stopped and silent participants, every 100 ms
 };
 
 Launcher::Launcher(const LaunchOptions& o) : o_(o), sc_(scenario::loadScenario(o.scenario)) {
@@ -390,9 +389,8 @@ std::vector<std::string> Launcher::argvFor(const std::string& n) const {
     // grapple/step_state (which carries the clock too; the launcher reads states from the log).
     // In lockstep the capture planner reads step 0's state from grapple/initial_state only
     // (transient-local: it may match late).
-    int readers = 0;
-    for (const char* r : {"capture-planner", "controller", "logger"})
-      readers += started(r) && (o_.realtime > 0 || std::string(r) != "capture-planner") ? 1 : 0;
+    int readers = (started("controller") ? 1 : 0) + (started("logger") ? 1 : 0);
+    if (o_.realtime > 0 && started("capture-planner")) ++readers;
     // The launcher reads the events (not the states): it must have discovered the plant too.
     int event_readers = 1;
     for (const char* r : {"controller", "logger"}) event_readers += started(r) ? 1 : 0;
@@ -511,7 +509,11 @@ void Launcher::supervise(const std::atomic<bool>& stop) {
       failure_ = fmt::format("wall-clock limit of {:.0f} s reached (--timeout)", timeout_s_);
       return;
     }
-    if (stoppedParticipant() || silentParticipant() || stalled()) return;
+    if (Clock::now() - last_liveness_look_ >= std::chrono::milliseconds(100)) {
+      last_liveness_look_ = Clock::now();
+      if (stoppedParticipant() || silentParticipant()) return;
+    }
+    if (stalled()) return;
     if (ob.terminal && !terminal_seen && plant_ != nullptr) terminal_seen = Clock::now();
     if (terminal_seen && Clock::now() - *terminal_seen > std::chrono::seconds(15)) {
       // The controller reached a terminal phase but the plant runs on (no END command).
@@ -612,11 +614,9 @@ void Launcher::applyFaults() {
 
 // A participant stopped (SIGSTOP, SIGTSTP, a debugger) for kStoppedLimitS, unless a fault
 // stopped it for a while: the run is ended naming it (its peers would wait on it until the stall
-// limit). Looked at every 100 ms (its /proc state).
+// limit). Looked at every 100 ms (supervise: its /proc state).
 bool Launcher::stoppedParticipant() {
   const auto now = Clock::now();
-  if (now - last_stop_look_ < std::chrono::milliseconds(100)) return false;
-  last_stop_look_ = now;
   for (auto& p : procs_) {
     if (pending(p->name(), Fault::Kind::kStop) || !p->running() || !p->isStopped()) {
       stopped_since_.erase(p->name());
@@ -639,11 +639,10 @@ bool Launcher::stoppedParticipant() {
 // loop hangs, or it is stopped on a host whose /proc this launcher cannot see. Not judged: one
 // not heard from yet (start-up), one that said it leaves, one a fault killed or stopped (until
 // its restart or SIGCONT), one that exited here (failedParticipant judges that), and nobody once
-// the mission is over (participants end in their own time then). Looked at every 100 ms.
+// the mission is over (participants end in their own time then). Looked at every 100 ms (supervise).
 bool Launcher::silentParticipant() {
+  if (o_.heartbeat_s <= 0) return false;
   const auto now = Clock::now();
-  if (o_.heartbeat_s <= 0 || now - last_beat_look_ < std::chrono::milliseconds(100)) return false;
-  last_beat_look_ = now;
   const Observations& ob = observer_->observations();
   if (ob.terminal) return false;
   for (const auto& [name, b] : observer_->beats()) {
