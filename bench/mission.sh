@@ -24,22 +24,45 @@ trap 'rm -rf "$work"' EXIT
 domain=$((60 + $$ % 40))
 
 # 1. Transport anchors, same run: our state round trip (Cyclone, both ends on the wait-set) and
-# ddsperf's (it prints half the round trip; x2 here, see bench/bus/run_roundtrip.sh).
-"$bin/grapple-bus-roundtrip" pong --profile state --dds cyclonedds --domain "$domain" --run-id "bm-$$" &
-pong=$!
-ours="$("$bin/grapple-bus-roundtrip" ping --profile state --dds cyclonedds --domain "$domain" --run-id "bm-$$" --count 5000)"
-kill "$pong" 2>/dev/null || true; wait "$pong" 2>/dev/null || true
-ours_us="$(sed -nE 's/.* median ([0-9.]+) us.*/\1/p' <<<"$ours")"
-ddsperf -i $((domain + 1)) -D 8 pong waitset > /dev/null 2>&1 &
-pong=$!
-sleep 0.5
-ddsperf -i $((domain + 1)) -D 6 ping waitset > "$work/ddsperf.log" 2>&1 || true
-kill "$pong" 2>/dev/null || true; wait "$pong" 2>/dev/null || true
-half="$(grep -E ' 50% ' "$work/ddsperf.log" | tail -n 2 | head -n 1 | sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p')"
-dds_us="$(awk -v h="$half" 'BEGIN { printf "%.1f", 2 * h }')"
-echo "bus state round trip (cyclonedds, wait-set): median ${ours_us} us"
-echo "ddsperf round trip (waitset mode):           median ${dds_us} us"
-awk -v a="$ours_us" -v b="$dds_us" 'BEGIN { printf "ratio bus / ddsperf: %.2f\n\n", a / b }'
+# ddsperf's (it prints half the round trip; x2 here, see bench/bus/run_roundtrip.sh), each
+# measured three times, interleaved, and the median taken: on 2 shared cores one measurement
+# moves by 30 % with where the two ends happen to run. ddsperf also with both ends on one CPU
+# (taskset), the placement grapple-launch gives the plant and the controller (--cpus auto): the
+# mission's transport is compared with the lower of the two.
+ddsperf_rt() {  # [taskset prefix...]: one ddsperf round trip median [us]
+  local d=$((domain + 1))
+  "$@" ddsperf -i "$d" -D 8 pong waitset > /dev/null 2>&1 &
+  local pong=$!
+  sleep 0.5
+  "$@" ddsperf -i "$d" -D 6 ping waitset > "$work/ddsperf.log" 2>&1 || true
+  kill "$pong" 2>/dev/null || true; wait "$pong" 2>/dev/null || true
+  local half
+  half="$(grep -E ' 50% ' "$work/ddsperf.log" | tail -n 2 | head -n 1 | sed -nE 's/.* 50% ([0-9.]+)us.*/\1/p')"
+  awk -v h="$half" 'BEGIN { printf "%.1f\n", 2 * h }'
+}
+ours_rt() {
+  "$bin/grapple-bus-roundtrip" pong --profile state --dds cyclonedds --domain "$domain" --run-id "bm-$$" &
+  local pong=$!
+  local out
+  out="$("$bin/grapple-bus-roundtrip" ping --profile state --dds cyclonedds --domain "$domain" --run-id "bm-$$" --count 5000)"
+  kill "$pong" 2>/dev/null || true; wait "$pong" 2>/dev/null || true
+  sed -nE 's/.* median ([0-9.]+) us.*/\1/p' <<<"$out"
+}
+med3() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
+o=(); d=(); d1=()
+for i in 1 2 3; do
+  o+=("$(ours_rt)"); d+=("$(ddsperf_rt)"); d1+=("$(ddsperf_rt taskset -c 0)")
+done
+ours_us="$(med3 "${o[@]}")"
+dds_free_us="$(med3 "${d[@]}")"
+dds_one_us="$(med3 "${d1[@]}")"
+dds_us="$(awk -v a="$dds_free_us" -v b="$dds_one_us" 'BEGIN { printf "%.1f", (a < b ? a : b) }')"
+echo "bus state round trip (cyclonedds, wait-set): median ${ours_us} us     (3 runs: ${o[*]})"
+echo "ddsperf round trip (waitset mode):           median ${dds_free_us} us     (3 runs: ${d[*]})"
+echo "ddsperf round trip, both ends on CPU 0:      median ${dds_one_us} us     (3 runs: ${d1[*]})"
+awk -v a="$ours_us" -v b="$dds_free_us" 'BEGIN { printf "ratio bus / ddsperf: %.2f\n", a / b }'
+echo "the missions' transport/dp below is against the lower ddsperf figure: ${dds_us} us"
+echo
 
 # 2. Missions. The figures come from the summary's "profile" (the plant's and the controller's
 # loop timestamps) and its sim time.
@@ -77,8 +100,10 @@ printf '%-10s %-8s %10s %8s %10s %10s %10s %10s %10s %12s %9s %18s\n' pairing ou
   plant_us ctl_us publish_us transport_us "transport/dp" start_ms digest
 # cy-nice0: Cyclone with the off-path participants at the launcher's own priority (grapple-launch
 # --off-path-nice 0; the default is 10), the same-run baseline of that choice (docs/performance.md).
+# cy-nopin: Cyclone with grapple-launch --cpus off (no CPU placement; the default is auto), the
+# same-run baseline of that choice.
 pairings=("cyclone:--dds cyclonedds" "fastdds:--dds fastdds" "mixed:--dds cyclonedds --dds-of plant=fastdds,logger=fastdds"
-          "cy-nice0:--dds cyclonedds --off-path-nice 0")
+          "cy-nice0:--dds cyclonedds --off-path-nice 0" "cy-nopin:--dds cyclonedds --cpus off")
 # Rounds interleave the pairings (cyclone, fastdds, mixed, cyclone, ...): the load of a shared
 # machine drifts over minutes, and consecutive runs of one pairing would carry that drift.
 for pairing in "${pairings[@]}"; do : > "$work/${pairing%%:*}.lines"; done

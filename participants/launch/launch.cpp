@@ -21,6 +21,7 @@
 #include "grapple/mission_log/log_file.hpp"
 #include "grapple/mission_log/state_digest.hpp"
 #include "grapple/mission/summary_keys.hpp"
+#include "cpu_placement.hpp"
 #include "observer.hpp"
 #include "process.hpp"
 
@@ -217,6 +218,7 @@ class Launcher {
   bool stalled();
   Process* process(const std::string& name);
   int niceOf(const std::string& name) const;
+  const std::vector<int>& cpusOf(const std::string& name) const;
   // A fault of `kind` fired on `name` whose restart / SIGCONT is still to come.
   bool pending(const std::string& name, Fault::Kind kind) const;
   void applyFaults();
@@ -230,6 +232,7 @@ class Launcher {
   std::pair<std::string, std::string> outcome() const;
   int summarize();
   void addMissionKeys(nlohmann::ordered_json& j, const nlohmann::ordered_json& hosts) const;
+  nlohmann::ordered_json cpusJson() const;
 
   const LaunchOptions& o_;
   const Clock::time_point t0_ = Clock::now();
@@ -239,6 +242,7 @@ class Launcher {
   double timeout_s_ = 0.0;
   std::map<std::string, std::string> vendor_;
   std::vector<std::string> here_names_, elsewhere_names_;
+  std::unique_ptr<CpuClaim> cpus_;  // --cpus: the step path's CPU, claimed for the run
   std::unique_ptr<Observer> observer_;
   std::map<std::string, bus::Announcement> elsewhere_;  // by participant name, as announced
   std::vector<std::unique_ptr<Process>> procs_;
@@ -291,6 +295,7 @@ Launcher::Launcher(const LaunchOptions& o) : o_(o), sc_(scenario::loadScenario(o
   }
   if (here_names_.empty()) throw std::invalid_argument("--only: no participant of this scenario left to start here");
   stall_s_ = o.stall_s > 0 ? o.stall_s : std::max(10.0, o.realtime > 0 ? 5.0 / o.realtime : 0.0);
+  cpus_ = std::make_unique<CpuClaim>(o.cpus, runs("plant") || runs("controller"));
   for (const Fault& f : o.faults) {
     if (!runs(f.participant))
       throw std::invalid_argument(fmt::format("--inject '{}': {} does not run {}", f.text, f.participant,
@@ -406,7 +411,7 @@ std::vector<std::string> Launcher::argvFor(const std::string& n) const {
 void Launcher::startProcesses() {
   for (const std::string& n : kParticipants) {
     if (!runs(n)) continue;
-    procs_.push_back(std::make_unique<Process>(n, argvFor(n), niceOf(n)));
+    procs_.push_back(std::make_unique<Process>(n, argvFor(n), niceOf(n), cpusOf(n)));
   }
   std::string list;
   for (auto& p : procs_) {
@@ -415,6 +420,13 @@ void Launcher::startProcesses() {
     list += fmt::format("{}{}={}", list.empty() ? "" : " ", p->name(), vendor_.at(p->name()));
   }
   fmt::print(stderr, "[launch] {} run {} on domain {}: {}\n", sc_.name, run_id_, o_.domain, list);
+  const CpuPlacement& cp = cpus_->placement();
+  if (!cp.step_path.empty())
+    fmt::print(stderr, "[launch] CPUs (--cpus {}): the step path (plant, controller) on {}, the others on {}{}\n", cp.mode,
+               cpuList(cp.step_path), cp.off_path.empty() ? std::string("the same") : cpuList(cp.off_path),
+               cp.note.empty() ? "" : " (" + cp.note + ")");
+  else if (!cp.note.empty())
+    fmt::print(stderr, "[launch] CPUs (--cpus {}): {}\n", cp.mode, cp.note);
 }
 
 // The plant on another host: seen on the bus, then gone (its run is over, or it died). The
@@ -537,6 +549,11 @@ int Launcher::niceOf(const std::string& name) const {
   return off_path ? o_.off_path_nice : 0;
 }
 
+const std::vector<int>& Launcher::cpusOf(const std::string& name) const {
+  const bool off_path = std::find(kOffStepPath.begin(), kOffStepPath.end(), name) != kOffStepPath.end();
+  return off_path ? cpus_->placement().off_path : cpus_->placement().step_path;
+}
+
 bool Launcher::pending(const std::string& name, Fault::Kind kind) const {
   return std::any_of(faults_.begin(), faults_.end(), [&](const FaultRun& r) {
     return r.fired && !r.done && r.f.kind == kind && r.f.participant == name;
@@ -599,7 +616,7 @@ void Launcher::applyFaults() {
     std::vector<std::string> argv = argvFor(n);
     // The same log file, continued; the samples of the gap are counted from their seq.
     if (n == "logger") argv.push_back("--append");
-    auto fresh = std::make_unique<Process>(n, argv, niceOf(n));
+    auto fresh = std::make_unique<Process>(n, argv, niceOf(n), cpusOf(n));
     for (auto& q : procs_)
       if (q.get() == p) q = std::move(fresh);
     if (n == "controller") ctl_ = process(n);
@@ -784,6 +801,7 @@ int Launcher::summarize() {
     j["run_id"] = run_id_;
     j["domain"] = o_.domain;
     j["here"] = here_names_;
+    j["cpus"] = cpusJson();
     j["elsewhere"] = hosts;
     j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0_).count();
     j["summary"] = fmt::format("printed by the launcher of the plant on host {} (or give --summary-here)",
@@ -809,6 +827,13 @@ int Launcher::summarize() {
   return exit_code;
 }
 
+// Where this launcher's participants ran (--cpus): null lists when not pinned.
+nlohmann::ordered_json Launcher::cpusJson() const {
+  const CpuPlacement& cp = cpus_->placement();
+  const auto list = [](const std::vector<int>& v) { return v.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v); };
+  return {{"mode", cp.mode}, {"step_path", list(cp.step_path)}, {"off_path", list(cp.off_path)}, {"note", cp.note}};
+}
+
 // The mission summary's keys after scenario, outcome, reason and dds (mission.md).
 void Launcher::addMissionKeys(nlohmann::ordered_json& j, const nlohmann::ordered_json& hosts) const {
   const Observations& ob = observer_->observations();
@@ -821,6 +846,7 @@ void Launcher::addMissionKeys(nlohmann::ordered_json& j, const nlohmann::ordered
   j["run_id"] = run_id_;
   j["domain"] = o_.domain;
   j["off_path_nice"] = o_.off_path_nice;
+  j["cpus"] = cpusJson();
   j["sim_time_s"] = plant_summary.is_object() ? plant_summary.value("sim_time_s", ob.sim_time_s) : ob.sim_time_s;
   j["wall_time_s"] = std::chrono::duration<double>(Clock::now() - t0_).count();
   j["steps"] = plant_summary.is_object() ? plant_summary.value("steps", ob.last_step + 1) : ob.last_step + 1;

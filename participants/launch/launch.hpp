@@ -49,6 +49,9 @@ struct LaunchOptions {
   // behind the plant's and the controller's instead of beside them (docs/performance.md).
   // 0: as the launcher.
   int off_path_nice = 10;
+  // CPU placement (cpu_placement.hpp): "auto" (the plant and the controller on one claimed CPU,
+  // the others on the rest), "off", or the step path's CPU number.
+  std::string cpus = "auto";
   // No progress (the controller's mission status, 1 Hz in sim time, not advancing) for this
   // wall time ends the run as ABORTED, naming a stopped participant if there is one. 0: 10 s,
   // or 5 status periods of wall time when paced slower than that (5 / realtime s).

@@ -15,6 +15,7 @@
 
 #include "grapple/bus/bus.hpp"
 #include "grapple/participant/cli.hpp"
+#include "cpu_placement.hpp"
 #include "launch.hpp"
 
 int main(int argc, char** argv) {
@@ -45,6 +46,11 @@ int main(int argc, char** argv) {
                  "nice increment of the logger, capture planner and detumbler, which the lockstep step does not "
                  "wait for (default 10; 0: none)")
       ->check(CLI::Range(0, 19));
+  app.add_option("--cpus", o.cpus,
+                 "CPU placement: auto (the plant and the controller on one CPU no other grapple-launch has claimed, "
+                 "the other participants on the other CPUs), off, or the plant's and controller's CPU number "
+                 "(default auto; docs/performance.md)")
+      ->check([](const std::string& v) { return grapple::launch::cpusProblem(v); });
   app.add_option("--without", without, "participants not to start, comma-separated (debugging)");
   app.add_option("--only", o.only,
                  "start only these participants here, comma-separated; launchers on other hosts start the others "

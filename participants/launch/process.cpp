@@ -1,6 +1,7 @@
 #include "process.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -17,7 +18,7 @@ void setNonBlocking(int fd) { fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) | O_NONBLOCK
 
 }  // namespace
 
-Process::Process(std::string name, std::vector<std::string> argv, int nice_increment)
+Process::Process(std::string name, std::vector<std::string> argv, int nice_increment, const std::vector<int>& cpus)
     : name_(std::move(name)), argv_(std::move(argv)) {
   if (argv_.empty()) throw std::runtime_error(name_ + ": no program");
   if (access(argv_[0].c_str(), X_OK) != 0)
@@ -28,6 +29,10 @@ Process::Process(std::string name, std::vector<std::string> argv, int nice_incre
   std::vector<char*> args;
   for (std::string& a : argv_) args.push_back(a.data());
   args.push_back(nullptr);
+  cpu_set_t cpu_set;
+  CPU_ZERO(&cpu_set);
+  for (int c : cpus)
+    if (c >= 0 && c < CPU_SETSIZE) CPU_SET(c, &cpu_set);
   const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error(name_ + ": fork: " + std::strerror(errno));
@@ -39,6 +44,7 @@ Process::Process(std::string name, std::vector<std::string> argv, int nice_incre
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(128 + SIGTERM);
     if (nice_increment != 0) (void)!nice(nice_increment);
+    if (!cpus.empty()) (void)sched_setaffinity(0, sizeof cpu_set, &cpu_set);
     dup2(out[1], STDOUT_FILENO);
     dup2(err[1], STDERR_FILENO);
     close(out[0]);

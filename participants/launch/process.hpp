@@ -14,10 +14,11 @@ namespace grapple::launch {
 
 class Process {
  public:
-  // Starts argv[0] (a path) with argv, `nice` added to its nice value (0: as the launcher's; a
-  // failure to renice is not an error). Throws std::runtime_error naming the program when it
-  // cannot be started (missing, not executable).
-  Process(std::string name, std::vector<std::string> argv, int nice = 0);
+  // Starts argv[0] (a path) with argv, `nice` added to its nice value (0: as the launcher's) and
+  // run on `cpus` (empty: the launcher's CPUs); a failure to renice or to pin is not an error.
+  // Throws std::runtime_error naming the program when it cannot be started (missing, not
+  // executable).
+  Process(std::string name, std::vector<std::string> argv, int nice = 0, const std::vector<int>& cpus = {});
   ~Process();  // a still-running child is killed (SIGKILL) and reaped
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;

@@ -1,6 +1,6 @@
 if(TARGET grapple-launch)
   grapple_test(grapple_launch_test
-    SOURCES launch_test.cpp
+    SOURCES launch_test.cpp cpu_placement_test.cpp
     DEPS grapple_launch nlohmann_json::nlohmann_json grapple_test_support
     TIMEOUT 120
     LABELS bus)

@@ -23,6 +23,7 @@
 #include "grapple/test_support/child_process.hpp"
 #include "grapple/test_support/run_command.hpp"
 #include "grapple/test_support/test_ids.hpp"
+#include "cpu_placement.hpp"
 #include "launch.hpp"
 
 namespace {
@@ -59,6 +60,8 @@ TEST(LaunchFlags, BadInputNamesIt) {
                         Case{kScenario + " --timeout inf", "--timeout: 'inf' is not a finite number > 0"},
                         Case{kScenario + " --heartbeat-timeout -1", "--heartbeat-timeout: '-1' is not a finite number >= 0"},
                         Case{kScenario + " --heartbeat-timeout nan", "--heartbeat-timeout: 'nan' is not a finite number >= 0"},
+                        Case{kScenario + " --cpus fast", "--cpus: 'fast' is not auto, off or a CPU number"},
+                        Case{kScenario + " --cpus 4096", "--cpus: CPU 4096 is not one this launcher may run on (CPUs "},
                         Case{kScenario + " --run-id '*'", "partition wildcard"},
                         Case{kScenario + " --run-id 'my run'", "' ' is not allowed"},
                         Case{kScenario + " --only rover", "rover"},
@@ -178,26 +181,55 @@ TEST(LaunchSupervision, ChildrenDieWithTheLauncherEvenBySigkill) {
 }
 
 // --off-path-nice: the logger, capture planner and detumbler run that much nicer than the
-// launcher, the plant and the controller (on the step path) as nice as it; the summary says so.
-TEST(LaunchSupervision, OffStepPathParticipantsRunNicer) {
+// launcher, the plant and the controller (on the step path) as nice as it; and --cpus auto: the
+// plant and the controller on the CPU this launcher claimed, the others on the remaining CPUs
+// (docs/performance.md "CPU placement"). The summary says both.
+TEST(LaunchSupervision, OffStepPathParticipantsRunNicerAndOnTheOtherCpus) {
+  const std::string lock_dir = "/tmp/grapple_launch_test_cpus_" + std::to_string(getpid());
+  std::filesystem::create_directories(lock_dir);
+  setenv("GRAPPLE_CPU_LOCK_DIR", lock_dir.c_str(), 1);  // claims of its own: tests side by side do not interfere
   RunningMission m("nice", {"--off-path-nice", "7"});
+  unsetenv("GRAPPLE_CPU_LOCK_DIR");
   errno = 0;
   const int base = getpriority(PRIO_PROCESS, 0);
   ASSERT_EQ(errno, 0);
-  const auto r = grapple::test_support::runCommand("for p in $(pgrep -f -- '--run-id " + m.run_id +
-                                                   "( |$)'); do ps -o ni=,comm= -p $p; done");
+  const auto r = grapple::test_support::runCommand(
+      "for p in $(pgrep -f -- '--run-id " + m.run_id +
+      "( |$)'); do echo $(ps -o ni=,comm= -p $p) $(sed -n 's/^Cpus_allowed_list:[[:space:]]*//p' /proc/$p/status); done");
   std::map<std::string, int> nice;
+  std::map<std::string, std::string> cpus;
   std::istringstream in(r.out);
   int ni = 0;
-  std::string comm;
-  while (in >> ni >> comm) nice[comm] = ni;
+  std::string comm, list;
+  while (in >> ni >> comm >> list) {
+    nice[comm] = ni;
+    cpus[comm] = list;
+  }
   EXPECT_EQ(nice.size(), 6u) << r.out;
   for (const char* p : {"grapple-logger", "grapple-detumbl", "grapple-capture"})  // comm: 15 characters
     EXPECT_EQ(nice[p], std::min(19, base + 7)) << p << "\n" << r.out;
   for (const char* p : {"grapple-launch", "grapple-control", "grapple-plant"}) EXPECT_EQ(nice[p], base) << p << "\n" << r.out;
+  const std::vector<int> allowed = grapple::launch::allowedCpus();
+  if (allowed.size() >= 2) {
+    const std::string step = std::to_string(allowed[0]);  // the first CPU: nobody else claims in lock_dir
+    std::vector<int> others(allowed.begin() + 1, allowed.end());
+    for (const char* p : {"grapple-control", "grapple-plant"}) EXPECT_EQ(cpus[p], step) << p << "\n" << r.out;
+    for (const char* p : {"grapple-logger", "grapple-detumbl", "grapple-capture"})
+      EXPECT_EQ(cpus[p], grapple::launch::cpuList(others)) << p << "\n" << r.out;
+    EXPECT_EQ(cpus["grapple-launch"], grapple::launch::cpuList(allowed)) << "the launcher itself is not pinned\n" << r.out;
+  }
   m.launch->signal(SIGINT);
   ASSERT_TRUE(m.launch->wait(20s).has_value());
-  EXPECT_EQ(lastJson(m.launch->out())["off_path_nice"], 7);
+  const auto j = lastJson(m.launch->out());
+  EXPECT_EQ(j["off_path_nice"], 7);
+  EXPECT_EQ(j["cpus"]["mode"], "auto") << j.dump();
+  if (allowed.size() >= 2) {
+    EXPECT_EQ(j["cpus"]["step_path"], nlohmann::json::array({allowed[0]})) << j.dump();
+    EXPECT_EQ(j["cpus"]["off_path"].size(), allowed.size() - 1) << j.dump();
+  } else {
+    EXPECT_TRUE(j["cpus"]["step_path"].is_null()) << j.dump();
+  }
+  std::filesystem::remove_all(lock_dir);
 }
 
 // The same run id twice on one domain is refused before anything starts, naming the live run's
