@@ -49,9 +49,10 @@ ours_rt() {
   sed -nE 's/.* median ([0-9.]+) us.*/\1/p' <<<"$out"
 }
 med3() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
+cpu0="$(python3 -c 'import os; print(min(os.sched_getaffinity(0)))')"  # the first CPU this script may use
 o=(); d=(); d1=()
 for i in 1 2 3; do
-  o+=("$(ours_rt)"); d+=("$(ddsperf_rt)"); d1+=("$(ddsperf_rt taskset -c 0)")
+  o+=("$(ours_rt)"); d+=("$(ddsperf_rt)"); d1+=("$(ddsperf_rt taskset -c "$cpu0")")
 done
 ours_us="$(med3 "${o[@]}")"
 dds_free_us="$(med3 "${d[@]}")"
@@ -59,7 +60,7 @@ dds_one_us="$(med3 "${d1[@]}")"
 dds_us="$(awk -v a="$dds_free_us" -v b="$dds_one_us" 'BEGIN { printf "%.1f", (a < b ? a : b) }')"
 echo "bus state round trip (cyclonedds, wait-set): median ${ours_us} us     (3 runs: ${o[*]})"
 echo "ddsperf round trip (waitset mode):           median ${dds_free_us} us     (3 runs: ${d[*]})"
-echo "ddsperf round trip, both ends on CPU 0:      median ${dds_one_us} us     (3 runs: ${d1[*]})"
+echo "ddsperf round trip, both ends on CPU $cpu0:      median ${dds_one_us} us     (3 runs: ${d1[*]})"
 awk -v a="$ours_us" -v b="$dds_free_us" 'BEGIN { printf "ratio bus / ddsperf: %.2f\n", a / b }'
 echo "the missions' transport/dp below is against the lower ddsperf figure: ${dds_us} us"
 echo

@@ -544,14 +544,16 @@ Process* Launcher::process(const std::string& name) {
   return nullptr;
 }
 
-int Launcher::niceOf(const std::string& name) const {
-  const bool off_path = std::find(kOffStepPath.begin(), kOffStepPath.end(), name) != kOffStepPath.end();
-  return off_path ? o_.off_path_nice : 0;
+namespace {
+bool offStepPath(const std::string& name) {
+  return std::find(kOffStepPath.begin(), kOffStepPath.end(), name) != kOffStepPath.end();
 }
+}  // namespace
+
+int Launcher::niceOf(const std::string& name) const { return offStepPath(name) ? o_.off_path_nice : 0; }
 
 const std::vector<int>& Launcher::cpusOf(const std::string& name) const {
-  const bool off_path = std::find(kOffStepPath.begin(), kOffStepPath.end(), name) != kOffStepPath.end();
-  return off_path ? cpus_->placement().off_path : cpus_->placement().step_path;
+  return offStepPath(name) ? cpus_->placement().off_path : cpus_->placement().step_path;
 }
 
 bool Launcher::pending(const std::string& name, Fault::Kind kind) const {
@@ -718,19 +720,23 @@ void Launcher::stopAll(bool include_logger) {
     }
 }
 
-// The plant first (if it still runs), then the others; the logger last so it drains.
+// The plant first (if it still runs), then the others; the logger last so it drains. Each
+// participant waits for its writers' acknowledgments before it exits (participant/acks.hpp), so
+// once they are gone their last samples are in the logger's and the observer's readers; the
+// logger takes them until its readers stay empty for 50 ms (logger_node.cpp), the observer here
+// the same way.
 void Launcher::teardown() {
   if (plant_ != nullptr && plant_->running()) plant_->signal(SIGINT);
   stopAll(false);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the logger takes the tail
   stopAll(true);
   for (auto& p : procs_) {
     p->running();
     p->pump(stderr);
   }
   const auto drain_end = Clock::now() + std::chrono::milliseconds(200);
-  while (Clock::now() < drain_end) {
-    observer_->poll();
+  auto quiet_since = Clock::now();
+  while (Clock::now() < drain_end && Clock::now() - quiet_since < std::chrono::milliseconds(50)) {
+    if (observer_->poll()) quiet_since = Clock::now();
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
 }

@@ -13,7 +13,8 @@
 namespace grapple::launch {
 
 // Participant names, in start order (the plant last: it steps once the others listen).
-// The ones whose samples the lockstep step does not wait for: started at LaunchOptions::off_path_nice.
+// The ones whose samples the lockstep step does not wait for: started at LaunchOptions::off_path_nice,
+// on the CPUs other than the step path's (LaunchOptions::cpus).
 inline const std::vector<std::string> kOffStepPath = {"logger", "detumbler", "capture-planner"};
 inline const std::vector<std::string> kParticipants = {"logger", "detumbler", "capture-planner",
                                                        "controller", "plant"};

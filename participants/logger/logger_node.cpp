@@ -397,8 +397,18 @@ void logUntilTheEnd(const NodeOptions& o, const std::atomic<bool>& stop, const S
     }
     if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  // What the readers hold, and what is still being delivered: a participant waits for its
+  // writers' acknowledgments before it exits, so a writer that is gone has its last samples in
+  // these readers or on their way in. Taken until the readers stay empty for 50 ms (at most
+  // 0.5 s: writers may still be sending).
   const double drain_end = monotonicS() + 0.5;
-  while (pass() > 0 && monotonicS() < drain_end) {
+  double quiet_since = monotonicS();
+  while (monotonicS() < drain_end && monotonicS() - quiet_since < 0.05) {
+    if (pass() > 0) {
+      quiet_since = monotonicS();
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
 }
 
