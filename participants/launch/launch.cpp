@@ -891,6 +891,18 @@ void Launcher::addMissionKeys(nlohmann::ordered_json& j, const nlohmann::ordered
     for (const mission_log::StepGap& g : *log_gaps)
       gaps.push_back({{"topic", bus::kRobotState.name}, {"writer_id", g.writer_id}, {"from_step", g.from_step},
                       {"to_step", g.to_step}, {"steps", g.to_step - g.from_step + 1}});
+    // The tail: steps the plant ran (its summary's count) after the last one logged, which no
+    // gap between logged steps shows (a logger stopped before it took them, or killed and not
+    // restarted).
+    const unsigned long long plant_steps =
+        plant_summary.is_object() && plant_summary.value("steps", nlohmann::json()).is_number_unsigned()
+            ? plant_summary["steps"].get<unsigned long long>() : 0;
+    const auto& last = observer_->logLastStep();
+    const unsigned long long first_missing = last ? last->second + 1 : 0;
+    if (plant_steps > first_missing)
+      gaps.push_back({{"topic", bus::kRobotState.name}, {"writer_id", last ? last->first : std::string()},
+                      {"from_step", first_missing}, {"to_step", plant_steps - 1}, {"steps", plant_steps - first_missing},
+                      {"tail", true}});
     j["log_gaps"] = gaps;
     if (!gaps.empty()) fmt::print(stderr, "[launch] the log lacks the states of {}\n", gaps.dump());
   }

@@ -35,6 +35,7 @@ bool Observer::measureFromLog(const std::string& path) {
     }
     filled_from_log_ = mission_.completeFromLog(log);
     log_gaps_ = log.stepGaps(bus::kRobotState.name);
+    log_last_step_ = log.lastStep(bus::kRobotState.name);
     return mission_.measureStatesFromLog(log);
   } catch (const std::exception& e) {
     mission_.failStates(e.what());

@@ -397,13 +397,20 @@ void logUntilTheEnd(const NodeOptions& o, const std::atomic<bool>& stop, const S
     }
     if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  // What the readers hold, and what is still being delivered: a participant waits for its
-  // writers' acknowledgments before it exits, so a writer that is gone has its last samples in
-  // these readers or on their way in. Taken until the readers stay empty for 50 ms (at most
-  // 0.5 s: writers may still be sending).
-  const double drain_end = monotonicS() + 0.5;
-  double quiet_since = monotonicS();
-  while (monotonicS() < drain_end && monotonicS() - quiet_since < 0.05) {
+  // Everything the readers hold, and what is still being delivered: a participant waits for its
+  // writers' acknowledgments before it exits, and a sample is acknowledged once it is in these
+  // readers (their histories hold up to 100,000 samples: a logger short of CPU can be that far
+  // behind the plant). So it is taken until the readers stay empty for 50 ms, bounded only
+  // against writers that never stop sending (kFinalDrainS, below the launcher's 10 s grace).
+  constexpr double kFinalDrainS = 8.0;
+  const double drain_start = monotonicS();
+  double quiet_since = drain_start;
+  while (monotonicS() - quiet_since < 0.05) {
+    if (monotonicS() - drain_start >= kFinalDrainS) {
+      std::fprintf(stderr, "grapple-logger: warning: samples still arriving %.0f s after the stop: what the writers "
+                           "send from now on is not logged\n", kFinalDrainS);
+      break;
+    }
     if (pass() > 0) {
       quiet_since = monotonicS();
     } else {

@@ -187,6 +187,17 @@ std::vector<StepGap> LogFile::stepGaps(std::string_view topic) const {
   return out;
 }
 
+std::optional<std::pair<std::string, unsigned long long>> LogFile::lastStep(std::string_view topic) const {
+  Stmt q;
+  if (sqlite3_prepare_v2(db_, "SELECT writer_id, step FROM samples WHERE topic = ?1 ORDER BY step DESC LIMIT 1", -1, &q.s,
+                         nullptr) != SQLITE_OK)
+    fail("finding the last step");
+  sqlite3_bind_text(q.s, 1, topic.data(), static_cast<int>(topic.size()), SQLITE_STATIC);
+  if (sqlite3_step(q.s) != SQLITE_ROW) return std::nullopt;
+  return std::make_pair(std::string(reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0))),
+                        static_cast<unsigned long long>(sqlite3_column_int64(q.s, 1)));
+}
+
 void LogFile::writeSummary(const std::string& path, const std::string& summary_json) {
   sqlite3* db = nullptr;
   const auto bad = [&](const char* what) {

@@ -128,6 +128,26 @@ TEST(LaunchFaults, ALoggerKilledAndRestartedContinuesItsLogAndReportsTheGap) {
   EXPECT_EQ(sqlite(l.log, "select clean_shutdown from run"), "1\n") << "the restarted logger closed it";
 }
 
+// The logger killed for good: the run ends ABORTED naming it, and the summary does not claim a
+// whole log: the steps the plant ran after the last logged one are a gap of their own (`tail`),
+// which no gap between logged steps shows; checked against the log and the plant's step count.
+TEST(LaunchFaults, ALoggerKilledForGoodLeavesTheTailAsAGap) {
+  const Launched l = launch("wang7dof-20", "fault_logger_dead", "--inject 'kill logger at 20'");
+  std::printf("[fault_logger_dead] %s\n", l.summary.dump().c_str());
+  const nlohmann::json& s = l.summary;
+  EXPECT_EQ(s["outcome"], "ABORTED");
+  EXPECT_NE(s["reason"].get<std::string>().find("logger"), std::string::npos) << s["reason"];
+  ASSERT_FALSE(s["log_gaps"].empty()) << s.dump();
+  const nlohmann::json& tail = s["log_gaps"].back();
+  EXPECT_EQ(tail.value("tail", false), true) << tail;
+  const long long last_logged =
+      std::atoll(sqlite(l.log, "select max(step) from samples where topic = 'grapple/robot_state'").c_str());
+  EXPECT_EQ(tail["from_step"].get<long long>(), last_logged + 1);
+  EXPECT_EQ(tail["to_step"].get<long long>(), s["steps"].get<long long>() - 1) << "up to the plant's last step";
+  EXPECT_EQ(tail["steps"].get<long long>(), tail["to_step"].get<long long>() - last_logged);
+  EXPECT_GE(tail["from_step"].get<long long>(), 1900) << "logged up to about the kill (t = 20 s, step 2000)";
+}
+
 // The plant killed: the mission cannot go on (its state is the mission); the run ends at once,
 // naming it, its signal and the fault.
 TEST(LaunchFaults, AKilledPlantEndsTheRunWithinTwoSecondsNamingIt) {

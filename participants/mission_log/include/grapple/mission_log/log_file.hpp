@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <string_view>
 #include <vector>
 
@@ -71,6 +72,8 @@ class LogFile {
   long long count(std::string_view topic) const;
   // The gaps in the steps of a topic's samples, per writer, in step order.
   std::vector<StepGap> stepGaps(std::string_view topic) const;
+  // The writer and step of a topic's highest logged step; nullopt when none is logged.
+  std::optional<std::pair<std::string, unsigned long long>> lastStep(std::string_view topic) const;
 
   // Writes (replaces) the summary table: grapple-launch, after the logger closed the log.
   static void writeSummary(const std::string& path, const std::string& summary_json);
