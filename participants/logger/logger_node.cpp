@@ -400,15 +400,22 @@ void logUntilTheEnd(const NodeOptions& o, const std::atomic<bool>& stop, const S
   // Everything the readers hold, and what is still being delivered: a participant waits for its
   // writers' acknowledgments before it exits, and a sample is acknowledged once it is in these
   // readers (their histories hold up to 100,000 samples: a logger short of CPU can be that far
-  // behind the plant). So it is taken until the readers stay empty for 50 ms, bounded only
-  // against writers that never stop sending (kFinalDrainS, below the launcher's 10 s grace).
-  constexpr double kFinalDrainS = 8.0;
+  // behind the plant). So it is taken until the readers stay empty for 50 ms. Bounded: once no
+  // writer is matched any more (the end of a run: the tail must not be lost) at kFinalDrainS,
+  // below the launcher's 10 s grace; while writers still send (a logger stopped in the middle of
+  // a live run), at 0.5 s, as what they send after the stop is not this logger's to take.
+  constexpr double kFinalDrainS = 8.0, kLiveDrainS = 0.5;
+  const auto writers_left = [&] {
+    return std::any_of(sinks.begin(), sinks.end(), [](const auto& sk) { return sk->reader().matchedWriters() > 0; });
+  };
   const double drain_start = monotonicS();
   double quiet_since = drain_start;
   while (monotonicS() - quiet_since < 0.05) {
-    if (monotonicS() - drain_start >= kFinalDrainS) {
-      std::fprintf(stderr, "grapple-logger: warning: samples still arriving %.0f s after the stop: what the writers "
-                           "send from now on is not logged\n", kFinalDrainS);
+    const double since = monotonicS() - drain_start;
+    if (since >= kLiveDrainS && writers_left()) break;
+    if (since >= kFinalDrainS) {
+      std::fprintf(stderr, "grapple-logger: warning: still taking samples %.0f s after the stop (its readers held more "
+                           "than it could log in that time): the rest is not logged\n", kFinalDrainS);
       break;
     }
     if (pass() > 0) {
