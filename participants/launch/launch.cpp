@@ -745,7 +745,11 @@ void Launcher::teardown() {
 // ended cleanly holds them all.
 void Launcher::measureFromLog() {
   if (!here("logger")) return;
-  if (!observer_->measureFromLog(log_path_))
+  // The plant's step count (its summary line), against which the log's tail is judged.
+  const nlohmann::json plant = plant_ != nullptr ? lastJsonLine(plant_->out()) : nlohmann::json(nullptr);
+  const nlohmann::json steps = plant.is_object() ? plant.value("steps", nlohmann::json()) : nlohmann::json();
+  if (!observer_->measureFromLog(log_path_, steps.is_number_unsigned() ? std::optional(steps.get<unsigned long long>())
+                                                                       : std::nullopt))
     fmt::print(stderr, "[launch] no measurements from the log: {}\n", observer_->observations().log_error);
   if (!observer_->filledFromLog().empty())
     fmt::print(stderr, "[launch] not received on the bus, taken from the log: {}\n",
@@ -888,21 +892,12 @@ void Launcher::addMissionKeys(nlohmann::ordered_json& j, const nlohmann::ordered
   // restarted by a fault). The summary's figures are measured over the logged states only.
   if (const auto& log_gaps = observer_->logGaps()) {
     nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
-    for (const mission_log::StepGap& g : *log_gaps)
-      gaps.push_back({{"topic", bus::kRobotState.name}, {"writer_id", g.writer_id}, {"from_step", g.from_step},
-                      {"to_step", g.to_step}, {"steps", g.to_step - g.from_step + 1}});
-    // The tail: steps the plant ran (its summary's count) after the last one logged, which no
-    // gap between logged steps shows (a logger stopped before it took them, or killed and not
-    // restarted).
-    const unsigned long long plant_steps =
-        plant_summary.is_object() && plant_summary.value("steps", nlohmann::json()).is_number_unsigned()
-            ? plant_summary["steps"].get<unsigned long long>() : 0;
-    const auto& last = observer_->logLastStep();
-    const unsigned long long first_missing = last ? last->second + 1 : 0;
-    if (plant_steps > first_missing)
-      gaps.push_back({{"topic", bus::kRobotState.name}, {"writer_id", last ? last->first : std::string()},
-                      {"from_step", first_missing}, {"to_step", plant_steps - 1}, {"steps", plant_steps - first_missing},
-                      {"tail", true}});
+    for (const mission_log::StepGap& g : *log_gaps) {
+      nlohmann::ordered_json gap{{"topic", bus::kRobotState.name}, {"writer_id", g.writer_id}, {"from_step", g.from_step},
+                                 {"to_step", g.to_step}, {"steps", g.to_step - g.from_step + 1}};
+      if (g.tail) gap["tail"] = true;
+      gaps.push_back(gap);
+    }
     j["log_gaps"] = gaps;
     if (!gaps.empty()) fmt::print(stderr, "[launch] the log lacks the states of {}\n", gaps.dump());
   }

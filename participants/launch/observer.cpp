@@ -23,7 +23,7 @@ Observer::Observer(const scenario::Scenario& scenario, const bus::ParticipantOpt
   heartbeat_r_ = participant_->createReader(bus::kHeartbeat);
 }
 
-bool Observer::measureFromLog(const std::string& path) {
+bool Observer::measureFromLog(const std::string& path, std::optional<unsigned long long> plant_steps) {
   try {
     const mission_log::LogFile log(path);
     // Only this run's log: a file left by an earlier run (its logger refused to overwrite it
@@ -34,8 +34,7 @@ bool Observer::measureFromLog(const std::string& path) {
       return false;
     }
     filled_from_log_ = mission_.completeFromLog(log);
-    log_gaps_ = log.stepGaps(bus::kRobotState.name);
-    log_last_step_ = log.lastStep(bus::kRobotState.name);
+    log_gaps_ = log.stepGaps(bus::kRobotState.name, plant_steps);
     return mission_.measureStatesFromLog(log);
   } catch (const std::exception& e) {
     mission_.failStates(e.what());

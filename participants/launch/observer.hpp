@@ -36,13 +36,12 @@ class Observer {
   // taken off the bus. Returns false and sets log_error when the log cannot be read.
   // Event keys the bus did not bring are taken from the log first (MissionObserver::
   // completeFromLog; their names in filled_from_log).
-  bool measureFromLog(const std::string& path);
+  // `plant_steps`: the plant's step count (its summary), for the log's tail in logGaps.
+  bool measureFromLog(const std::string& path, std::optional<unsigned long long> plant_steps);
   const std::vector<std::string>& filledFromLog() const { return filled_from_log_; }
   // The steps of the plant's robot states the log read by measureFromLog lacks (a logger that
-  // was down); nullopt when no log of this run was read.
+  // was down, or stopped before the end: the tail); nullopt when no log of this run was read.
   const std::optional<std::vector<mission_log::StepGap>>& logGaps() const { return log_gaps_; }
-  // The writer and step of the last robot state in that log (nullopt: none, or no log read).
-  const std::optional<std::pair<std::string, unsigned long long>>& logLastStep() const { return log_last_step_; }
   const Observations& observations() const { return mission_.observations(); }
   // Before this launcher starts anything: participants of this run already live that clash
   // with the ones it starts (`here`): a participant of one of those names, or another
@@ -77,7 +76,6 @@ class Observer {
   mission_log::MissionObserver mission_;
   std::vector<std::string> filled_from_log_;
   std::optional<std::vector<mission_log::StepGap>> log_gaps_;
-  std::optional<std::pair<std::string, unsigned long long>> log_last_step_;
   std::unique_ptr<bus::Participant> participant_;
   std::unique_ptr<bus::Reader<msg::ContactEvent>> contact_r_;
   std::unique_ptr<bus::Reader<msg::CaptureEvent>> capture_r_;

@@ -170,7 +170,7 @@ long long LogFile::count(std::string_view topic) const {
   return sqlite3_column_int64(q.s, 0);
 }
 
-std::vector<StepGap> LogFile::stepGaps(std::string_view topic) const {
+std::vector<StepGap> LogFile::stepGaps(std::string_view topic, std::optional<unsigned long long> steps_run) const {
   Stmt q;
   if (sqlite3_prepare_v2(db_,
                          "SELECT writer_id, prev + 1, step - 1 FROM (SELECT writer_id, step, LAG(step) OVER "
@@ -184,18 +184,18 @@ std::vector<StepGap> LogFile::stepGaps(std::string_view topic) const {
     out.push_back({reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0)),
                    static_cast<unsigned long long>(sqlite3_column_int64(q.s, 1)),
                    static_cast<unsigned long long>(sqlite3_column_int64(q.s, 2))});
-  return out;
-}
-
-std::optional<std::pair<std::string, unsigned long long>> LogFile::lastStep(std::string_view topic) const {
-  Stmt q;
-  if (sqlite3_prepare_v2(db_, "SELECT writer_id, step FROM samples WHERE topic = ?1 ORDER BY step DESC LIMIT 1", -1, &q.s,
-                         nullptr) != SQLITE_OK)
+  if (!steps_run) return out;
+  Stmt last;
+  if (sqlite3_prepare_v2(db_, "SELECT writer_id, step FROM samples WHERE topic = ?1 ORDER BY step DESC LIMIT 1", -1,
+                         &last.s, nullptr) != SQLITE_OK)
     fail("finding the last step");
-  sqlite3_bind_text(q.s, 1, topic.data(), static_cast<int>(topic.size()), SQLITE_STATIC);
-  if (sqlite3_step(q.s) != SQLITE_ROW) return std::nullopt;
-  return std::make_pair(std::string(reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0))),
-                        static_cast<unsigned long long>(sqlite3_column_int64(q.s, 1)));
+  sqlite3_bind_text(last.s, 1, topic.data(), static_cast<int>(topic.size()), SQLITE_STATIC);
+  const bool any = sqlite3_step(last.s) == SQLITE_ROW;
+  const unsigned long long first_missing = any ? static_cast<unsigned long long>(sqlite3_column_int64(last.s, 1)) + 1 : 0;
+  if (*steps_run > first_missing)
+    out.push_back({any ? reinterpret_cast<const char*>(sqlite3_column_text(last.s, 0)) : "", first_missing,
+                   *steps_run - 1, true});
+  return out;
 }
 
 void LogFile::writeSummary(const std::string& path, const std::string& summary_json) {

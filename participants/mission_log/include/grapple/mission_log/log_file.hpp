@@ -7,7 +7,6 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <string_view>
 #include <vector>
 
@@ -37,6 +36,7 @@ struct RunRow {
 struct StepGap {
   std::string writer_id;
   unsigned long long from_step = 0, to_step = 0;  // the first and last missing step
+  bool tail = false;  // the steps after the last logged one (no logged step follows them)
 };
 
 // One logged sample.
@@ -70,10 +70,10 @@ class LogFile {
   void forEachSample(const std::vector<std::string_view>& topics, const std::function<void(const SampleRow&)>& f) const;
   // Samples per topic.
   long long count(std::string_view topic) const;
-  // The gaps in the steps of a topic's samples, per writer, in step order.
-  std::vector<StepGap> stepGaps(std::string_view topic) const;
-  // The writer and step of a topic's highest logged step; nullopt when none is logged.
-  std::optional<std::pair<std::string, unsigned long long>> lastStep(std::string_view topic) const;
+  // The gaps in the steps of a topic's samples, per writer, in step order; with `steps_run` (the
+  // writer's step count, e.g. the plant's summary) also the steps after the last logged one, as a
+  // gap with `tail` (a logger killed for good, or stopped before it took everything).
+  std::vector<StepGap> stepGaps(std::string_view topic, std::optional<unsigned long long> steps_run = std::nullopt) const;
 
   // Writes (replaces) the summary table: grapple-launch, after the logger closed the log.
   static void writeSummary(const std::string& path, const std::string& summary_json);
