@@ -93,14 +93,15 @@ TEST_F(Replay, AtFullSpeedLoggedAgainGivesTheSameSamplesAndDigest) {
 }
 
 TEST_F(Replay, KeepsTheLoggedTimingScaledByTheRate) {
-  // Plans and events only (a few dozen samples over the ~2.5 s the mission took): at --rate 4
-  // the replay takes at least a quarter of the logged span (a lower bound: no timing upper bound
-  // on a shared machine).
+  // Plans and events only (a few dozen samples over the 0.4-2.5 s the mission took: ~0.45 s on a
+  // quiet machine since the CPU placement of session 12, more under load): at --rate 4 the replay
+  // takes at least a quarter of the logged span (a lower bound: no timing upper bound on a shared
+  // machine). The span only has to be long enough for the scaling to show against the ms timing.
   const auto [replayed, relogged] =
       relog("rate", "--rate 4 --topics capture_plan,detumble_plan,contact_event,capture_event,mission_status");
   ASSERT_TRUE(replayed.is_object());
   const double span = replayed["logged_span_s"].get<double>();
-  EXPECT_GT(span, 0.5);
+  EXPECT_GT(span, 0.2);
   EXPECT_GE(replayed["wall_time_s"].get<double>(), span / 4 - 1e-3);
   const std::string where =
       "where topic in ('grapple/capture_plan','grapple/detumble_plan','grapple/contact_event',"
